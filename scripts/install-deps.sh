@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs the Debian packages biped needs, only those that are missing.
+# Safe to run repeatedly; does nothing (and needs no network) once all are present.
+set -euo pipefail
+pkgs=(cmake g++ make libsimbody-dev libceres-dev libeigen3-dev libyaml-cpp-dev
+      libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then exit 0; fi
+echo "install-deps: installing ${missing[*]}" >&2
+if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; else SUDO=; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -1,0 +1,20 @@
+# Folders in dependency order: each may use only those above it.
+foreach(area io model plant control learn identify scenario report)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
+
+# The command-line program: every src/cli/*.cc registers one subcommand.
+file(GLOB BIPED_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
+add_executable(biped ${BIPED_CLI_SOURCES})
+set(BIPED_ALL_LIBS)
+foreach(area io model plant control learn identify scenario report)
+  if(TARGET biped_${area})
+    list(APPEND BIPED_ALL_LIBS biped_${area})
+  endif()
+endforeach()
+target_link_libraries(biped PRIVATE ${BIPED_ALL_LIBS} Threads::Threads)
+target_include_directories(biped PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(biped PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+set(BIPED_ALL_LIBS ${BIPED_ALL_LIBS} PARENT_SCOPE)

@@ -1,0 +1,127 @@
+// biped simulate: one run of a controller (or a torque sequence) on a plant, written
+// as the SPEC.md trajectory CSV.
+#include <cmath>
+#include <cstdio>
+
+#include "cli/command.h"
+#include "control/trajectory.h"
+#include "io/atomic_file.h"
+#include "io/csv.h"
+#include "io/error.h"
+#include "model/model_yaml.h"
+#include "report/svg_plot.h"
+
+namespace biped::cli {
+namespace {
+
+// Replays `time,tau1[,tau2]`, each row held until the next.
+class TorqueSequence final : public Controller {
+ public:
+  explicit TorqueSequence(const std::string& path) {
+    auto table = io::CsvTable::read(path);
+    t_ = table.column("time");
+    tau1_ = table.column("tau1");
+    tau2_ = table.has("tau2") ? table.column("tau2") : std::vector<double>(t_.size(), 0.0);
+    for (size_t i = 1; i < t_.size(); ++i)
+      if (!(t_[i] > t_[i - 1]))
+        throw InputError(path + ":" + std::to_string(table.line(i)) +
+                         ": column 'time': not strictly increasing (" + io::formatDouble(t_[i]) +
+                         " after " + io::formatDouble(t_[i - 1]) + ")");
+  }
+  Torque2 act(const Observation& obs) override {
+    // Last row with time <= t (+ a rounding margin); zero before the first row.
+    size_t i = 0;
+    while (i < t_.size() && t_[i] <= obs.t + 1e-9) ++i;
+    if (i == 0) return Torque2::Zero();
+    return Torque2(tau1_[i - 1], tau2_[i - 1]);
+  }
+  std::string name() const override { return "torque-csv"; }
+
+ private:
+  std::vector<double> t_, tau1_, tau2_;
+};
+
+struct Args {
+  ModelArgs model;
+  PlantArgs plant;
+  ControllerArgs controller;
+  std::string initial = "0.05,0,0,0";
+  double duration = 10.0;
+  double dt = 0.0;
+  std::string torque_csv;
+  std::string out;
+  std::string plots;
+};
+
+void writePlots(const Trajectory& tr, const std::string& dir, const std::string& what) {
+  io::ensureDirectory(dir);
+  report::SvgPlot p1("Phase portrait, link 1 (" + what + ")", "theta1 [rad]", "omega1 [rad/s]");
+  p1.add({"theta1", tr.column(1), tr.column(3)});
+  p1.write(io::joinPath(dir, "phase_theta1.svg"));
+  report::SvgPlot p2("Phase portrait, link 2 (" + what + ")", "theta2 [rad]", "omega2 [rad/s]");
+  p2.add({"theta2", tr.column(2), tr.column(4)});
+  p2.write(io::joinPath(dir, "phase_theta2.svg"));
+  report::SvgPlot a("Angles (" + what + ")", "time [s]", "angle [rad]");
+  a.add({"theta1", tr.column(0), tr.column(1)}).add({"theta2", tr.column(0), tr.column(2)});
+  a.write(io::joinPath(dir, "angles.svg"));
+  report::SvgPlot m("Ankle torque and trunk mass (" + what + ")", "time [s]", "tau1 [N m] / mass [kg]");
+  m.add({"tau1 [N m]", tr.column(0), tr.column(5)}).add({"trunk mass [kg]", tr.column(0), tr.column(7)});
+  m.write(io::joinPath(dir, "torque_mass.svg"));
+}
+
+void run(const Args& a) {
+  const BipedModel model = a.model.load();
+  const double dt = a.dt > 0 ? a.dt : model.control_dt;
+  if (!(a.duration > 0)) throw InputError("--duration must be > 0 s");
+  const State4 x0 = parseState(a.initial, "--initial");
+  auto plant = makePlant(a.plant.kind, model, a.plant.options);
+  std::unique_ptr<Controller> ctl;
+  if (!a.torque_csv.empty()) ctl = std::make_unique<TorqueSequence>(a.torque_csv);
+  else ctl = makeController(a.controller, model, dt);
+  const Trajectory tr = rollout(*plant, *ctl, x0, a.duration, dt);
+  const std::string what = "plant " + plant->name() + ", controller " + ctl->name();
+  tr.writeCsv(a.out, "biped simulate: " + what + ", dt " + io::formatDouble(dt) + " s, model " +
+                         a.model.path + " (hash " + modelHashHex(model) + ")");
+  double max1 = 0, max2 = 0;
+  for (auto& s : tr.samples) {
+    max1 = std::max(max1, std::fabs(s.x[0]));
+    max2 = std::max(max2, std::fabs(s.x[1]));
+  }
+  const State4 xf = tr.samples.back().x;
+  std::printf("wrote %s: %zu rows over %.3f s (%s)\n", a.out.c_str(), tr.samples.size(),
+              tr.samples.back().t, what.c_str());
+  std::printf("max |theta1| = %.4f rad, max |theta2| = %.4f rad; final state (%.3g, %.3g, %.3g, %.3g)\n",
+              max1, max2, xf[0], xf[1], xf[2], xf[3]);
+  if (!a.plots.empty()) {
+    writePlots(tr, a.plots, what);
+    std::printf("plots in %s/ (phase_theta1.svg, phase_theta2.svg, angles.svg, torque_mass.svg)\n",
+                a.plots.c_str());
+  }
+}
+
+void setup(CLI::App& root) {
+  auto args = std::make_shared<Args>();
+  auto* cmd = root.add_subcommand("simulate", "Simulate one run and write its trajectory CSV");
+  addModelOptions(cmd, args->model);
+  addPlantOptions(cmd, args->plant, "simbody");
+  cmd->add_option("--initial", args->initial, "Initial state theta1,theta2,omega1,omega2 (rad, rad/s)")
+      ->capture_default_str();
+  cmd->add_option("--duration", args->duration, "Simulated time in s")->capture_default_str();
+  cmd->add_option("--dt", args->dt, "Control period in s (default: the model's control_dt, 0.02)");
+  auto* tcsv = cmd->add_option("--torque-csv", args->torque_csv,
+                               "Open-loop torques: CSV time,tau1[,tau2], each row held until the next");
+  cmd->add_option("--controller", args->controller.spec,
+                  "Controller: none, lqr, or the path of a policy.qtable")
+      ->capture_default_str()
+      ->excludes(tcsv);
+  addLqrOptions(cmd, args->controller);
+  cmd->add_option("--out", args->out, "Trajectory CSV to write")->required();
+  cmd->add_option("--plots", args->plots, "Also write SVG phase portraits and time series here");
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace
+
+BIPED_COMMAND("simulate", setup);
+
+}  // namespace biped::cli

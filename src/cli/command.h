@@ -1,0 +1,63 @@
+#pragma once
+// Subcommand registry and the options every subcommand shares. Each cmd_*.cc file
+// registers one subcommand with a static BIPED_COMMAND(...) line; main.cc adds them
+// all in name order. The subcommand files are thin: parse, call the library, print.
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "control/controller.h"
+#include "model/biped_model.h"
+#include "plant/plant.h"
+
+namespace biped::cli {
+
+using Setup = void (*)(CLI::App& root);
+struct CommandEntry {
+  std::string name;
+  Setup setup;
+};
+std::vector<CommandEntry>& commandRegistry();
+bool registerCommand(const char* name, Setup setup);
+
+#define BIPED_COMMAND(name, fn) \
+  static const bool biped_registered_##fn = ::biped::cli::registerCommand(name, &fn)
+
+// --model M and --set PATH=VALUE (repeatable).
+struct ModelArgs {
+  std::string path;
+  std::vector<std::string> sets;
+  BipedModel load() const;
+};
+void addModelOptions(CLI::App* cmd, ModelArgs& args, bool required = true);
+
+// --plant simbody|analytic, --integrator, --accuracy, --substep.
+struct PlantArgs {
+  std::string kind = "simbody";
+  PlantOptions options;
+};
+void addPlantOptions(CLI::App* cmd, PlantArgs& args, const std::string& default_kind);
+
+// --controller none|lqr|POLICY_FILE and the LQR design options.
+struct ControllerArgs {
+  std::string spec = "none";
+  double lqr_mass = 0.0;  // 0: the midpoint of the model's phase masses
+  std::string policy;     // --policy P (same as --controller P)
+};
+void addLqrOptions(CLI::App* cmd, ControllerArgs& args);
+// Builds the controller named by args for `model` at control period dt.
+std::unique_ptr<Controller> makeController(const ControllerArgs& args, const BipedModel& model,
+                                           double dt_s);
+// A controller from a trained policy file (learn/), checked against `model`.
+std::unique_ptr<Controller> makePolicyController(const std::string& path, const BipedModel& model,
+                                                 double dt_s);
+// The trunk mass an LQR is designed at by default: midway between double and single
+// support, so one design holds across the 4 → 8.5 kg transition (NOTES.md §1).
+double defaultLqrMass(const BipedModel& model);
+
+// "a,b,c,d" → 4 numbers; throws InputError naming the option.
+State4 parseState(const std::string& text, const std::string& option);
+
+}  // namespace biped::cli

@@ -1,0 +1,52 @@
+#include "control/lqr.h"
+
+#include <Eigen/Dense>
+#include <stdexcept>
+
+namespace biped {
+
+Eigen::Matrix<double, 2, 4> solveDlqr(const DiscreteModel& d, const LqrWeights& w,
+                                      const bool actuated[2]) {
+  std::vector<int> cols;
+  for (int j = 0; j < 2; ++j)
+    if (actuated[j]) cols.push_back(j);
+  Eigen::Matrix<double, 2, 4> K = Eigen::Matrix<double, 2, 4>::Zero();
+  if (cols.empty()) return K;
+  const int m = static_cast<int>(cols.size());
+  Eigen::MatrixXd B(4, m);
+  for (int j = 0; j < m; ++j) B.col(j) = d.Bd.col(cols[j]);
+  const Eigen::Matrix4d A = d.Ad;
+  const Eigen::Matrix4d Q = w.q.asDiagonal();
+  const Eigen::MatrixXd R = Eigen::MatrixXd::Identity(m, m) * w.r;
+  Eigen::Matrix4d P = Q;
+  for (int it = 0; it < 200000; ++it) {
+    const Eigen::MatrixXd S = R + B.transpose() * P * B;
+    const Eigen::MatrixXd G = S.ldlt().solve(B.transpose() * P * A);
+    const Eigen::Matrix4d Pn = Q + A.transpose() * P * (A - B * G);
+    const double change = (Pn - P).norm();
+    P = 0.5 * (Pn + Pn.transpose());
+    if (change <= 1e-12 * std::max(1.0, P.norm())) {
+      for (int j = 0; j < m; ++j) K.row(cols[j]) = G.row(j);
+      return K;
+    }
+  }
+  throw std::runtime_error("LQR: the discrete Riccati iteration did not converge");
+}
+
+LqrController LqrController::design(const BipedModel& model, double design_mass, double dt,
+                                    const LqrWeights& w, const std::string& plant_kind) {
+  BipedModel m = model;
+  m.trunk.mass = design_mass;
+  m.phase.schedule = ScheduleKind::kConstant;
+  // Linearized, smoothed Coulomb friction is a damping f/v_f that holds only within
+  // ±v_f (0.01 rad/s); designing on it gives gains that chatter. Design without it.
+  m.ankle.coulomb = 0.0;
+  m.knee.coulomb = 0.0;
+  auto plant = makePlant(plant_kind, m);
+  plant->reset(0.0, State4::Zero());
+  const DiscreteModel d = discretizeZoh(linearize(*plant), dt);
+  const bool actuated[2] = {model.ankle.torque_limit > 0, model.knee.torque_limit > 0};
+  return LqrController(solveDlqr(d, w, actuated));
+}
+
+}  // namespace biped

@@ -1,0 +1,2 @@
+biped_library(plant SOURCES plant.cc analytic_plant.cc simbody_plant.cc linearize.cc
+              DEPS biped_model SimTKsimbody SimTKmath SimTKcommon)

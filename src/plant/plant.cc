@@ -1,0 +1,24 @@
+#include "plant/plant.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "io/error.h"
+#include "plant/analytic_plant.h"
+#include "plant/simbody_plant.h"
+
+namespace biped {
+
+Torque2 Plant::clampTorque(const Torque2& tau) const {
+  const double l1 = model().ankle.torque_limit, l2 = model().knee.torque_limit;
+  return Torque2(std::clamp(tau[0], -l1, l1), std::clamp(tau[1], -l2, l2));
+}
+
+std::unique_ptr<Plant> makePlant(const std::string& kind, const BipedModel& model,
+                                 const PlantOptions& options) {
+  if (kind == "simbody") return std::make_unique<SimbodyPlant>(model, options);
+  if (kind == "analytic") return std::make_unique<AnalyticPlant>(model, options);
+  throw InputError("unknown plant '" + kind + "' (expected simbody or analytic)");
+}
+
+}  // namespace biped

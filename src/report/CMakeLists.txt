@@ -1,0 +1,1 @@
+biped_library(report SOURCES svg_plot.cc DEPS biped_io)

@@ -1,0 +1,29 @@
+include(GoogleTest)
+# One test program per tests/<area>/ folder, linked with every biped library;
+# each TEST becomes its own ctest entry so `ctest -j2` spreads them over the cores.
+file(GLOB BIPED_TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(area ${BIPED_TEST_AREAS})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area} AND NOT area STREQUAL "data" AND NOT area STREQUAL "bench" AND NOT area STREQUAL "fuzz")
+    file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cc)
+    if(srcs)
+      add_executable(test_${area} ${srcs})
+      target_link_libraries(test_${area} PRIVATE ${BIPED_ALL_LIBS} GTest::gtest_main Threads::Threads)
+      target_compile_definitions(test_${area} PRIVATE
+        BIPED_EXE="$<TARGET_FILE:biped>"
+        BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        BIPED_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+      add_dependencies(test_${area} biped)
+      gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60
+                           WORKING_DIRECTORY ${PROJECT_BINARY_DIR} PROPERTIES TIMEOUT 600)
+    endif()
+  endif()
+endforeach()
+
+if(benchmark_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+  file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cc)
+  add_executable(biped_bench ${bench_srcs})
+  target_link_libraries(biped_bench PRIVATE ${BIPED_ALL_LIBS} benchmark::benchmark Threads::Threads)
+  target_compile_definitions(biped_bench PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(biped_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()

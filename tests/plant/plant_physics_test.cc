@@ -1,0 +1,180 @@
+// Physics checks of the two plants: energy conservation, agreement between the
+// Simbody plant and the closed-form twin, the paper model's poles and one-step
+// response. Small inline models; no output snapshots.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "control/lqr.h"
+#include "control/trajectory.h"
+#include "model/model_yaml.h"
+#include "plant/analytic_plant.h"
+#include "plant/linearize.h"
+#include "plant/simbody_plant.h"
+
+namespace biped {
+namespace {
+
+BipedModel paperModel(std::vector<std::string> sets = {}) {
+  return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml", sets);
+}
+
+// A model exercising every term: distributed links, springs, dampers, Coulomb friction,
+// armature on both joints, an actuated knee.
+const char* kRich = R"(
+shank: {length: 0.25, mass: 0.8, com: 0.12, inertia: 0.004}
+trunk: {length: 0.3, mass: 3.0, com: 0.18, inertia: 0.02}
+ankle: {stiffness: 2.0, damping: 0.05, coulomb: 0.05, armature: 0.001, torque_limit: 10}
+knee: {stiffness: 1.0, damping: 0.03, coulomb: 0.02, armature: 0.0005, torque_limit: 5}
+)";
+
+double energyDrift(Plant& p, const State4& x0, double duration) {
+  p.reset(0.0, x0);
+  const double e0 = p.energy();
+  double worst = 0.0;
+  for (int k = 0; k < std::lround(duration / 0.02); ++k) {
+    p.step(Torque2::Zero(), 0.02);
+    worst = std::max(worst, std::fabs(p.energy() - e0));
+  }
+  return worst / std::fabs(e0);
+}
+
+TEST(PlantEnergy, ConservedUnforcedUndampedOver10s) {
+  // Springs stay on (conservative); every dissipative term off.
+  const std::vector<std::string> lossless = {"ankle.damping=0", "knee.damping=0",
+                                             "ankle.coulomb=0", "knee.coulomb=0"};
+  for (const std::string text : {std::string("paper"), std::string(kRich)}) {
+    BipedModel m = text == "paper" ? paperModel(lossless) : parseModel(text, "rich.yaml", lossless);
+    // Swinging through large angles (it falls from near upright and swings over).
+    const State4 x0(2.6, 3.4, 0.5, -0.5);
+    PlantOptions twin;
+    twin.substep = 1e-4;
+    AnalyticPlant a(m, twin);
+    EXPECT_LT(energyDrift(a, x0, 10.0), 1e-6) << "twin, " << text.substr(0, 5);
+    PlantOptions ref;
+    ref.accuracy = 1e-10;
+    SimbodyPlant s(m, ref);
+    EXPECT_LT(energyDrift(s, x0, 10.0), 1e-6) << "simbody, " << text.substr(0, 5);
+  }
+}
+
+TEST(PlantEnergy, SimbodyAndTwinMeasureTheSameEnergy) {
+  BipedModel m = parseModel(kRich, "rich.yaml");
+  AnalyticPlant a(m);
+  SimbodyPlant s(m);
+  const State4 x(0.3, -0.4, 1.2, -2.0);
+  a.reset(0, x);
+  s.reset(0, x);
+  EXPECT_NEAR(a.energy(), s.energy(), 1e-10);
+}
+
+TEST(PlantAgreement, DerivativesAgreeAtRandomStates) {
+  BipedModel m = parseModel(kRich, "rich.yaml");
+  AnalyticPlant a(m);
+  SimbodyPlant s(m);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (int i = 0; i < 20; ++i) {
+    const State4 x(u(rng), u(rng), 3 * u(rng), 3 * u(rng));
+    const Torque2 tau(4 * u(rng), 2 * u(rng));
+    EXPECT_LT((a.derivative(x, tau) - s.derivative(x, tau)).norm(), 1e-9);
+  }
+}
+
+TEST(PlantAgreement, LqrBalancedWithRampFor2s) {
+  // Damping, springs, Coulomb friction and a 4 → 8.5 kg trunk ramp.
+  BipedModel m = paperModel({"ankle.stiffness=0.5", "ankle.damping=0.05", "ankle.coulomb=0.05",
+                             "knee.stiffness=0.3", "knee.damping=0.02", "knee.coulomb=0.01",
+                             "phase.schedule=time",
+                             "phase.transitions=[{start: 0.4, duration: 0.5, to: single}]"});
+  LqrController lqr = LqrController::design(m, 6.25, 0.02);
+  PlantOptions twin;
+  twin.substep = 2.5e-4;
+  PlantOptions ref;
+  ref.accuracy = 1e-10;
+  AnalyticPlant a(m, twin);
+  SimbodyPlant s(m, ref);
+  const State4 x0(0.04, -0.03, 0.1, 0.0);
+  Trajectory ta = rollout(a, lqr, x0, 2.0, 0.02);
+  Trajectory ts = rollout(s, lqr, x0, 2.0, 0.02);
+  ASSERT_EQ(ta.samples.size(), ts.samples.size());
+  double worst = 0;
+  for (size_t i = 0; i < ta.samples.size(); ++i) {
+    worst = std::max(worst, (ta.samples[i].x.head<2>() - ts.samples[i].x.head<2>()).cwiseAbs().maxCoeff());
+    EXPECT_DOUBLE_EQ(ta.samples[i].trunk_mass, ts.samples[i].trunk_mass);
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(s.massChanges(), 10);  // the ramp really changed Simbody's mass properties
+  EXPECT_DOUBLE_EQ(s.trunkMass(), 8.5);
+}
+
+TEST(PlantAgreement, OpenLoopTorqueSequenceFor0p3s) {
+  BipedModel m = parseModel(kRich, "rich.yaml");
+  PlantOptions twin;
+  twin.substep = 2.5e-4;
+  PlantOptions ref;
+  ref.accuracy = 1e-10;
+  AnalyticPlant a(m, twin);
+  SimbodyPlant s(m, ref);
+  const State4 x0(0.02, 0.01, 0, 0);
+  a.reset(0, x0);
+  s.reset(0, x0);
+  double worst = 0;
+  for (int k = 0; k < 15; ++k) {
+    const Torque2 tau(3.0 * std::sin(0.7 * k), -1.5 * std::cos(1.3 * k));
+    a.step(tau, 0.02);
+    s.step(tau, 0.02);
+    worst = std::max(worst, (a.state().head<2>() - s.state().head<2>()).cwiseAbs().maxCoeff());
+  }
+  EXPECT_NEAR(s.time(), 0.3, 1e-12);  // lands exactly on the control times
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST(PlantAgreement, TorqueIsClampedToTheLimits) {
+  BipedModel m = paperModel();
+  AnalyticPlant a(m);
+  const Torque2 applied = a.step(Torque2(25.0, 3.0), 0.02);
+  EXPECT_DOUBLE_EQ(applied[0], 10.0);
+  EXPECT_DOUBLE_EQ(applied[1], 0.0);  // passive knee
+}
+
+TEST(PaperModel, UnstablePolesMatchNotes) {
+  for (const std::string kind : {"analytic", "simbody"}) {
+    for (double mass : {8.5, 4.0}) {
+      BipedModel m = paperModel({"trunk.mass=" + std::to_string(mass)});
+      auto p = makePlant(kind, m);
+      p->reset(0, State4::Zero());
+      const auto poles = unstablePoles(linearize(*p).A);
+      ASSERT_EQ(poles.size(), 2u);
+      EXPECT_NEAR(poles[0], mass == 8.5 ? 41.7 : 29.3, 0.01 * poles[0]) << kind << " " << mass;
+      EXPECT_NEAR(poles[1], 5.0, 0.05) << kind << " " << mass;
+    }
+  }
+}
+
+TEST(PaperModel, OneTenNewtonMetreStepMovesThetaByAboutPoint095) {
+  BipedModel m = paperModel();
+  for (const std::string kind : {"analytic", "simbody"}) {
+    auto p = makePlant(kind, m);
+    p->reset(0, State4::Zero());
+    p->step(Torque2(10.0, 0.0), 0.02);
+    const State4 x = p->state();
+    EXPECT_NEAR(x[0], 0.095, 0.003) << kind;
+    EXPECT_NEAR(x[1], -0.095, 0.003) << kind;
+    EXPECT_NEAR(x[2], 8.3, 0.4) << kind;
+  }
+}
+
+TEST(PaperModel, PassiveKneeAnkleTorqueActsOnTheKneeMassOnly) {
+  // Linearized at upright, θ̈1 = +50 τ, θ̈2 = −50 τ: 1/(m1 l1²), independent of the trunk.
+  for (double mass : {4.0, 8.5}) {
+    AnalyticPlant p(paperModel({"trunk.mass=" + std::to_string(mass)}));
+    const LinearModel lin = linearize(p);
+    EXPECT_NEAR(lin.B(2, 0), 50.0, 1e-4);
+    EXPECT_NEAR(lin.B(3, 0), -50.0, 1e-4);
+  }
+}
+
+}  // namespace
+}  // namespace biped
