@@ -23,7 +23,16 @@ void AnalyticPlant::reset(double t_s, const State4& x) {
 
 State4 AnalyticPlant::f(const State4& x, const Torque2& tau) const {
   double acc[2];
-  dynamics::accelerations(inertial_, ankle_, knee_, x[0], x[1], x[2], x[3], tau[0], tau[1], acc);
+  if (body_force_ != 0.0) {
+    // The push's generalized forces are F ∂x_b/∂θ: (F l1 cos θ1, F c2 cos θ2). Mapped
+    // back onto motor torques: τ_knee += F c2 cos θ2, τ_ankle += F (l1 cos θ1 + c2 cos θ2).
+    const double q2 = body_force_ * inertial_.c2 * std::cos(x[1]);
+    const double q1 = body_force_ * inertial_.l1 * std::cos(x[0]);
+    dynamics::accelerations(inertial_, ankle_, knee_, x[0], x[1], x[2], x[3], tau[0] + q1 + q2,
+                            tau[1] + q2, acc);
+  } else {
+    dynamics::accelerations(inertial_, ankle_, knee_, x[0], x[1], x[2], x[3], tau[0], tau[1], acc);
+  }
   State4 d;
   d << x[2], x[3], acc[0], acc[1];
   return d;

@@ -20,6 +20,7 @@ class AnalyticPlant final : public Plant {
   State4 derivative(const State4& x, const Torque2& tau) const override;
   const BipedModel& model() const override { return model_; }
   std::string name() const override { return "analytic"; }
+  void setBodyForce(double fx_N) override { body_force_ = fx_N; }
 
  private:
   State4 f(const State4& x, const Torque2& tau) const;  // unclamped
@@ -27,6 +28,7 @@ class AnalyticPlant final : public Plant {
   double substep_;
   dynamics::Inertial<double> inertial_;
   dynamics::Joint<double> ankle_, knee_;
+  double body_force_ = 0.0;  // N, horizontal, at the trunk's centre of mass
   double t_ = 0.0;
   State4 x_ = State4::Zero();
 };

@@ -49,6 +49,10 @@ class Plant {
   virtual const BipedModel& model() const = 0;
   virtual std::string name() const = 0;
 
+  // A horizontal force on the body (the trunk's centre of mass), N, positive toward
+  // +x; held until changed (pushes and shoves). Zero after construction.
+  virtual void setBodyForce(double fx_N) = 0;
+
   // Replaces the trunk-mass schedule (default: the model's phase section).
   void setSchedule(const MassSchedule& s) { schedule_ = s; }
   const MassSchedule& schedule() const { return schedule_; }

@@ -41,6 +41,26 @@ class JointPassiveForce : public SimTK::Force::Custom::Implementation {
   JointParams j_;
 };
 
+// A horizontal force at a station of a body, read from a value the plant owns. The
+// plant invalidates the Dynamics stage whenever it changes the value.
+class BodyPointForce : public SimTK::Force::Custom::Implementation {
+ public:
+  BodyPointForce(const SimTK::MobilizedBody& mobod, double station_y, const double* fx)
+      : mobod_(mobod), station_y_(station_y), fx_(fx) {}
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
+    if (*fx_ == 0.0) return;
+    mobod_.applyForceToBodyPoint(s, SimTK::Vec3(0, station_y_, 0), SimTK::Vec3(*fx_, 0, 0),
+                                 bodyForces);
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+ private:
+  SimTK::MobilizedBody mobod_;
+  double station_y_;
+  const double* fx_;
+};
+
 SimTK::MassProperties linkMassProperties(double mass, double com, double inertia_com,
                                          double extra_axis_inertia) {
   // Simbody refuses a body with inertia but no mass; 1e-12 kg changes nothing measurable.
@@ -67,6 +87,7 @@ struct SimbodyPlant::Impl {
   double trunk_com = 0.0, trunk_inertia = 0.0;
   long mass_changes = 0;
   Torque2 tau = Torque2::Zero();
+  double body_force = 0.0;  // N, read by BodyPointForce
 
   Impl(const BipedModel& m, const PlantOptions& opt) : options(opt) {
     using namespace SimTK;
@@ -84,6 +105,7 @@ struct SimbodyPlant::Impl {
                                Transform());
     Force::Custom(forces, new JointPassiveForce(shank, m.ankle));
     Force::Custom(forces, new JointPassiveForce(trunk, m.knee));
+    Force::Custom(forces, new BodyPointForce(trunk, m.trunk.com, &body_force));
     ankle_motor = Force::MobilityDiscreteForce(forces, shank, 0.0);
     knee_motor = Force::MobilityDiscreteForce(forces, trunk, 0.0);
     if (m.knee.armature > 0) {
@@ -209,6 +231,12 @@ Torque2 SimbodyPlant::step(const Torque2& tau_in, double dt) {
     throw SimulationError("simbody plant: state became non-finite at t = " +
                           std::to_string(time()) + " s");
   return tau;
+}
+
+void SimbodyPlant::setBodyForce(double fx_N) {
+  if (fx_N == impl_->body_force) return;
+  impl_->body_force = fx_N;
+  impl_->integ->updAdvancedState().invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
 }
 
 double SimbodyPlant::time() const { return impl_->integ->getTime(); }

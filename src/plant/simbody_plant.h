@@ -24,6 +24,7 @@ class SimbodyPlant final : public Plant {
   State4 derivative(const State4& x, const Torque2& tau) const override;
   const BipedModel& model() const override { return model_; }
   std::string name() const override { return "simbody"; }
+  void setBodyForce(double fx_N) override;
 
   // Mass-property changes so far (each rebuilds Simbody's topology).
   long massChanges() const;

@@ -22,7 +22,7 @@ BipedModel paperModel(std::vector<std::string> sets = {}) {
 
 // A model exercising every term: distributed links, springs, dampers, Coulomb friction,
 // armature on both joints, an actuated knee.
-const char* kRich = R"(
+const char* const kRich = R"(
 shank: {length: 0.25, mass: 0.8, com: 0.12, inertia: 0.004}
 trunk: {length: 0.3, mass: 3.0, com: 0.18, inertia: 0.02}
 ankle: {stiffness: 2.0, damping: 0.05, coulomb: 0.05, armature: 0.001, torque_limit: 10}
@@ -174,6 +174,39 @@ TEST(PaperModel, PassiveKneeAnkleTorqueActsOnTheKneeMassOnly) {
     EXPECT_NEAR(lin.B(2, 0), 50.0, 1e-4);
     EXPECT_NEAR(lin.B(3, 0), -50.0, 1e-4);
   }
+}
+
+}  // namespace
+}  // namespace biped
+
+namespace biped {
+namespace {
+
+TEST(PlantAgreement, BodyForcePushAgrees) {
+  BipedModel m = parseModel(kRich, "rich.yaml");
+  PlantOptions twin;
+  twin.substep = 2.5e-4;
+  PlantOptions ref;
+  ref.accuracy = 1e-10;
+  AnalyticPlant a(m, twin);
+  SimbodyPlant s(m, ref);
+  a.reset(0, State4(0.3, -0.2, 0, 0));
+  s.reset(0, State4(0.3, -0.2, 0, 0));
+  double worst = 0;
+  for (int k = 0; k < 15; ++k) {
+    const double f = (k >= 3 && k < 6) ? 20.0 : 0.0;  // a 60 ms push of 20 N
+    a.setBodyForce(f);
+    s.setBodyForce(f);
+    a.step(Torque2::Zero(), 0.02);
+    s.step(Torque2::Zero(), 0.02);
+    worst = std::max(worst, (a.state() - s.state()).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-6);
+  // And the push did something: against an unpushed run.
+  AnalyticPlant b(m, twin);
+  b.reset(0, State4(0.3, -0.2, 0, 0));
+  for (int k = 0; k < 15; ++k) b.step(Torque2::Zero(), 0.02);
+  EXPECT_GT((b.state() - a.state()).norm(), 0.1);
 }
 
 }  // namespace
