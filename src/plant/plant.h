@@ -22,7 +22,9 @@ struct PlantOptions {
   std::string integrator = "rkm";
   double accuracy = 1e-6;   // Simbody error-controlled integrators: relative accuracy
   double fixed_step = 0.0;  // s; > 0 makes the Simbody integrator fixed-step
-  double substep = 0.001;   // s, the analytic twin's RK4 substep
+  // s, the analytic twin's RK4 substep: 2 ms measured 5e-8 rad error over 10 s of
+  // LQR-balanced motion at ~400 k control steps/s (tests/bench/bench_plant.cc).
+  double substep = 0.002;
 };
 
 class Plant {

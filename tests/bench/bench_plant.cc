@@ -15,21 +15,23 @@ using namespace biped;
 
 BipedModel paper() { return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml"); }
 
-// Max |θ| error over 10 s of LQR-balanced motion against Simbody at accuracy 1e-12.
+// Max |θ| error over 10 s of LQR-balanced motion (a push-sized start) against Simbody
+// at accuracy 1e-12.
 double errorOver10s(Plant& p) {
   static const BipedModel m = paper();
   static LqrController lqr = LqrController::design(m, 6.25, 0.02);
   PlantOptions ref_opt;
   ref_opt.accuracy = 1e-12;
   SimbodyPlant ref(m, ref_opt);
-  const State4 x0(0.05, -0.03, 0.0, 0.0);
+  const State4 x0(0.1, -0.05, 0.5, -0.5);
   p.reset(0, x0);
   ref.reset(0, x0);
   double worst = 0;
   for (int k = 0; k < 500; ++k) {
-    const Torque2 tau = lqr.act({ref.time(), ref.state(), ref.trunkMass()});
-    p.step(tau, 0.02);
-    ref.step(tau, 0.02);
+    // Each plant in its own closed loop: the loop is stable, so differences measure
+    // integration error rather than the open-loop instability.
+    p.step(lqr.act({p.time(), p.state(), p.trunkMass()}), 0.02);
+    ref.step(lqr.act({ref.time(), ref.state(), ref.trunkMass()}), 0.02);
     worst = std::max(worst, (p.state().head<2>() - ref.state().head<2>()).cwiseAbs().maxCoeff());
   }
   return worst;
