@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS  ?= 2
 BUILD_TYPE ?= Release
 
-.PHONY: all deps configure build test demo bench clean
+.PHONY: all deps configure build test demo bench fuzz test-sanitize clean
 
 all: build
 
@@ -25,6 +25,17 @@ demo: build
 
 bench: build
 	@$(BUILD)/biped_bench --benchmark_min_time=0.2
+
+# libFuzzer targets (clang) for a minute each; crashes land in build-fuzz/crashes/.
+fuzz: deps
+	@scripts/fuzz.sh 60
+
+# The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer.
+test-sanitize: deps
+	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBIPED_SANITIZE=ON >/dev/null
+	@cmake --build build-asan -j$(JOBS)
+	@cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --output-on-failure -j$(JOBS) --timeout 1800 -E FuzzSmoke
 
 clean:
 	rm -rf $(BUILD)

@@ -2,7 +2,7 @@
 # Installs the Debian packages biped needs, only those that are missing.
 # Safe to run repeatedly; does nothing (and needs no network) once all are present.
 set -euo pipefail
-pkgs=(cmake g++ make libsimbody-dev libceres-dev libeigen3-dev libyaml-cpp-dev
+pkgs=(cmake g++ make clang libclang-rt-14-dev libsimbody-dev libceres-dev libeigen3-dev libyaml-cpp-dev
       libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev)
 missing=()
 for p in "${pkgs[@]}"; do

@@ -27,3 +27,10 @@ if(benchmark_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench)
   target_compile_definitions(biped_bench PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(biped_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
+
+# A few seconds of every libFuzzer target (clang build in build-fuzz/); skipped when
+# clang is not installed. `make fuzz` runs them for a minute each.
+add_test(NAME FuzzSmoke COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh 3
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(FuzzSmoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
+                     ENVIRONMENT "FUZZ_BUILD=${PROJECT_BINARY_DIR}/fuzz-build")

@@ -1,0 +1,17 @@
+# libFuzzer targets, built only in a clang build with -DBIPED_FUZZ=ON (scripts/fuzz.sh).
+# Each target's first line "// fuzz-links: LIB..." names the biped libraries it needs.
+file(GLOB fuzz_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cc)
+set(BIPED_FUZZ_TARGETS)
+foreach(src ${fuzz_srcs})
+  get_filename_component(name ${src} NAME_WE)
+  file(STRINGS ${src} links_line REGEX "^// fuzz-links:" LIMIT_COUNT 1)
+  string(REPLACE "// fuzz-links:" "" links "${links_line}")
+  separate_arguments(links)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE ${links})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+  list(APPEND BIPED_FUZZ_TARGETS ${name})
+endforeach()
+add_custom_target(fuzz_all DEPENDS ${BIPED_FUZZ_TARGETS})
