@@ -1,17 +1,27 @@
+// --controller POLICY / --policy P in every subcommand: a trained policy.qtable,
+// checked against the model it is about to drive (learn/q_policy.h).
 #include <sys/stat.h>
+
+#include <iostream>
 
 #include "cli/command.h"
 #include "io/error.h"
+#include "learn/q_policy.h"
 
 namespace biped::cli {
 
-std::unique_ptr<Controller> makePolicyController(const std::string& path, const BipedModel&,
-                                                 double) {
+std::unique_ptr<Controller> makePolicyController(const std::string& path, const BipedModel& model,
+                                                 double dt) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0)
     throw InputError("unknown controller '" + path +
                      "' (expected none, lqr or the path of a policy.qtable file)");
-  throw InputError(path + ": policy files are not supported by this build yet");
+  learn::Policy policy = learn::readPolicy(path);
+  const learn::PolicyFit fit = learn::checkPolicyFit(policy, path, model, dt);
+  if (!fit.refusal.empty()) throw InputError(fit.refusal);
+  for (const auto& w : fit.warnings) std::cerr << "biped: warning: " << w << "\n";
+  return std::make_unique<learn::QPolicyController>(
+      std::make_shared<const learn::QTable>(std::move(policy.table)), "q-policy");
 }
 
 }  // namespace biped::cli

@@ -1,0 +1,169 @@
+// biped evaluate: success rate, balance time and residual limit cycle of a controller
+// (a trained policy or LQR) over many episodes from random initial states
+// (learn/evaluator.h), on the Simbody plant by default.
+#include <cmath>
+#include <cstdio>
+
+#include "cli/command.h"
+#include "control/lqr.h"
+#include "io/atomic_file.h"
+#include "io/csv.h"
+#include "io/error.h"
+#include "io/json.h"
+#include "learn/evaluator.h"
+#include "learn/q_policy.h"
+#include "model/model_yaml.h"
+#include "report/svg_plot.h"
+
+namespace biped::cli {
+namespace {
+
+struct Args {
+  ModelArgs model;
+  PlantArgs plant;
+  ControllerArgs controller;
+  long episodes = 200;
+  long seed = 1000;
+  double duration = 10.0;
+  double dt = 0.0;
+  std::string initial = "0.05";
+  int threads = 1;
+  std::string json;
+  std::string plots;
+};
+
+State4 parseRange(const std::string& text) {
+  if (text.find(',') == std::string::npos) {
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0)
+      throw InputError("--initial '" + text + "': expected a number >= 0 or four comma-separated numbers");
+    return State4::Constant(v);
+  }
+  State4 r = parseState(text, "--initial");
+  if ((r.array() < 0).any()) throw InputError("--initial '" + text + "': ranges must be >= 0");
+  return r;
+}
+
+// One controller per worker thread; policies share their table.
+learn::ControllerFactory factoryFor(const Controller& proto) {
+  if (auto* q = dynamic_cast<const learn::QPolicyController*>(&proto)) {
+    learn::QPolicyController copy = *q;
+    return [copy] { return std::make_unique<learn::QPolicyController>(copy); };
+  }
+  if (auto* l = dynamic_cast<const LqrController*>(&proto)) {
+    LqrController copy = *l;
+    return [copy] { return std::make_unique<LqrController>(copy); };
+  }
+  return {};
+}
+
+void run(const Args& a) {
+  const BipedModel model = a.model.load();
+  const double dt = a.dt > 0 ? a.dt : model.control_dt;
+  if (a.episodes < 1) throw InputError("--episodes must be >= 1");
+  if (!(a.duration >= dt)) throw InputError("--duration must be at least one control period");
+  auto proto = makeController(a.controller, model, dt);
+  learn::EvalSpec spec;
+  spec.episodes = a.episodes;
+  spec.seed = static_cast<uint64_t>(a.seed);
+  spec.duration = a.duration;
+  spec.dt = dt;
+  spec.initial = parseRange(a.initial);
+  spec.plant = a.plant.kind;
+  spec.plant_options = a.plant.options;
+  auto factory = factoryFor(*proto);
+  spec.threads = factory ? a.threads : 1;
+  if (!factory) {
+    std::shared_ptr<Controller> shared(std::move(proto));
+    struct Borrow final : Controller {
+      std::shared_ptr<Controller> c;
+      Torque2 act(const Observation& o) override { return c->act(o); }
+      void reset() override { c->reset(); }
+      std::string name() const override { return c->name(); }
+    };
+    factory = [shared] { auto b = std::make_unique<Borrow>(); b->c = shared; return b; };
+  }
+  const learn::EvalResult r = learn::evaluateController(model, factory, spec);
+
+  const std::string ctl_name = a.controller.policy.empty() ? a.controller.spec : a.controller.policy;
+  io::Json j = io::Json::object();
+  j.set("success_rate", r.success_rate);
+  j.set("mean_balance_time", r.mean_balance_time);
+  j.set("amplitude_theta1", r.amplitude_theta1);
+  j.set("amplitude_theta2", r.amplitude_theta2);
+  j.set("episodes", r.episodes);
+  j.set("successes", r.successes);
+  j.set("longest_episode_steps", r.longest_steps);
+  j.set("duration", spec.duration);
+  j.set("dt", dt);
+  j.set("seed", a.seed);
+  j.set("initial_range", io::Json::arrayOf(std::vector<double>(spec.initial.data(), spec.initial.data() + 4)));
+  j.set("plant", spec.plant);
+  j.set("controller", ctl_name);
+  j.set("trunk_mass", model.initialTrunkMass());
+  j.set("model", a.model.path);
+  j.set("model_hash", modelHashHex(model));
+  j.set("amplitude_definition",
+        "half the peak-to-peak range of the angle over the last half of each successful episode, "
+        "mean over the successful episodes (null when none succeeded)");
+  io::writeFileAtomic(a.json, j.dump() + "\n");
+
+  auto amp = [](double v) { return std::isfinite(v) ? io::formatDouble(std::round(v * 1e4) / 1e4) : std::string("-"); };
+  std::printf("%s on the %s plant, trunk mass %s kg, %ld episodes of %s s from |x| <= %s (seed %ld):\n",
+              ctl_name.c_str(), spec.plant.c_str(), io::formatDouble(model.initialTrunkMass()).c_str(),
+              r.episodes, io::formatDouble(spec.duration).c_str(), a.initial.c_str(), a.seed);
+  std::printf("  success %.3f (%ld/%ld), mean balance time %.2f s, amplitude theta1 %s rad, theta2 %s rad\n",
+              r.success_rate, r.successes, r.episodes, r.mean_balance_time, amp(r.amplitude_theta1).c_str(),
+              amp(r.amplitude_theta2).c_str());
+  std::printf("wrote %s\n", a.json.c_str());
+
+  if (!a.plots.empty()) {
+    auto ctl = factory();
+    const Trajectory tr = learn::evaluationEpisode(model, *ctl, spec, r.best_episode);
+    io::ensureDirectory(a.plots);
+    const std::string what = ctl_name + ", episode " + std::to_string(r.best_episode);
+    report::SvgPlot p1("Phase portrait, link 1 (" + what + ")", "theta1 [rad]", "omega1 [rad/s]");
+    p1.add({"theta1", tr.column(1), tr.column(3)});
+    p1.write(io::joinPath(a.plots, "phase_theta1.svg"));
+    report::SvgPlot p2("Phase portrait, link 2 (" + what + ")", "theta2 [rad]", "omega2 [rad/s]");
+    p2.add({"theta2", tr.column(2), tr.column(4)});
+    p2.write(io::joinPath(a.plots, "phase_theta2.svg"));
+    tr.writeCsv(io::joinPath(a.plots, "trajectory.csv"), "biped evaluate: " + what);
+    std::printf("plots of the best episode in %s/\n", a.plots.c_str());
+  }
+}
+
+void setup(CLI::App& root) {
+  auto args = std::make_shared<Args>();
+  auto* cmd = root.add_subcommand("evaluate", "Success rate and limit cycle of a controller over random starts");
+  addModelOptions(cmd, args->model);
+  addPlantOptions(cmd, args->plant, "simbody");
+  auto* pol = cmd->add_option("--policy", args->controller.policy, "Trained policy.qtable");
+  cmd->add_option("--controller", args->controller.spec, "Controller: lqr, none, or a policy.qtable path")
+      ->excludes(pol);
+  addLqrOptions(cmd, args->controller);
+  cmd->add_option("--episodes", args->episodes, "Episodes")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of the initial states (keep it apart from training seeds)")
+      ->capture_default_str();
+  cmd->add_option("--duration", args->duration, "Seconds per episode (success = balanced all of it)")
+      ->capture_default_str();
+  cmd->add_option("--dt", args->dt, "Control period in s (default: the model's control_dt)");
+  cmd->add_option("--initial", args->initial,
+                  "Initial states uniform in +-R per component, or R1,R2,R3,R4 (rad, rad/s)")
+      ->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Worker threads")->capture_default_str();
+  cmd->add_option("--json", args->json, "Result JSON to write")->required();
+  cmd->add_option("--plots", args->plots, "Also write phase portraits of the best episode here");
+  cmd->callback([args] {
+    if (args->controller.policy.empty() && args->controller.spec == "none")
+      throw InputError("evaluate needs --policy P or --controller lqr|none|P");
+    run(*args);
+  });
+}
+
+}  // namespace
+
+BIPED_COMMAND("evaluate", setup);
+
+}  // namespace biped::cli

@@ -1,0 +1,142 @@
+#include "learn/evaluator.h"
+
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "io/error.h"
+#include "learn/rng.h"
+#include "model/mass_schedule.h"
+
+namespace biped::learn {
+
+State4 evaluationStart(const EvalSpec& spec, long index) {
+  Rng rng = Rng::stream(spec.seed, spec.purpose, static_cast<uint64_t>(index));
+  State4 x;
+  for (int k = 0; k < 4; ++k) x[k] = rng.uniform(-spec.initial[k], spec.initial[k]);
+  return x;
+}
+
+namespace {
+
+// One episode on `plant`; the trajectory is recorded when `record` is set.
+EpisodeOutcome runEpisode(Plant& plant, Controller& ctl, const EvalSpec& spec, long index,
+                          Trajectory* record) {
+  EpisodeOutcome out;
+  out.x0 = evaluationStart(spec, index);
+  const long steps = std::lround(spec.duration / spec.dt);
+  Trajectory local;
+  Trajectory& tr = record ? *record : local;
+  tr.samples.clear();
+  tr.samples.reserve(static_cast<size_t>(steps) + 1);
+  plant.reset(0.0, out.x0);
+  ctl.reset();
+  bool failed = spec.bounds.violated(out.x0);
+  long taken = 0;  // control steps taken, the failing one included
+  while (taken < steps && !failed) {
+    Sample s;
+    s.t = plant.time();
+    s.x = plant.state();
+    s.trunk_mass = plant.schedule().massAt(s.t, s.x[0], s.x[1]);
+    ++taken;
+    try {
+      s.tau = plant.step(ctl.act(Observation{s.t, s.x, s.trunk_mass}), spec.dt);
+    } catch (const SimulationError&) {
+      tr.samples.push_back(s);
+      failed = true;
+      break;
+    }
+    tr.samples.push_back(s);
+    failed = spec.bounds.violated(plant.state());
+  }
+  Sample last;
+  last.t = plant.time();
+  last.x = plant.state();
+  last.trunk_mass = plant.trunkMass();
+  tr.samples.push_back(last);
+  out.steps = taken;
+  out.success = !failed;
+  if (out.success) {
+    out.amplitude_theta1 = limitCycleAmplitude(tr, 0);
+    out.amplitude_theta2 = limitCycleAmplitude(tr, 1);
+  }
+  return out;
+}
+
+std::unique_ptr<Plant> planFor(const BipedModel& model, const EvalSpec& spec) {
+  auto plant = makePlant(spec.plant, model, spec.plant_options);
+  if (spec.trunk_mass > 0) plant->setSchedule(MassSchedule::constant(spec.trunk_mass));
+  return plant;
+}
+
+}  // namespace
+
+Trajectory evaluationEpisode(const BipedModel& model, Controller& controller, const EvalSpec& spec,
+                             long index) {
+  auto plant = planFor(model, spec);
+  Trajectory tr;
+  runEpisode(*plant, controller, spec, index, &tr);
+  return tr;
+}
+
+EvalResult evaluateController(const BipedModel& model, const ControllerFactory& make,
+                              const EvalSpec& spec) {
+  if (spec.episodes < 1) throw InputError("evaluation needs at least one episode");
+  if (!(spec.dt > 0) || !(spec.duration >= spec.dt))
+    throw InputError("evaluation needs dt > 0 and a duration of at least one step");
+  EvalResult r;
+  r.episodes = spec.episodes;
+  r.outcomes.resize(static_cast<size_t>(spec.episodes));
+  std::atomic<long> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&] {
+    try {
+      auto plant = planFor(model, spec);
+      auto ctl = make();
+      for (long i = next++; i < spec.episodes; i = next++)
+        r.outcomes[static_cast<size_t>(i)] = runEpisode(*plant, *ctl, spec, i, nullptr);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      next = spec.episodes;
+    }
+  };
+  const int threads = std::max(1, std::min<int>(spec.threads, static_cast<int>(spec.episodes)));
+  if (threads == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
+  if (error) std::rethrow_exception(error);
+
+  double time_sum = 0, a1 = 0, a2 = 0;
+  double best_amp = INFINITY;
+  for (long i = 0; i < spec.episodes; ++i) {
+    const auto& o = r.outcomes[static_cast<size_t>(i)];
+    time_sum += o.steps * spec.dt;
+    if (o.success) {
+      ++r.successes;
+      a1 += o.amplitude_theta1;
+      a2 += o.amplitude_theta2;
+    }
+    const double amp = o.success ? std::max(o.amplitude_theta1, o.amplitude_theta2) : INFINITY;
+    if (o.steps > r.longest_steps || (o.steps == r.longest_steps && amp < best_amp) ||
+        r.best_episode < 0) {
+      r.longest_steps = o.steps;
+      best_amp = amp;
+      r.best_episode = i;
+    }
+  }
+  r.success_rate = static_cast<double>(r.successes) / spec.episodes;
+  r.mean_balance_time = time_sum / spec.episodes;
+  r.amplitude_theta1 = r.successes ? a1 / r.successes : NAN;
+  r.amplitude_theta2 = r.successes ? a2 / r.successes : NAN;
+  return r;
+}
+
+}  // namespace biped::learn

@@ -1,0 +1,73 @@
+#include "learn/q_policy.h"
+
+#include <cmath>
+
+#include "io/csv.h"
+#include "io/error.h"
+#include "model/model_yaml.h"
+
+namespace biped::learn {
+
+PolicyFit checkPolicyFit(const Policy& policy, const std::string& source, const BipedModel& model,
+                         double dt) {
+  PolicyFit fit;
+  using io::formatDouble;
+  if (std::fabs(policy.info.dt - dt) > 1e-9 * std::max(1.0, dt)) {
+    fit.refusal = source + ": the policy was trained at control period dt = " +
+                  formatDouble(policy.info.dt) + " s and cannot run at dt = " + formatDouble(dt) +
+                  " s (its actions are held for its own dt); run with --dt " +
+                  formatDouble(policy.info.dt) + " or retrain";
+    return fit;
+  }
+  double max1 = 0, max2 = 0;
+  for (const auto& a : policy.table.actions()) {
+    max1 = std::max(max1, std::fabs(a[0]));
+    max2 = std::max(max2, std::fabs(a[1]));
+  }
+  if (max2 > 0 && model.knee.torque_limit <= 0) {
+    fit.refusal = source + ": the policy commands knee torques up to " + formatDouble(max2) +
+                  " N m but this model's knee is passive (knee.torque_limit = 0)";
+    return fit;
+  }
+  if (max1 > 0 && model.ankle.torque_limit <= 0) {
+    fit.refusal = source + ": the policy commands ankle torques but this model's ankle is passive "
+                           "(ankle.torque_limit = 0)";
+    return fit;
+  }
+  if (max1 > model.ankle.torque_limit + 1e-12)
+    fit.warnings.push_back(source + ": ankle torque levels up to " + formatDouble(max1) +
+                           " N m exceed this model's ankle.torque_limit " +
+                           formatDouble(model.ankle.torque_limit) + " N m and will be clamped");
+  if (max2 > model.knee.torque_limit + 1e-12)
+    fit.warnings.push_back(source + ": knee torque levels up to " + formatDouble(max2) +
+                           " N m exceed this model's knee.torque_limit " +
+                           formatDouble(model.knee.torque_limit) + " N m and will be clamped");
+  if (policy.info.model_hash != modelHashHex(model)) {
+    BipedModel trained;
+    bool parsed = true;
+    try {
+      trained = parseModel(policy.info.model_yaml, source + " (training model)");
+    } catch (const InputError&) {
+      parsed = false;
+    }
+    std::string msg = source + ": running on a model that differs from the training model (hash " +
+                      policy.info.model_hash + " vs " + modelHashHex(model) + ")";
+    if (parsed) {
+      fit.differing_fields = differingFields(trained, model);
+      if (fit.differing_fields.empty()) {
+        msg += " in its phase schedule";
+      } else {
+        msg += " in";
+        for (size_t i = 0; i < fit.differing_fields.size(); ++i) {
+          const auto& f = fit.differing_fields[i];
+          msg += (i ? ", " : " ") + f + " (" + formatDouble(fieldValue(trained, f)) + " -> " +
+                 formatDouble(fieldValue(model, f)) + ")";
+        }
+      }
+    }
+    fit.warnings.push_back(msg);
+  }
+  return fit;
+}
+
+}  // namespace biped::learn

@@ -1,0 +1,304 @@
+#include "learn/train_config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/csv.h"
+#include "io/error.h"
+#include "io/yaml_fields.h"
+
+namespace biped::learn {
+
+using io::FieldReader;
+using io::formatDouble;
+
+double Schedule::at(double progress) const {
+  if (shape == "constant") return start;
+  const double p = std::clamp(progress / over, 0.0, 1.0);
+  if (shape == "linear") return start + (end - start) * p;
+  // exponential: geometric interpolation (both ends > 0), else linear
+  if (start > 0 && end > 0) return start * std::pow(end / start, p);
+  return start + (end - start) * p;
+}
+
+TrainConfig TrainConfig::defaults() {
+  TrainConfig c;
+  c.plant = "analytic";
+  c.plant_options.substep = 0.002;
+  c.episodes = 20000;
+  c.max_steps = 500;
+  c.coordinates = Coordinates::kModal;
+  c.axes[0] = {16, 0.1, 1.3, {}};   // s
+  c.axes[1] = {16, 0.05, 1.3, {}};  // f
+  c.axes[2] = {16, 1.0, 1.3, {}};   // s rate
+  c.axes[3] = {10, 2.0, 1.3, {}};   // f rate
+  c.ankle_levels = {-10, -4, -2, -1, -0.5, 0, 0.5, 1, 2, 4, 10};
+  c.alpha = {0.2, 0.02, "exponential", 1.0};
+  c.epsilon = {0.1, 0.0, "linear", 0.8};
+  c.gamma = 0.95;
+  c.reward = {-1.0, 0.0, 1.0, 0.0, 0.0};
+  c.initial = State4(0.05, 0.05, 0.05, 0.05);
+  c.random_mass = true;
+  c.mass_min = 4.0;
+  c.mass_max = 8.5;
+  c.check = {1000, 50, {4.0, 8.5}, true};
+  return c;
+}
+
+TrainConfig TrainConfig::paper() {
+  TrainConfig c;
+  c.plant = "analytic";
+  c.episodes = 14000;
+  c.max_steps = 500;
+  c.coordinates = Coordinates::kAngles;
+  // Table 1: θ1 6 boxes, θ̇1 3, θ2 3, θ̇2 3 (= 162).
+  c.axes[0].edges = {-0.21, -0.11, 0.0, 0.11, 0.21};
+  c.axes[1].edges = {-0.104, 0.104};
+  c.axes[2].edges = {-2.09, 2.09};
+  c.axes[3].edges = {-1.05, 1.05};
+  c.ankle_levels = {-10.0, 10.0};
+  c.alpha = {0.5, 0.5, "constant", 1.0};
+  c.epsilon = {0.1, 0.1, "constant", 1.0};
+  c.gamma = 0.85;
+  c.reward = {-1.0, 0.0, 0.0, 0.0, 0.0};
+  c.random_mass = false;
+  c.check = {0, 50, {}, false};
+  return c;
+}
+
+namespace {
+
+Schedule readSchedule(FieldReader r, const Schedule& base) {
+  Schedule s = base;
+  s.start = r.number("start", base.start, 0.0);
+  s.end = r.number("end", base.end, 0.0);
+  s.shape = r.choice("shape", {"linear", "exponential", "constant"}, base.shape);
+  s.over = r.number("over", base.over, 1e-9, 1.0);
+  r.finish();
+  return s;
+}
+
+GridAxisSpec readAxis(FieldReader r, const GridAxisSpec& base) {
+  GridAxisSpec a;
+  const bool explicit_edges = r.has("edges");
+  const bool generated = r.has("bins") || r.has("range") || r.has("ratio");
+  if (explicit_edges && generated) r.fail("edges", "give either edges or bins/range/ratio, not both");
+  if (explicit_edges) {
+    a.edges = r.numbers("edges");
+  } else if (generated) {
+    a.bins = static_cast<int>(r.integer("bins", base.bins > 0 ? base.bins : 2, 1, 4096));
+    a.range = r.number("range", base.bins > 0 ? base.range : 1.0);
+    a.ratio = r.number("ratio", base.bins > 0 ? base.ratio : 1.0);
+  } else {
+    a = base;
+  }
+  try {
+    a.resolve();
+  } catch (const std::invalid_argument& e) {
+    r.fail(explicit_edges ? "edges" : "bins", e.what());
+  }
+  r.finish();
+  return a;
+}
+
+std::string list(const std::vector<double>& v) {
+  std::string s = "[";
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + formatDouble(v[i]);
+  return s + "]";
+}
+
+}  // namespace
+
+TrainConfig readTrainConfig(const YAML::Node& root, const std::string& source,
+                            const TrainConfig& base) {
+  FieldReader r(root, source);
+  TrainConfig c = base;
+  c.plant = r.choice("plant", {"analytic", "simbody"}, base.plant);
+  {
+    FieldReader p = r.child("plant_options", true);
+    c.plant_options.substep = p.positive("substep", base.plant_options.substep);
+    c.plant_options.integrator =
+        p.choice("integrator", {"rkm", "rkf", "rk3", "rk2"}, base.plant_options.integrator);
+    c.plant_options.accuracy = p.positive("accuracy", base.plant_options.accuracy);
+    c.plant_options.fixed_step = p.number("fixed_step", base.plant_options.fixed_step, 0.0);
+    p.finish();
+  }
+  c.dt = r.number("dt", base.dt, 0.0, 10.0);
+  c.episodes = r.integer("episodes", base.episodes, 1, 1000000000L);
+  c.max_steps = r.integer("max_steps", base.max_steps, 1, 100000000L);
+
+  {
+    FieldReader s = r.child("state", true);
+    const std::string coords =
+        s.choice("coordinates", {"angles", "modal"}, coordinatesName(base.coordinates));
+    c.coordinates = parseCoordinates(coords);
+    // Changing the coordinates without giving the axes would silently reuse axes
+    // cut for other quantities: refuse it.
+    const bool changed = c.coordinates != base.coordinates;
+    const auto& names = axisNames(c.coordinates);
+    for (int i = 0; i < 4; ++i) {
+      if (changed && !s.has(names[i]))
+        s.fail(names[i], "missing: coordinates changed to '" + coords +
+                             "', so every axis must be given");
+      c.axes[i] = readAxis(s.child(names[i], true), base.axes[i]);
+    }
+    FieldReader m = s.child("mass", true);
+    if (m.has("edges")) {
+      c.mass_axis = MassAxisSpec{};
+      c.mass_axis.edges = m.numbers("edges");
+    } else if (m.has("bins") || m.has("min") || m.has("max")) {
+      c.mass_axis = MassAxisSpec{};
+      c.mass_axis.bins = static_cast<int>(m.integer("bins", base.mass_axis.bins, 0, 4096));
+      c.mass_axis.min = m.number("min", base.mass_axis.min);
+      c.mass_axis.max = m.number("max", base.mass_axis.max);
+    }
+    try {
+      c.mass_axis.resolve();
+    } catch (const std::invalid_argument& e) {
+      m.fail(m.has("edges") ? "edges" : "bins", e.what());
+    }
+    m.finish();
+    s.finish();
+  }
+  {
+    FieldReader a = r.child("actions", true);
+    c.ankle_levels = a.numbers("ankle", base.ankle_levels);
+    c.knee_levels = a.numbers("knee", base.knee_levels);
+    if (c.ankle_levels.empty()) a.fail("ankle", "needs at least one torque level");
+    if (c.knee_levels.empty()) a.fail("knee", "needs at least one torque level (0: passive)");
+    if (c.ankle_levels.size() * c.knee_levels.size() > 1024)
+      a.fail("ankle", "more than 1024 actions");
+    a.finish();
+  }
+  {
+    FieldReader l = r.child("learning", true);
+    c.alpha = readSchedule(l.child("alpha", true), base.alpha);
+    if (!(c.alpha.start > 0 && c.alpha.start <= 1)) l.fail("alpha", "alpha.start must be in (0, 1]");
+    if (c.alpha.end > 1) l.fail("alpha", "alpha.end must be <= 1");
+    c.epsilon = readSchedule(l.child("epsilon", true), base.epsilon);
+    if (c.epsilon.start > 1 || c.epsilon.end > 1) l.fail("epsilon", "epsilon must be in [0, 1]");
+    c.gamma = l.number("gamma", base.gamma, 0.0, 1.0);
+    c.lambda = l.number("lambda", base.lambda, 0.0, 1.0);
+    c.q_init = l.number("q_init", base.q_init);
+    l.finish();
+  }
+  {
+    FieldReader w = r.child("reward", true);
+    c.reward.failure = w.number("failure", base.reward.failure);
+    c.reward.step = w.number("step", base.reward.step);
+    c.reward.angle_cost = w.number("angle_cost", base.reward.angle_cost, 0.0);
+    c.reward.rate_cost = w.number("rate_cost", base.reward.rate_cost, 0.0);
+    c.reward.torque_cost = w.number("torque_cost", base.reward.torque_cost, 0.0);
+    w.finish();
+  }
+  {
+    FieldReader f = r.child("failure", true);
+    c.failure.theta1 = f.positive("theta1", base.failure.theta1);
+    c.failure.theta2 = f.positive("theta2", base.failure.theta2);
+    f.finish();
+  }
+  {
+    FieldReader i = r.child("initial", true);
+    const char* names[4] = {"theta1", "theta2", "omega1", "omega2"};
+    for (int k = 0; k < 4; ++k) c.initial[k] = i.number(names[k], base.initial[k], 0.0);
+    i.finish();
+  }
+  {
+    FieldReader m = r.child("trunk_mass", true);
+    c.random_mass = m.boolean("random", base.random_mass);
+    c.mass_min = m.positive("min", base.mass_min);
+    c.mass_max = m.positive("max", base.mass_max);
+    if (c.mass_max < c.mass_min) m.fail("max", "must be >= trunk_mass.min");
+    m.finish();
+  }
+  {
+    FieldReader k = r.child("check", true);
+    c.check.every = k.integer("every", base.check.every, 0);
+    c.check.episodes = k.integer("episodes", base.check.episodes, 1);
+    c.check.masses = k.numbers("masses", base.check.masses);
+    for (double m : c.check.masses)
+      if (!(m > 0)) k.fail("masses", "every mass must be > 0 kg");
+    c.check.keep_best = k.boolean("keep_best", base.check.keep_best);
+    if (c.check.keep_best && c.check.every == 0) k.fail("keep_best", "needs check.every > 0");
+    k.finish();
+  }
+  c.progress_every = r.integer("progress_every", base.progress_every, 1);
+  c.checkpoint_every = r.integer("checkpoint_every", base.checkpoint_every, 0);
+  c.seed = r.integer("seed", base.seed, 0);
+  r.finish();
+  return c;
+}
+
+TrainConfig loadTrainConfig(const std::string& path, const std::vector<std::string>& overrides) {
+  if (path.empty()) return readTrainConfig(io::parseYaml("", "(default config)", overrides),
+                                           "(default config)");
+  return readTrainConfig(io::loadYaml(path, overrides), path);
+}
+
+std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_comment) {
+  std::ostringstream o;
+  if (!header_comment.empty()) {
+    std::istringstream in(header_comment);
+    std::string line;
+    while (std::getline(in, line)) o << "# " << line << "\n";
+  }
+  auto f = [](double v) { return formatDouble(v); };
+  o << "plant: " << c.plant << "              # training plant: analytic (twin) | simbody\n";
+  o << "plant_options: {substep: " << f(c.plant_options.substep)
+    << ", integrator: " << c.plant_options.integrator << ", accuracy: " << f(c.plant_options.accuracy)
+    << ", fixed_step: " << f(c.plant_options.fixed_step) << "}\n";
+  o << "dt: " << f(c.dt) << "                  # s, control period (0: the model's control_dt)\n";
+  o << "episodes: " << c.episodes << "\n";
+  o << "max_steps: " << c.max_steps << "           # control steps per episode\n";
+  o << "state:\n";
+  o << "  coordinates: " << coordinatesName(c.coordinates) << "    # angles | modal\n";
+  const auto& names = axisNames(c.coordinates);
+  for (int i = 0; i < 4; ++i) {
+    const auto& a = c.axes[i];
+    o << "  " << names[i] << ": ";
+    if (a.bins > 0)
+      o << "{bins: " << a.bins << ", range: " << f(a.range) << ", ratio: " << f(a.ratio) << "}\n";
+    else
+      o << "{edges: " << list(a.edges) << "}\n";
+  }
+  if (c.mass_axis.bins > 1)
+    o << "  mass: {bins: " << c.mass_axis.bins << ", min: " << f(c.mass_axis.min)
+      << ", max: " << f(c.mass_axis.max) << "}\n";
+  else if (!c.mass_axis.edges.empty())
+    o << "  mass: {edges: " << list(c.mass_axis.edges) << "}\n";
+  o << "actions:                 # N m; the action set is ankle x knee\n";
+  o << "  ankle: " << list(c.ankle_levels) << "\n";
+  o << "  knee: " << list(c.knee_levels) << "\n";
+  auto sched = [&](const char* name, const Schedule& s) {
+    o << "  " << name << ": {start: " << f(s.start) << ", end: " << f(s.end) << ", shape: " << s.shape
+      << ", over: " << f(s.over) << "}\n";
+  };
+  o << "learning:\n";
+  sched("alpha", c.alpha);
+  sched("epsilon", c.epsilon);
+  o << "  gamma: " << f(c.gamma) << "\n";
+  o << "  lambda: " << f(c.lambda) << "            # Watkins Q(lambda); 0: one-step Q-learning\n";
+  o << "  q_init: " << f(c.q_init) << "\n";
+  o << "reward: {failure: " << f(c.reward.failure) << ", step: " << f(c.reward.step)
+    << ", angle_cost: " << f(c.reward.angle_cost) << ", rate_cost: " << f(c.reward.rate_cost)
+    << ", torque_cost: " << f(c.reward.torque_cost) << "}\n";
+  o << "failure: {theta1: " << f(c.failure.theta1) << ", theta2: " << f(c.failure.theta2)
+    << "}   # rad\n";
+  o << "initial: {theta1: " << f(c.initial[0]) << ", theta2: " << f(c.initial[1])
+    << ", omega1: " << f(c.initial[2]) << ", omega2: " << f(c.initial[3])
+    << "}   # uniform in +-, rad and rad/s\n";
+  o << "trunk_mass: {random: " << (c.random_mass ? "true" : "false") << ", min: " << f(c.mass_min)
+    << ", max: " << f(c.mass_max) << "}   # kg per episode\n";
+  o << "check: {every: " << c.check.every << ", episodes: " << c.check.episodes
+    << ", masses: " << list(c.check.masses) << ", keep_best: " << (c.check.keep_best ? "true" : "false")
+    << "}\n";
+  o << "progress_every: " << c.progress_every << "\n";
+  o << "checkpoint_every: " << c.checkpoint_every << "\n";
+  o << "seed: " << c.seed << "\n";
+  return o.str();
+}
+
+}  // namespace biped::learn

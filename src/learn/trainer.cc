@@ -1,0 +1,426 @@
+#include "learn/trainer.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "io/atomic_file.h"
+#include "io/csv.h"
+#include "io/error.h"
+#include "io/yaml_fields.h"
+#include "learn/q_policy.h"
+#include "model/mass_schedule.h"
+#include "model/model_yaml.h"
+
+namespace biped::learn {
+
+const std::vector<std::string>& progressColumns() {
+  static const std::vector<std::string> c = {"episode", "steps",        "return",   "epsilon",
+                                             "alpha",   "balance_time", "env_steps"};
+  return c;
+}
+
+namespace {
+
+StateGrid gridOf(const TrainConfig& c) {
+  std::array<std::vector<double>, 4> edges;
+  for (int i = 0; i < 4; ++i) edges[i] = c.axes[i].resolve();
+  return StateGrid(c.coordinates, edges, c.mass_axis.resolve());
+}
+
+}  // namespace
+
+Trainer::Trainer(const TrainConfig& config, const BipedModel& model)
+    : config_(config), model_(model), model_hash_(modelHashHex(model)) {
+  dt_ = config_.dt > 0 ? config_.dt : model_.control_dt;
+  plant_ = makePlant(config_.plant, model_, config_.plant_options);
+  table_ = QTable(gridOf(config_), makeActions(config_.ankle_levels, config_.knee_levels),
+                  static_cast<float>(config_.q_init));
+  if (config_.failure.violated(State4::Zero()))
+    throw InputError("training config: the failure bounds exclude the upright state");
+}
+
+Trainer::~Trainer() = default;
+
+size_t Trainer::select(size_t cell, Rng& rng, double epsilon, bool* exploratory) {
+  const size_t greedy = table_.greedy(cell);
+  if (epsilon > 0 && rng.uniform() < epsilon) {
+    const size_t a = rng.below(static_cast<uint32_t>(table_.actionCount()));
+    *exploratory = table_.row(cell)[a] < table_.row(cell)[greedy];
+    return a;
+  }
+  *exploratory = false;
+  return greedy;
+}
+
+EpisodeStats Trainer::step() {
+  const long e = episode_;
+  Rng rng = Rng::stream(static_cast<uint64_t>(config_.seed), kTrainEpisode, static_cast<uint64_t>(e));
+  const double progress = static_cast<double>(e) / static_cast<double>(config_.episodes);
+  const float alpha = static_cast<float>(config_.alpha.at(progress));
+  const double epsilon = config_.epsilon.at(progress);
+  const float gamma = static_cast<float>(config_.gamma);
+  const float decay = static_cast<float>(config_.gamma * config_.lambda);
+  const bool traces = config_.lambda > 0;
+  const RewardSpec& rw = config_.reward;
+  const auto& actions = table_.actions();
+  const size_t na = table_.actionCount();
+  float* q = table_.values().data();
+
+  if (config_.random_mass)
+    plant_->setSchedule(MassSchedule::constant(rng.uniform(config_.mass_min, config_.mass_max)));
+  State4 x;
+  for (int k = 0; k < 4; ++k) x[k] = rng.uniform(-config_.initial[k], config_.initial[k]);
+  plant_->reset(0.0, x);
+  trace_.clear();
+
+  EpisodeStats st;
+  if (config_.failure.violated(x)) {
+    st.failed = true;
+  } else {
+    const StateGrid& grid = table_.grid();
+    size_t s = grid.cell(x, plant_->schedule().massAt(0.0, x[0], x[1]));
+    bool exploratory = false;
+    size_t a = select(s, rng, epsilon, &exploratory);
+    for (long k = 0; k < config_.max_steps; ++k) {
+      bool failed = false;
+      Torque2 applied = actions[a];
+      try {
+        applied = plant_->step(actions[a], dt_);
+        x = plant_->state();
+        failed = config_.failure.violated(x);
+      } catch (const SimulationError&) {
+        failed = true;
+      }
+      double r;
+      float target;
+      size_t s2 = 0, a2 = 0;
+      bool exploratory2 = false;
+      if (failed) {
+        r = rw.failure;
+        target = static_cast<float>(r);
+      } else {
+        r = rw.step - rw.angle_cost * (x[0] * x[0] + x[1] * x[1]) -
+            rw.rate_cost * (x[2] * x[2] + x[3] * x[3]) - rw.torque_cost * applied[0] * applied[0];
+        s2 = grid.cell(x, plant_->schedule().massAt(plant_->time(), x[0], x[1]));
+        a2 = select(s2, rng, epsilon, &exploratory2);
+        target = static_cast<float>(r) + gamma * table_.maxValue(s2);
+      }
+      const size_t idx = s * na + a;
+      const float delta = target - q[idx];
+      if (!traces) {
+        q[idx] += alpha * delta;
+      } else {
+        // Watkins Q(λ), replacing traces.
+        bool found = false;
+        for (auto& t : trace_)
+          if (t.first == idx) { t.second = 1.0f; found = true; break; }
+        if (!found) trace_.emplace_back(idx, 1.0f);
+        size_t keep = 0;
+        for (size_t i = 0; i < trace_.size(); ++i) {
+          auto t = trace_[i];
+          q[t.first] += alpha * delta * t.second;
+          t.second *= decay;
+          if (t.second >= 1e-3f) trace_[keep++] = t;
+        }
+        trace_.resize(keep);
+        if (exploratory2) trace_.clear();
+      }
+      st.ret += r;
+      st.steps = k + 1;
+      if (failed) {
+        st.failed = true;
+        break;
+      }
+      s = s2;
+      a = a2;
+    }
+  }
+  ++episode_;
+  env_steps_ += st.steps;
+  longest_ = std::max(longest_, st.steps);
+  ++block_n_;
+  block_steps_ += st.steps;
+  block_return_ += st.ret;
+  block_time_ += st.steps * dt_;
+  if (episode_ % config_.progress_every == 0 || done()) {
+    ProgressRow row;
+    row.episode = episode_;
+    row.steps = block_steps_ / block_n_;
+    row.ret = block_return_ / block_n_;
+    row.balance_time = block_time_ / block_n_;
+    const double p = static_cast<double>(episode_) / config_.episodes;
+    row.epsilon = config_.epsilon.at(p);
+    row.alpha = config_.alpha.at(p);
+    row.env_steps = env_steps_;
+    rows_.push_back(row);
+    block_n_ = 0;
+    block_steps_ = block_return_ = block_time_ = 0;
+  }
+  if (config_.check.every > 0 && (episode_ % config_.check.every == 0 || done())) greedyCheck();
+  return st;
+}
+
+void Trainer::run(long until) {
+  until = std::min(until, config_.episodes);
+  while (episode_ < until) step();
+}
+
+EvalSpec Trainer::checkSpec(double mass) const {
+  EvalSpec spec;
+  spec.episodes = config_.check.episodes;
+  spec.seed = static_cast<uint64_t>(config_.seed);
+  spec.purpose = kGreedyCheck;
+  spec.duration = config_.max_steps * dt_;
+  spec.dt = dt_;
+  spec.initial = config_.initial;
+  spec.bounds = config_.failure;
+  spec.plant = config_.plant;
+  spec.plant_options = config_.plant_options;
+  spec.trunk_mass = mass;
+  spec.threads = 1;
+  return spec;
+}
+
+void Trainer::greedyCheck() {
+  // A non-owning view of the live table.
+  std::shared_ptr<const QTable> view(&table_, [](const QTable*) {});
+  CheckRow row;
+  row.episode = episode_;
+  std::vector<double> masses = config_.check.masses;
+  if (masses.empty()) masses.push_back(0.0);
+  double success = 0, fraction = 0;
+  for (double m : masses) {
+    EvalResult r = evaluateController(
+        model_, [&] { return std::make_unique<QPolicyController>(view); }, checkSpec(m));
+    row.success.push_back(r.success_rate);
+    success += r.success_rate;
+    fraction += r.mean_balance_time / (config_.max_steps * dt_);
+  }
+  row.score = success / masses.size() + 1e-3 * fraction / masses.size();
+  checks_.push_back(row);
+  if (config_.check.keep_best && row.score >= best_score_) {
+    best_score_ = row.score;
+    best_episode_ = episode_;
+    best_env_steps_ = env_steps_;
+    best_values_ = table_.values();
+  }
+}
+
+Policy Trainer::policy() const {
+  Policy p;
+  p.table = table_;
+  p.info.dt = dt_;
+  p.info.model_hash = model_hash_;
+  p.info.model_yaml = modelToYaml(model_);
+  p.info.config_yaml = trainConfigToYaml(config_);
+  p.info.seed = config_.seed;
+  p.info.episodes = episode_;
+  p.info.env_steps = env_steps_;
+  if (config_.check.keep_best && best_episode_ >= 0) {
+    p.table.values() = best_values_;
+    p.info.episodes = best_episode_;
+    p.info.env_steps = best_env_steps_;
+  }
+  return p;
+}
+
+// ---- checkpoints -------------------------------------------------------------
+
+namespace {
+
+const char kCheckpointMagic[8] = {'B', 'Q', 'C', 'H', 'K', 'P', 'T', '\n'};
+constexpr uint32_t kCheckpointVersion = 1;
+
+void putU32(std::string& s, uint32_t v) {
+  for (int i = 0; i < 4; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+}
+void putU64(std::string& s, uint64_t v) {
+  for (int i = 0; i < 8; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+}
+uint64_t getU(const std::string& s, size_t at, int bytes) {
+  uint64_t v = 0;
+  for (int i = 0; i < bytes; ++i) v |= static_cast<uint64_t>(static_cast<unsigned char>(s[at + i])) << (8 * i);
+  return v;
+}
+void putFloats(std::string& s, const std::vector<float>& v) {
+  putU64(s, v.size());
+  const size_t at = s.size();
+  s.resize(at + 4 * v.size());
+  std::memcpy(&s[at], v.data(), 4 * v.size());  // little-endian hosts only (x86, arm64)
+}
+
+std::string num(double v) { return io::formatDouble(v); }
+
+}  // namespace
+
+std::string Trainer::checkpoint() const {
+  std::ostringstream h;
+  h << "episode: " << episode_ << "\n";
+  h << "env_steps: " << env_steps_ << "\n";
+  h << "longest: " << longest_ << "\n";
+  h << "block: [" << block_n_ << ", " << num(block_steps_) << ", " << num(block_return_) << ", "
+    << num(block_time_) << "]\n";
+  h << "best: [" << num(best_score_) << ", " << best_episode_ << ", " << best_env_steps_ << "]\n";
+  h << "progress:\n";
+  for (const auto& r : rows_)
+    h << "  - [" << r.episode << ", " << num(r.steps) << ", " << num(r.ret) << ", " << num(r.epsilon)
+      << ", " << num(r.alpha) << ", " << num(r.balance_time) << ", " << r.env_steps << "]\n";
+  h << "checks:\n";
+  for (const auto& c : checks_) {
+    h << "  - [" << c.episode << ", " << num(c.score);
+    for (double s : c.success) h << ", " << num(s);
+    h << "]\n";
+  }
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "model_hash" << YAML::Value << YAML::DoubleQuoted << model_hash_;
+  e << YAML::Key << "config" << YAML::Value << YAML::Literal << trainConfigToYaml(config_);
+  e << YAML::Key << "state" << YAML::Value << YAML::Literal << h.str();
+  e << YAML::EndMap;
+  const std::string header = std::string(e.c_str()) + "\n";
+  std::string out(kCheckpointMagic, 8);
+  putU32(out, kCheckpointVersion);
+  putU32(out, static_cast<uint32_t>(header.size()));
+  out += header;
+  putFloats(out, table_.values());
+  putFloats(out, best_values_);
+  putU64(out, fnv1a64(out.data(), out.size()));
+  return out;
+}
+
+void Trainer::restore(const std::string& s, const std::string& source) {
+  auto fail = [&](const std::string& what) { throw InputError(source + ": " + what); };
+  if (s.size() < 24 || std::memcmp(s.data(), kCheckpointMagic, 8) != 0)
+    fail("not a biped training checkpoint");
+  if (getU(s, 8, 4) != kCheckpointVersion) fail("checkpoint format version not readable by this build");
+  if (getU(s, s.size() - 8, 8) != fnv1a64(s.data(), s.size() - 8))
+    fail("corrupt checkpoint (checksum mismatch); delete it to start over");
+  const size_t hlen = getU(s, 12, 4);
+  if (16 + hlen + 8 > s.size()) fail("truncated checkpoint");
+  YAML::Node root = io::parseYaml(s.substr(16, hlen), source);
+  if (root["model_hash"].as<std::string>() != model_hash_)
+    fail("checkpoint of another model (hash " + root["model_hash"].as<std::string>() + ", this model " +
+         model_hash_ + "); resume with the same model or start over without --resume");
+  if (root["config"].as<std::string>() != trainConfigToYaml(config_))
+    fail("checkpoint of another training config (see its config: section); resume with the same "
+         "config, seed and --set options, or start over without --resume");
+  YAML::Node st = YAML::Load(root["state"].as<std::string>());
+  size_t at = 16 + hlen;
+  auto floats = [&](std::vector<float>& v) {
+    if (at + 8 > s.size() - 8) fail("truncated checkpoint");
+    const size_t n = getU(s, at, 8);
+    at += 8;
+    if (at + 4 * n > s.size() - 8) fail("truncated checkpoint");
+    v.resize(n);
+    std::memcpy(v.data(), &s[at], 4 * n);
+    at += 4 * n;
+  };
+  std::vector<float> values, best;
+  floats(values);
+  floats(best);
+  if (values.size() != table_.values().size()) fail("checkpoint table size does not match the config");
+  try {
+    episode_ = st["episode"].as<long>();
+    env_steps_ = st["env_steps"].as<long>();
+    longest_ = st["longest"].as<long>();
+    block_n_ = st["block"][0].as<long>();
+    block_steps_ = st["block"][1].as<double>();
+    block_return_ = st["block"][2].as<double>();
+    block_time_ = st["block"][3].as<double>();
+    best_score_ = st["best"][0].as<double>();
+    best_episode_ = st["best"][1].as<long>();
+    best_env_steps_ = st["best"][2].as<long>();
+    rows_.clear();
+    for (const auto& r : st["progress"]) {
+      ProgressRow p;
+      p.episode = r[0].as<long>();
+      p.steps = r[1].as<double>();
+      p.ret = r[2].as<double>();
+      p.epsilon = r[3].as<double>();
+      p.alpha = r[4].as<double>();
+      p.balance_time = r[5].as<double>();
+      p.env_steps = r[6].as<long>();
+      rows_.push_back(p);
+    }
+    checks_.clear();
+    for (const auto& r : st["checks"]) {
+      CheckRow c;
+      c.episode = r[0].as<long>();
+      c.score = r[1].as<double>();
+      for (size_t i = 2; i < r.size(); ++i) c.success.push_back(r[i].as<double>());
+      checks_.push_back(c);
+    }
+  } catch (const YAML::Exception& e) {
+    fail(std::string("corrupt checkpoint state: ") + e.what());
+  }
+  table_.values() = values;
+  best_values_ = best;
+}
+
+// ---- several seeds -----------------------------------------------------------
+
+std::vector<std::unique_ptr<Trainer>> trainSeeds(const TrainConfig& config, const BipedModel& model,
+                                                 const std::vector<long>& seeds,
+                                                 const MultiTrainOptions& options) {
+  std::vector<std::unique_ptr<Trainer>> trainers(seeds.size());
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    TrainConfig c = config;
+    c.seed = seeds[i];
+    trainers[i] = std::make_unique<Trainer>(c, model);
+  }
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto work = [&] {
+    for (size_t i = next++; i < trainers.size(); i = next++) {
+      try {
+        Trainer& t = *trainers[i];
+        const std::string ck = options.checkpoint_path ? options.checkpoint_path(i) : std::string();
+        if (options.resume && !ck.empty()) {
+          std::string bytes;
+          bool exists = true;
+          try {
+            bytes = io::readFile(ck);
+          } catch (const InputError&) {
+            exists = false;
+          }
+          if (exists) t.restore(bytes, ck);
+        }
+        const long every = t.config().checkpoint_every;
+        const long chunk = std::max<long>(1, std::min(t.config().progress_every,
+                                                      every > 0 ? every : t.config().progress_every));
+        while (!t.done()) {
+          const long next_stop = (t.episode() / chunk + 1) * chunk;
+          t.run(next_stop);
+          if (every > 0 && !ck.empty() && (t.episode() % every == 0 || t.done()))
+            io::writeFileAtomic(ck, t.checkpoint());
+          if (options.on_progress) options.on_progress(i, t.episode());
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = trainers.size();
+      }
+    }
+  };
+  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(seeds.size())));
+  if (threads == 1) {
+    work();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
+    for (auto& t : pool) t.join();
+  }
+  if (error) std::rethrow_exception(error);
+  return trainers;
+}
+
+}  // namespace biped::learn
