@@ -41,8 +41,8 @@ void addPlantOptions(CLI::App* cmd, PlantArgs& args, const std::string& default_
                   "Simbody integrator: rkm, rkf, rk3, rk2")
       ->check(CLI::IsMember({"rkm", "rkf", "rk3", "rk2"}))
       ->capture_default_str();
-  cmd->add_option("--accuracy", args.options.accuracy, "Simbody integrator accuracy")
-      ->check(CLI::PositiveNumber)
+  cmd->add_option("--accuracy", args.options.accuracy, "Simbody integrator relative accuracy")
+      ->check(CLI::Range(1e-14, 0.5))
       ->capture_default_str();
   cmd->add_option("--fixed-step", args.options.fixed_step,
                   "Simbody fixed step in s (0: error-controlled)")

@@ -20,7 +20,9 @@ using Torque2 = Eigen::Matrix<double, 2, 1>;
 struct PlantOptions {
   // Simbody: "rkm" (Runge-Kutta-Merson), "rkf" (Runge-Kutta-Feldberg), "rk3", "rk2".
   std::string integrator = "rkm";
-  double accuracy = 1e-6;   // Simbody error-controlled integrators: relative accuracy
+  // Simbody error-controlled integrators: relative accuracy. 1e-5 measured 6e-6 rad
+  // error over 10 s of LQR-balanced motion at ~55 µs per control step.
+  double accuracy = 1e-5;
   double fixed_step = 0.0;  // s; > 0 makes the Simbody integrator fixed-step
   // s, the analytic twin's RK4 substep: 2 ms measured 5e-8 rad error over 10 s of
   // LQR-balanced motion at ~400 k control steps/s (tests/bench/bench_plant.cc).

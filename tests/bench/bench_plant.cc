@@ -70,8 +70,8 @@ void BM_SimbodyStep(benchmark::State& st, std::string integrator, double accurac
   runSteps(st, p);
 }
 BENCHMARK_CAPTURE(BM_SimbodyStep, rkm_1e-6, std::string("rkm"), 1e-6, 0.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SimbodyStep, rkm_1e-5, std::string("rkm"), 1e-5, 0.0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_SimbodyStep, rkm_1e-4, std::string("rkm"), 1e-4, 0.0)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_SimbodyStep, rk3_fixed_5ms, std::string("rk3"), 1e-3, 0.005)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_SimbodyStep, rkm_fixed_10ms, std::string("rkm"), 1e-3, 0.01)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SimbodyStep, rkm_fixed_10ms, std::string("rkm"), 0.5, 0.01)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
