@@ -13,28 +13,54 @@ AnalyticPlant::AnalyticPlant(const BipedModel& model, const PlantOptions& option
   inertial_ = dynamics::inertialOf<double>(model_, model_.initialTrunkMass());
   ankle_ = dynamics::jointOf<double>(model_.ankle);
   knee_ = dynamics::jointOf<double>(model_.knee);
+  updateCoefficients();
 }
 
 void AnalyticPlant::reset(double t_s, const State4& x) {
   t_ = t_s;
   x_ = x;
   inertial_.m2 = schedule_.massAt(t_, x_[0], x_[1]);
+  updateCoefficients();
 }
 
+void AnalyticPlant::updateCoefficients() {
+  const auto& p = inertial_;
+  k_.M11 = p.m1 * p.c1 * p.c1 + p.I1 + p.m2 * p.l1 * p.l1 + p.a1 + p.a2;
+  k_.M22 = p.m2 * p.c2 * p.c2 + p.I2 + p.a2;
+  k_.a2 = p.a2;
+  k_.m2l1c2 = p.m2 * p.l1 * p.c2;
+  k_.g1 = (p.m1 * p.c1 + p.m2 * p.l1) * p.g;
+  k_.g2 = p.m2 * p.c2 * p.g;
+  k_.c2 = p.c2;
+  k_.l1 = p.l1;
+}
+
+// The equations of biped_dynamics.h (accelerations()) with the constants folded and
+// the trigonometry of θ1 − θ2 from that of θ1 and θ2: two sincos per call instead of
+// four transcendental functions. The tests hold the two to 1e-9 of each other.
 State4 AnalyticPlant::f(const State4& x, const Torque2& tau) const {
-  double acc[2];
+  const double s1 = std::sin(x[0]), c1 = std::cos(x[0]);
+  const double s2 = std::sin(x[1]), c2 = std::cos(x[1]);
+  const double s12 = s1 * c2 - c1 * s2, c12 = c1 * c2 + s1 * s2;
+  const double w1 = x[2], w2 = x[3];
+  const double phi = x[1] - x[0], phid = w2 - w1;
+  double t_ankle = tau[0] - ankle_.k * x[0] - ankle_.c * w1;
+  double t_knee = tau[1] - knee_.k * phi - knee_.c * phid;
+  if (ankle_.f != 0.0) t_ankle -= ankle_.f * std::tanh(w1 / ankle_.v);
+  if (knee_.f != 0.0) t_knee -= knee_.f * std::tanh(phid / knee_.v);
   if (body_force_ != 0.0) {
-    // The push's generalized forces are F ∂x_b/∂θ: (F l1 cos θ1, F c2 cos θ2). Mapped
-    // back onto motor torques: τ_knee += F c2 cos θ2, τ_ankle += F (l1 cos θ1 + c2 cos θ2).
-    const double q2 = body_force_ * inertial_.c2 * std::cos(x[1]);
-    const double q1 = body_force_ * inertial_.l1 * std::cos(x[0]);
-    dynamics::accelerations(inertial_, ankle_, knee_, x[0], x[1], x[2], x[3], tau[0] + q1 + q2,
-                            tau[1] + q2, acc);
-  } else {
-    dynamics::accelerations(inertial_, ankle_, knee_, x[0], x[1], x[2], x[3], tau[0], tau[1], acc);
+    // The push's generalized forces F ∂x_b/∂θ = (F l1 cos θ1, F c2 cos θ2), expressed
+    // as extra joint torques.
+    const double q2 = body_force_ * k_.c2 * c2;
+    t_knee += q2;
+    t_ankle += body_force_ * k_.l1 * c1 + q2;
   }
+  const double M12 = k_.m2l1c2 * c12 - k_.a2;
+  const double r0 = (t_ankle - t_knee) - (k_.m2l1c2 * s12 * w2 * w2 - k_.g1 * s1);
+  const double r1 = t_knee - (-k_.m2l1c2 * s12 * w1 * w1 - k_.g2 * s2);
+  const double inv_det = 1.0 / (k_.M11 * k_.M22 - M12 * M12);
   State4 d;
-  d << x[2], x[3], acc[0], acc[1];
+  d << w1, w2, (k_.M22 * r0 - M12 * r1) * inv_det, (k_.M11 * r1 - M12 * r0) * inv_det;
   return d;
 }
 
@@ -44,7 +70,11 @@ State4 AnalyticPlant::derivative(const State4& x, const Torque2& tau) const {
 
 Torque2 AnalyticPlant::step(const Torque2& tau_in, double dt) {
   const Torque2 tau = clampTorque(tau_in);
-  inertial_.m2 = schedule_.massAt(t_, x_[0], x_[1]);
+  const double mass = schedule_.massAt(t_, x_[0], x_[1]);
+  if (mass != inertial_.m2) {
+    inertial_.m2 = mass;
+    updateCoefficients();
+  }
   const int n = std::max(1, static_cast<int>(std::ceil(dt / substep_ - 1e-9)));
   const double h = dt / n;
   State4 x = x_;

@@ -24,11 +24,17 @@ class AnalyticPlant final : public Plant {
 
  private:
   State4 f(const State4& x, const Torque2& tau) const;  // unclamped
+  void updateCoefficients();  // after a trunk-mass change
   BipedModel model_;
   double substep_;
   dynamics::Inertial<double> inertial_;
   dynamics::Joint<double> ankle_, knee_;
   double body_force_ = 0.0;  // N, horizontal, at the trunk's centre of mass
+  // Mass-dependent constants of biped_dynamics.h, folded once per mass change:
+  // M11, M22, the M12 and Coriolis factor m2 l1 c2, the gravity factors.
+  struct Coefficients {
+    double M11 = 0, M22 = 0, a2 = 0, m2l1c2 = 0, g1 = 0, g2 = 0, c2 = 0, l1 = 0;
+  } k_;
   double t_ = 0.0;
   State4 x_ = State4::Zero();
 };

@@ -211,3 +211,33 @@ TEST(PlantAgreement, BodyForcePushAgrees) {
 
 }  // namespace
 }  // namespace biped
+
+namespace biped {
+namespace {
+
+TEST(PlantAgreement, TwinFastPathMatchesTheTemplatedEquations) {
+  // AnalyticPlant folds constants and trigonometry; biped_dynamics.h is the reference
+  // form that Ceres differentiates. Same model, same state, same answer.
+  BipedModel m = parseModel(kRich, "rich.yaml");
+  AnalyticPlant a(m);
+  a.setBodyForce(7.0);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  const auto p = dynamics::inertialOf<double>(m, m.trunk.mass);
+  const auto ja = dynamics::jointOf<double>(m.ankle), jk = dynamics::jointOf<double>(m.knee);
+  for (int i = 0; i < 50; ++i) {
+    const State4 x(u(rng), u(rng), 3 * u(rng), 3 * u(rng));
+    const Torque2 tau(2 * u(rng), u(rng));
+    const double fx = 7.0;
+    const double q2 = fx * m.trunk.com * std::cos(x[1]);
+    const double extra1 = fx * m.shank.length * std::cos(x[0]) + q2;
+    double acc[2];
+    dynamics::accelerations(p, ja, jk, x[0], x[1], x[2], x[3], tau[0] + extra1, tau[1] + q2, acc);
+    const State4 d = a.derivative(x, tau);
+    EXPECT_NEAR(d[2], acc[0], 1e-9 * std::max(1.0, std::fabs(acc[0])));
+    EXPECT_NEAR(d[3], acc[1], 1e-9 * std::max(1.0, std::fabs(acc[1])));
+  }
+}
+
+}  // namespace
+}  // namespace biped
