@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <sstream>
 
@@ -11,17 +12,6 @@ namespace biped::report {
 
 namespace {
 const char* kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"};
-
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else o += c;
-  }
-  return o;
-}
 
 std::string num(double v) {
   char b[32];
@@ -36,7 +26,33 @@ std::string tickLabel(double v, double step) {
   std::snprintf(b, sizeof b, "%.*f", std::min(digits, 6), v);
   return b;
 }
+
+// Rough rendered width of 12 px sans-serif text (for legend boxes).
+double textWidth(const std::string& s, double px = 12) {
+  size_t chars = 0;
+  for (unsigned char c : s)
+    if ((c & 0xC0) != 0x80) ++chars;  // count UTF-8 code points
+  return 0.58 * px * static_cast<double>(chars);
+}
+
+uint64_t fnv(const std::string& s) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) { h ^= c; h *= 1099511628211ull; }
+  return h;
+}
 }  // namespace
+
+std::string escapeXml(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '&') o += "&amp;";
+    else if (c == '"') o += "&quot;";
+    else o += c;
+  }
+  return o;
+}
 
 std::vector<double> niceTicks(double lo, double hi, int target) {
   if (!(hi > lo)) { hi = lo + 1; lo -= 1; }
@@ -61,7 +77,12 @@ SvgPlot& SvgPlot::add(Series s) {
 }
 SvgPlot& SvgPlot::hline(double y, const std::string& label) { refs_.push_back({true, y, label}); return *this; }
 SvgPlot& SvgPlot::vline(double x, const std::string& label) { refs_.push_back({false, x, label}); return *this; }
+SvgPlot& SvgPlot::mark(Marker m) { markers_.push_back(std::move(m)); return *this; }
 SvgPlot& SvgPlot::size(int w, int h) { w_ = w; h_ = h; return *this; }
+SvgPlot& SvgPlot::xRange(double lo, double hi) { xr_ = {lo, hi}; return *this; }
+SvgPlot& SvgPlot::yRange(double lo, double hi) { yr_ = {lo, hi}; return *this; }
+SvgPlot& SvgPlot::subtitle(std::string text) { subtitle_ = std::move(text); return *this; }
+SvgPlot& SvgPlot::legend(LegendPlace where) { legend_ = where; return *this; }
 
 std::string SvgPlot::str() const {
   double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
@@ -72,46 +93,79 @@ std::string SvgPlot::str() const {
       y0 = std::min(y0, s.y[i]); y1 = std::max(y1, s.y[i]);
     }
   }
+  for (auto& m : markers_) {
+    if (!std::isfinite(m.x) || !std::isfinite(m.y)) continue;
+    x0 = std::min(x0, m.x); x1 = std::max(x1, m.x);
+    y0 = std::min(y0, m.y); y1 = std::max(y1, m.y);
+  }
   for (auto& r : refs_) {
     if (r.horizontal) { y0 = std::min(y0, r.v); y1 = std::max(y1, r.v); }
     else { x0 = std::min(x0, r.v); x1 = std::max(x1, r.v); }
   }
-  if (!std::isfinite(x0)) { x0 = 0; x1 = 1; y0 = 0; y1 = 1; }
+  if (!std::isfinite(x0)) { x0 = 0; x1 = 1; }
+  if (!std::isfinite(y0)) { y0 = 0; y1 = 1; }
   if (x1 - x0 < 1e-12) { x0 -= 1; x1 += 1; }
   if (y1 - y0 < 1e-12) { y0 -= 1; y1 += 1; }
-  const double py = 0.05 * (y1 - y0);
-  y0 -= py; y1 += py;
+  if (!yr_) {
+    const double py = 0.05 * (y1 - y0);
+    y0 -= py; y1 += py;
+  }
+  if (!xr_ && !markers_.empty()) {  // room for the marks' dots at the ends
+    const double px = 0.03 * (x1 - x0);
+    x0 -= px; x1 += px;
+  }
+  if (xr_) { x0 = xr_->first; x1 = xr_->second; }
+  if (yr_) { y0 = yr_->first; y1 = yr_->second; }
   const auto xt = niceTicks(x0, x1), yt = niceTicks(y0, y1);
-  x0 = std::min(x0, xt.front()); x1 = std::max(x1, xt.back());
-  y0 = std::min(y0, yt.front()); y1 = std::max(y1, yt.back());
-  const double L = 80, R = w_ - 20, T = 40, B = h_ - 60;
+  if (!xr_) { x0 = std::min(x0, xt.front()); x1 = std::max(x1, xt.back()); }
+  if (!yr_) { y0 = std::min(y0, yt.front()); y1 = std::max(y1, yt.back()); }
+  const double L = 80, R = w_ - 20, T = subtitle_.empty() ? 40 : 54, B = h_ - 56;
   auto X = [&](double v) { return L + (v - x0) / (x1 - x0) * (R - L); };
   auto Y = [&](double v) { return B - (v - y0) / (y1 - y0) * (B - T); };
+  const std::string clip =
+      "clip" + std::to_string(fnv(title_ + "|" + xl_ + "|" + yl_ + "|" + subtitle_ + "|" +
+                                  std::to_string(w_) + "x" + std::to_string(h_)) % 1000000007ull);
 
   std::ostringstream o;
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w_ << "\" height=\"" << h_
     << "\" viewBox=\"0 0 " << w_ << " " << h_ << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  o << "<defs><clipPath id=\"" << clip << "\"><rect x=\"" << L << "\" y=\"" << T << "\" width=\""
+    << R - L << "\" height=\"" << B - T << "\"/></clipPath></defs>\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  o << "<text x=\"" << w_ / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << esc(title_)
-    << "</text>\n";
+  o << "<text x=\"" << w_ / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">"
+    << escapeXml(title_) << "</text>\n";
+  if (!subtitle_.empty())
+    o << "<text x=\"" << w_ / 2 << "\" y=\"40\" text-anchor=\"middle\" font-size=\"11\" fill=\"#555\">"
+      << escapeXml(subtitle_) << "</text>\n";
+  const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1, ystep = yt.size() > 1 ? yt[1] - yt[0] : 1;
   for (double v : xt) {
+    if (v < x0 - 1e-12 || v > x1 + 1e-12) continue;
     o << "<line x1=\"" << num(X(v)) << "\" y1=\"" << T << "\" x2=\"" << num(X(v)) << "\" y2=\"" << B
       << "\" stroke=\"#eee\"/>\n";
     o << "<text x=\"" << num(X(v)) << "\" y=\"" << B + 16 << "\" text-anchor=\"middle\">"
-      << tickLabel(v, xt.size() > 1 ? xt[1] - xt[0] : 1) << "</text>\n";
+      << tickLabel(v, xstep) << "</text>\n";
   }
   for (double v : yt) {
+    if (v < y0 - 1e-12 || v > y1 + 1e-12) continue;
     o << "<line x1=\"" << L << "\" y1=\"" << num(Y(v)) << "\" x2=\"" << R << "\" y2=\"" << num(Y(v))
       << "\" stroke=\"#eee\"/>\n";
     o << "<text x=\"" << L - 6 << "\" y=\"" << num(Y(v) + 4) << "\" text-anchor=\"end\">"
-      << tickLabel(v, yt.size() > 1 ? yt[1] - yt[0] : 1) << "</text>\n";
+      << tickLabel(v, ystep) << "</text>\n";
   }
+  // Zero lines, slightly darker, when zero is inside the range.
+  if (x0 < 0 && x1 > 0)
+    o << "<line x1=\"" << num(X(0)) << "\" y1=\"" << T << "\" x2=\"" << num(X(0)) << "\" y2=\"" << B
+      << "\" stroke=\"#ccc\"/>\n";
+  if (y0 < 0 && y1 > 0)
+    o << "<line x1=\"" << L << "\" y1=\"" << num(Y(0)) << "\" x2=\"" << R << "\" y2=\"" << num(Y(0))
+      << "\" stroke=\"#ccc\"/>\n";
   o << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << R - L << "\" height=\"" << B - T
     << "\" fill=\"none\" stroke=\"black\"/>\n";
-  o << "<text x=\"" << (L + R) / 2 << "\" y=\"" << h_ - 20 << "\" text-anchor=\"middle\">" << esc(xl_)
-    << "</text>\n";
+  o << "<text x=\"" << (L + R) / 2 << "\" y=\"" << h_ - 18 << "\" text-anchor=\"middle\">"
+    << escapeXml(xl_) << "</text>\n";
   o << "<text transform=\"translate(18," << (T + B) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-    << esc(yl_) << "</text>\n";
+    << escapeXml(yl_) << "</text>\n";
+  o << "<g clip-path=\"url(#" << clip << ")\">\n";
   for (auto& r : refs_) {
     if (r.horizontal)
       o << "<line x1=\"" << L << "\" y1=\"" << num(Y(r.v)) << "\" x2=\"" << R << "\" y2=\"" << num(Y(r.v))
@@ -119,12 +173,15 @@ std::string SvgPlot::str() const {
     else
       o << "<line x1=\"" << num(X(r.v)) << "\" y1=\"" << T << "\" x2=\"" << num(X(r.v)) << "\" y2=\"" << B
         << "\" stroke=\"#888\" stroke-dasharray=\"5,4\"/>\n";
-    if (!r.label.empty())
-      o << "<text x=\"" << num(r.horizontal ? R - 4 : X(r.v) + 4) << "\" y=\""
-        << num(r.horizontal ? Y(r.v) - 4 : T + 14) << "\" fill=\"#666\" text-anchor=\""
-        << (r.horizontal ? "end" : "start") << "\">" << esc(r.label) << "</text>\n";
+    if (!r.label.empty()) {
+      // Keep the label inside the frame: below a line at the top, left of one at the right.
+      const bool below = r.horizontal && Y(r.v) - 16 < T;
+      const bool left = !r.horizontal && X(r.v) + 8 + textWidth(r.label, 11) > R;
+      o << "<text x=\"" << num(r.horizontal ? L + 6 : X(r.v) + (left ? -4 : 4)) << "\" y=\""
+        << num(r.horizontal ? (below ? Y(r.v) + 13 : Y(r.v) - 4) : B - 6) << "\" fill=\"#666\" font-size=\"11\""
+        << (left ? " text-anchor=\"end\"" : "") << ">" << escapeXml(r.label) << "</text>\n";
+    }
   }
-  o << "<g clip-path=\"none\">\n";
   for (auto& s : series_) {
     const size_t n = std::min(s.x.size(), s.y.size());
     // Thin long series to at most ~4000 points: a picture, not a data file.
@@ -132,30 +189,119 @@ std::string SvgPlot::str() const {
     if (s.markers) {
       for (size_t i = 0; i < n; i += stride)
         if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]))
-          o << "<circle cx=\"" << num(X(s.x[i])) << "\" cy=\"" << num(Y(s.y[i]))
-            << "\" r=\"2\" fill=\"" << s.color << "\"/>\n";
+          o << "<circle cx=\"" << num(X(s.x[i])) << "\" cy=\"" << num(Y(s.y[i])) << "\" r=\""
+            << num(s.width * 1.33) << "\" fill=\"" << s.color << "\"/>\n";
     } else {
-      o << "<polyline fill=\"none\" stroke=\"" << s.color << "\" stroke-width=\"1.5\""
-        << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << " points=\"";
-      for (size_t i = 0; i < n; i += stride)
-        if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]))
-          o << num(X(s.x[i])) << "," << num(Y(s.y[i])) << " ";
-      o << "\"/>\n";
+      // A non-finite sample breaks the line instead of joining across it.
+      bool open = false;
+      for (size_t i = 0; i < n; i += stride) {
+        const bool ok = std::isfinite(s.x[i]) && std::isfinite(s.y[i]);
+        if (ok && !open) {
+          o << "<polyline fill=\"none\" stroke=\"" << s.color << "\" stroke-width=\"" << num(s.width)
+            << "\" stroke-linejoin=\"round\"" << (s.dashed ? " stroke-dasharray=\"6,4\"" : "")
+            << " points=\"";
+          open = true;
+        }
+        if (ok) o << num(X(s.x[i])) << "," << num(Y(s.y[i])) << " ";
+        if (!ok && open) { o << "\"/>\n"; open = false; }
+      }
+      if (open) o << "\"/>\n";
     }
   }
   o << "</g>\n";
-  double ly = T + 16;
-  for (auto& s : series_) {
-    if (s.label.empty()) continue;
-    o << "<line x1=\"" << R - 150 << "\" y1=\"" << ly - 4 << "\" x2=\"" << R - 130 << "\" y2=\"" << ly - 4
-      << "\" stroke=\"" << s.color << "\" stroke-width=\"3\"/>\n";
-    o << "<text x=\"" << R - 125 << "\" y=\"" << ly << "\">" << esc(s.label) << "</text>\n";
-    ly += 16;
+  for (auto& m : markers_) {
+    if (!std::isfinite(m.x) || !std::isfinite(m.y)) continue;
+    o << "<circle cx=\"" << num(X(m.x)) << "\" cy=\"" << num(Y(m.y)) << "\" r=\"4.5\" "
+      << (m.hollow ? "fill=\"white\" stroke=\"" + m.color + "\" stroke-width=\"2\""
+                   : "fill=\"" + m.color + "\"")
+      << "/>\n";
+    if (!m.label.empty()) {
+      const bool left = X(m.x) > R - textWidth(m.label, 11) - 12;
+      o << "<text x=\"" << num(X(m.x) + (left ? -8 : 8)) << "\" y=\"" << num(Y(m.y) - 6)
+        << "\" font-size=\"11\"" << (left ? " text-anchor=\"end\"" : "") << ">" << escapeXml(m.label)
+        << "</text>\n";
+    }
+  }
+
+  // Legend: a boxed key in the corner with the fewest data points under it.
+  std::vector<const Series*> keyed;
+  double lw = 0;
+  for (auto& s : series_)
+    if (!s.label.empty()) {
+      keyed.push_back(&s);
+      lw = std::max(lw, textWidth(s.label));
+    }
+  if (!keyed.empty() && legend_ != LegendPlace::kNone) {
+    const double bw = lw + 44, bh = 16.0 * keyed.size() + 8;
+    auto corner = [&](LegendPlace p) {
+      const bool right = p == LegendPlace::kTopRight || p == LegendPlace::kBottomRight;
+      const bool top = p == LegendPlace::kTopRight || p == LegendPlace::kTopLeft;
+      return std::make_pair(right ? R - bw - 6 : L + 6, top ? T + 6 : B - bh - 6);
+    };
+    LegendPlace place = legend_;
+    if (place == LegendPlace::kAuto) {
+      size_t best = SIZE_MAX;
+      for (LegendPlace p : {LegendPlace::kTopRight, LegendPlace::kTopLeft, LegendPlace::kBottomRight,
+                            LegendPlace::kBottomLeft}) {
+        const auto [bx, by] = corner(p);
+        size_t count = 0;
+        for (auto& s : series_)
+          for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
+            const double px = X(s.x[i]), py = Y(s.y[i]);
+            if (px >= bx - 4 && px <= bx + bw + 4 && py >= by - 4 && py <= by + bh + 4) ++count;
+          }
+        if (count < best) { best = count; place = p; }
+      }
+    }
+    const auto [bx, by] = corner(place);
+    o << "<rect x=\"" << num(bx) << "\" y=\"" << num(by) << "\" width=\"" << num(bw) << "\" height=\""
+      << num(bh) << "\" fill=\"white\" fill-opacity=\"0.88\" stroke=\"#bbb\"/>\n";
+    double ly = by + 17;
+    for (auto* s : keyed) {
+      if (s->markers)
+        o << "<circle cx=\"" << num(bx + 18) << "\" cy=\"" << num(ly - 4) << "\" r=\"3\" fill=\""
+          << s->color << "\"/>\n";
+      else
+        o << "<line x1=\"" << num(bx + 8) << "\" y1=\"" << num(ly - 4) << "\" x2=\"" << num(bx + 30)
+          << "\" y2=\"" << num(ly - 4) << "\" stroke=\"" << s->color << "\" stroke-width=\"3\""
+          << (s->dashed ? " stroke-dasharray=\"6,4\"" : "") << "/>\n";
+      o << "<text x=\"" << num(bx + 36) << "\" y=\"" << num(ly) << "\">" << escapeXml(s->label)
+        << "</text>\n";
+      ly += 16;
+    }
   }
   o << "</svg>\n";
   return o.str();
 }
 
 void SvgPlot::write(const std::string& path) const { io::writeFileAtomic(path, str()); }
+
+std::string stackSvg(const std::vector<SvgPlot>& plots, const std::string& title) {
+  int w = 0, h = title.empty() ? 0 : 34;
+  for (auto& p : plots) w = std::max(w, p.width());
+  std::ostringstream body;
+  int y = h;
+  for (auto& p : plots) {
+    std::string s = p.str();
+    // Place the plot's own <svg> element inside the stack.
+    s.replace(0, 4, "<svg x=\"0\" y=\"" + std::to_string(y) + "\"");
+    body << s;
+    y += p.height();
+  }
+  h = y;
+  std::ostringstream o;
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h
+    << "\" viewBox=\"0 0 " << w << " " << h << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  if (!title.empty())
+    o << "<text x=\"" << w / 2 << "\" y=\"24\" text-anchor=\"middle\" font-size=\"17\" font-weight=\"bold\">"
+      << escapeXml(title) << "</text>\n";
+  o << body.str() << "</svg>\n";
+  return o.str();
+}
+
+void writeStack(const std::string& path, const std::vector<SvgPlot>& plots, const std::string& title) {
+  io::writeFileAtomic(path, stackSvg(plots, title));
+}
 
 }  // namespace biped::report

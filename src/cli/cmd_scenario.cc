@@ -1,0 +1,143 @@
+// biped scenario: one scenario (phase sequence, pushes, noise, delay, mismatch) with a
+// learned policy or LQR on the Simbody plant; --runs N repeats it randomized and
+// reports the survival rate (SPEC.md).
+#include <cstdio>
+#include <thread>
+
+#include "cli/command.h"
+#include "io/atomic_file.h"
+#include "io/csv.h"
+#include "io/error.h"
+#include "model/model_yaml.h"
+#include "scenario/runner.h"
+#include "scenario/scenario_plots.h"
+#include "scenario/scenario_spec.h"
+
+namespace biped::cli {
+namespace {
+
+struct Args {
+  ModelArgs model;
+  PlantArgs plant;
+  ControllerArgs controller;
+  std::string scenario;
+  std::string plant_model;
+  std::string out;
+  int runs = 0;
+  long seed = 1;
+  int threads = 2;
+};
+
+// --set paths starting with "scenario." go to the scenario file, the rest to the model.
+void splitSets(const std::vector<std::string>& all, std::vector<std::string>& model,
+               std::vector<std::string>& scen) {
+  for (const auto& s : all) {
+    if (s.rfind("scenario.", 0) == 0) scen.push_back(s.substr(9));
+    else model.push_back(s);
+  }
+}
+
+void run(const Args& a) {
+  if (a.controller.policy.empty() && a.controller.spec.empty())
+    throw InputError("give --policy P or --controller lqr");
+  if (a.runs < 0) throw InputError("--runs must be >= 1");
+  ModelArgs margs = a.model;
+  std::vector<std::string> scen_sets;
+  margs.sets.clear();
+  splitSets(a.model.sets, margs.sets, scen_sets);
+  const BipedModel model = margs.load();
+  const BipedModel robot = a.plant_model.empty() ? model : loadModel(a.plant_model, margs.sets);
+  const scenario::ScenarioSpec spec = scenario::loadScenario(a.scenario, scen_sets);
+  const BipedModel plant_model = spec.plantModel(robot);  // validates the mismatch early
+  const double dt = spec.dt ? *spec.dt : model.control_dt;
+  scenario::RunOptions opt;
+  opt.plant_kind = a.plant.kind;
+  opt.plant_options = a.plant.options;
+  const ControllerArgs cargs = a.controller;
+  auto factory = [cargs, model, dt] { return makeController(cargs, model, dt); };
+  const std::string ctl_name = factory()->name();
+
+  io::ensureDirectory(a.out);
+  std::vector<scenario::RunResult> results;
+  io::Json metrics;
+  const uint64_t seed = static_cast<uint64_t>(a.seed);
+  if (a.runs >= 1) {
+    results = scenario::runBatch(spec, model, robot, factory, a.runs, seed, a.threads, opt);
+    metrics = scenario::batchJson(results, seed);
+  } else {
+    auto ctl = factory();
+    results.push_back(scenario::runScenario(spec, model, robot, *ctl, seed, false, opt));
+    metrics = scenario::metricsJson(results.front().metrics);
+  }
+  const std::string name = spec.name.empty() ? a.scenario : spec.name;
+  const std::string what = name + ", " + ctl_name + " on " + a.plant.kind;
+  metrics.set("scenario", name);
+  metrics.set("controller", ctl_name);
+  metrics.set("plant", a.plant.kind);
+  metrics.set("model_hash", modelHashHex(model));
+  metrics.set("plant_model_hash", modelHashHex(plant_model));
+  const auto& first = results.front();
+  first.trajectory.writeCsv(
+      io::joinPath(a.out, "trajectory.csv"),
+      "biped scenario " + name + ": controller " + ctl_name + ", plant " + a.plant.kind + ", dt " +
+          io::formatDouble(dt) + " s, seed " + std::to_string(first.metrics.seed) +
+          (a.runs >= 1 ? " (run 0 of " + std::to_string(a.runs) + ")" : ""));
+  scenario::writeRunPlots(first.trajectory, spec, plant_model, a.out, what);
+  io::writeFileAtomic(io::joinPath(a.out, "scenario.yaml"),
+                      scenario::resolvedScenarioYaml(a.scenario, scen_sets));
+  io::writeFileAtomic(io::joinPath(a.out, "metrics.json"), metrics.dump(2) + "\n");
+
+  const auto& m = first.metrics;
+  std::printf("scenario %s, controller %s, plant %s: %s", name.c_str(), ctl_name.c_str(),
+              a.plant.kind.c_str(), m.survived ? "survived" : "FELL");
+  if (!m.survived) std::printf(" at t = %.2f s (%s)", *m.time_to_failure, m.failure.c_str());
+  std::printf("%s\n", a.runs >= 1 ? " (run 0)" : "");
+  std::printf("peak |theta1| %.4f rad, |theta2| %.4f rad; RMS %.4f / %.4f rad; limit cycle %.4f / %.4f rad; "
+              "torque RMS %.3f N m\n",
+              m.peak_theta1, m.peak_theta2, m.rms_theta1, m.rms_theta2, m.limit_cycle_theta1,
+              m.limit_cycle_theta2, m.control_effort_rms);
+  if (a.runs >= 1)
+    std::printf("runs %d (seed %ld): survival rate %.3f (%d of %d), mean balance time %.3f s\n",
+                a.runs, a.seed, metrics["survival_rate"].number(),
+                static_cast<int>(metrics["survivors"].number()), a.runs,
+                metrics["mean_balance_time"].number());
+  std::printf("wrote %s/{trajectory.csv, metrics.json, phase_theta1.svg, phase_theta2.svg, "
+              "time_series.svg, scenario.yaml}\n",
+              a.out.c_str());
+}
+
+void setup(CLI::App& root) {
+  auto args = std::make_shared<Args>();
+  args->controller.spec.clear();
+  auto* cmd = root.add_subcommand(
+      "scenario", "Run a phase-transition scenario (pushes, noise, delay, mismatch) with a policy or LQR");
+  addModelOptions(cmd, args->model);
+  cmd->footer(
+      "--set paths starting with 'scenario.' change the scenario file (e.g. --set scenario.duration=3), "
+      "all others the model.");
+  addPlantOptions(cmd, args->plant, "simbody");
+  auto* pol = cmd->add_option("--policy", args->controller.policy, "Trained policy file (policy.qtable)");
+  cmd->add_option("--controller", args->controller.spec, "Controller: lqr or none (instead of --policy)")
+      ->excludes(pol);
+  addLqrOptions(cmd, args->controller);
+  cmd->add_option("--scenario", args->scenario, "Scenario YAML (e.g. models/scenarios/dsp_to_ssp.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--plant-model", args->plant_model,
+                  "Model of the robot the plant simulates (default: --model); the controller "
+                  "is always built on --model");
+  cmd->add_option("--out", args->out, "Output directory")->required();
+  cmd->add_option("--runs", args->runs,
+                  "Repeat N times with randomized initial state, noise and push timing");
+  cmd->add_option("--seed", args->seed, "Seed of the noise and randomization")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Parallel runs (results do not depend on it)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace
+
+BIPED_COMMAND("scenario", setup);
+
+}  // namespace biped::cli

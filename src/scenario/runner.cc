@@ -1,0 +1,328 @@
+#include "scenario/runner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <random>
+#include <thread>
+
+#include "control/metrics.h"
+#include "io/error.h"
+
+namespace biped::scenario {
+
+namespace {
+
+uint64_t splitmix(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// Independent streams per purpose, so adding noise never shifts the initial states.
+enum Stream : uint64_t { kInitial = 1, kPushes = 2, kSensor = 3, kTorque = 4 };
+std::mt19937_64 stream(uint64_t seed, Stream s) { return std::mt19937_64(splitmix(seed ^ splitmix(s))); }
+
+struct ActivePush {
+  double start, end;
+  const Push* push;
+};
+
+// The plant-side disturbances between the controller's command and the joint:
+// a pure delay of `delay` s on the zero-order-held command (history[j] = command of
+// j steps ago), then a first-order lag with time constant `lag`.
+class Actuator {
+ public:
+  Actuator(double delay, double lag, double dt) : lag_(lag), dt_(dt) {
+    whole_ = static_cast<long>(std::floor(delay / dt + 1e-9));
+    frac_ = delay - whole_ * dt;
+    if (frac_ < 1e-9) frac_ = 0.0;
+    history_.assign(static_cast<size_t>(whole_) + 2, Torque2::Zero());
+  }
+  void push(const Torque2& u) {
+    history_.push_front(u);
+    history_.pop_back();
+  }
+  // Offset into the step (s) at which the delayed command changes, or 0.
+  double switchOffset() const { return frac_; }
+  // The delayed command on [t_k + offset, ...).
+  Torque2 delayed(double offset) const {
+    return offset < frac_ - 1e-12 ? history_[whole_ + 1] : history_[whole_];
+  }
+  // Advances the lag over h s under constant input v; returns the mean output.
+  Torque2 lagged(const Torque2& v, double h) {
+    if (!(lag_ > 0)) return v;
+    const double e = std::exp(-h / lag_);
+    const Torque2 mean = v + (y_ - v) * (lag_ / h) * (1.0 - e);
+    y_ = v + (y_ - v) * e;
+    return mean;
+  }
+  // Sub-steps (count) a span of h s is cut into so the lag's shape is kept.
+  int pieces(double h) const {
+    if (!(lag_ > 0)) return 1;
+    return std::clamp(static_cast<int>(std::ceil(h / lag_ - 1e-9)), 1, 8);
+  }
+
+ private:
+  double lag_, dt_;
+  long whole_ = 0;
+  double frac_ = 0.0;
+  std::deque<Torque2> history_;
+  Torque2 y_ = Torque2::Zero();
+};
+
+RunMetrics measure(const Trajectory& tr, const ScenarioSpec& spec) {
+  RunMetrics m;
+  const size_t n = tr.samples.size();
+  double s1 = 0, s2 = 0, se = 0;
+  size_t ne = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const auto& s = tr.samples[i];
+    m.peak_theta1 = std::max(m.peak_theta1, std::fabs(s.x[0]));
+    m.peak_theta2 = std::max(m.peak_theta2, std::fabs(s.x[1]));
+    s1 += s.x[0] * s.x[0];
+    s2 += s.x[1] * s.x[1];
+    if (i + 1 < n) {  // the last row holds the final state, no torque
+      se += s.tau.squaredNorm();
+      ++ne;
+      m.peak_torque = std::max({m.peak_torque, std::fabs(s.tau[0]), std::fabs(s.tau[1])});
+    }
+  }
+  if (n) {
+    m.rms_theta1 = std::sqrt(s1 / n);
+    m.rms_theta2 = std::sqrt(s2 / n);
+  }
+  if (ne) m.control_effort_rms = std::sqrt(se / ne);
+  m.limit_cycle_theta1 = limitCycleAmplitude(tr, 0);
+  m.limit_cycle_theta2 = limitCycleAmplitude(tr, 1);
+  m.duration = spec.duration;
+  return m;
+}
+
+}  // namespace
+
+uint64_t runSeed(uint64_t seed, uint64_t index) { return splitmix(splitmix(seed) + index); }
+
+RunResult runScenario(const ScenarioSpec& spec, const BipedModel& controller_model,
+                      const BipedModel& plant_base, Controller& controller, uint64_t seed,
+                      bool randomize, const RunOptions& options) {
+  const BipedModel plant_model = spec.plantModel(plant_base);
+  const double dt = spec.dt ? *spec.dt : controller_model.control_dt;
+  auto plant = makePlant(options.plant_kind, plant_model, options.plant_options);
+  plant->setSchedule(spec.phase.schedule(plant_model));
+  // The mass the controller is told: its own model's phase masses (it knows the phase).
+  const MassSchedule belief = spec.phase.schedule(controller_model);
+
+  State4 x0(spec.initial[0], spec.initial[1], spec.initial[2], spec.initial[3]);
+  std::vector<ActivePush> pushes;
+  {
+    auto rng_init = stream(seed, kInitial);
+    auto rng_push = stream(seed, kPushes);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    if (randomize)
+      for (int i = 0; i < 4; ++i) x0[i] += spec.randomize.initial[i] * u(rng_init);
+    for (const auto& p : spec.pushes) {
+      double start = p.time;
+      if (randomize) start = std::max(0.0, start + spec.randomize.push_time * u(rng_push));
+      pushes.push_back({start, start + p.duration, &p});
+    }
+  }
+  auto rng_sensor = stream(seed, kSensor);
+  auto rng_torque = stream(seed, kTorque);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+
+  const double delay = spec.actuation.delay + spec.actuation.delay_steps * dt;
+  Actuator act(delay, spec.actuation.lag, dt);
+  const FailureBounds bounds{spec.fail_theta1, spec.fail_theta2};
+
+  RunResult out;
+  Trajectory& tr = out.trajectory;
+  const long steps = std::lround(spec.duration / dt);
+  tr.samples.reserve(static_cast<size_t>(steps) + 1);
+  plant->reset(0.0, x0);
+  controller.reset();
+  std::string failure;
+  try {
+    for (long k = 0;; ++k) {
+      Sample s;
+      s.t = k * dt;
+      s.x = plant->state();
+      s.trunk_mass = plant->schedule().massAt(s.t, s.x[0], s.x[1]);
+      if (bounds.violated(s.x)) {
+        failure = std::fabs(s.x[0]) > bounds.theta1 || !std::isfinite(s.x[0]) ? "theta1" : "theta2";
+        tr.samples.push_back(s);
+        break;
+      }
+      if (k == steps) {
+        tr.samples.push_back(s);
+        break;
+      }
+      State4 meas = s.x;
+      for (int i = 0; i < 4; ++i)
+        if (spec.sensor_noise.sigma[i] > 0) meas[i] += spec.sensor_noise.sigma[i] * gauss(rng_sensor);
+      const double told_mass = belief.massAt(s.t, meas[0], meas[1]);
+      act.push(plant->clampTorque(controller.act({s.t, meas, told_mass})));
+      Torque2 noise = Torque2::Zero();
+      if (spec.actuation.torque_noise > 0)
+        for (int j = 0; j < 2; ++j) noise[j] = spec.actuation.torque_noise * gauss(rng_torque);
+
+      // Cut the step where the delayed command switches and where pushes start or end,
+      // so impulses and delays are exact and not rounded to the control grid.
+      std::vector<double> cuts{0.0, dt};
+      if (act.switchOffset() > 0) cuts.push_back(act.switchOffset());
+      for (const auto& p : pushes)
+        for (double e : {p.start, p.end})
+          if (e > s.t && e < s.t + dt) cuts.push_back(e - s.t);
+      std::sort(cuts.begin(), cuts.end());
+      Torque2 impulse = Torque2::Zero();
+      for (size_t c = 0; c + 1 < cuts.size(); ++c) {
+        const double a = cuts[c], span = cuts[c + 1] - a;
+        if (span < 1e-9) continue;
+        double force = 0.0;
+        Torque2 pulse = Torque2::Zero();
+        const double mid = s.t + a + 0.5 * span;
+        for (const auto& p : pushes) {
+          if (mid < p.start || mid >= p.end) continue;
+          if (p.push->is_torque) pulse += Torque2(p.push->torque[0], p.push->torque[1]);
+          else force += p.push->force;
+        }
+        plant->setBodyForce(force);
+        const Torque2 v = act.delayed(a);
+        const int n = act.pieces(span);
+        for (int q = 0; q < n; ++q) {
+          const double h = span / n;
+          const Torque2 applied = plant->step(act.lagged(v, h) + noise + pulse, h);
+          impulse += applied * h;
+        }
+      }
+      s.tau = impulse / dt;
+      tr.samples.push_back(s);
+    }
+  } catch (const SimulationError& e) {
+    failure = std::string("simulation: ") + e.what();
+    Sample s;
+    s.t = tr.samples.empty() ? 0.0 : tr.samples.back().t + dt;
+    s.x = State4::Constant(NAN);
+    tr.samples.push_back(s);
+  }
+  plant->setBodyForce(0.0);
+
+  out.metrics = measure(tr, spec);
+  RunMetrics& m = out.metrics;
+  m.seed = seed;
+  m.initial = x0;
+  m.survived = failure.empty();
+  m.failure = failure;
+  m.balance_time = m.survived ? spec.duration : tr.samples.back().t;
+  if (!m.survived) m.time_to_failure = tr.samples.back().t;
+  return out;
+}
+
+void parallelRuns(int n, int threads, const ControllerFactory& factory,
+                  const std::function<void(int, Controller&)>& job) {
+  threads = std::max(1, std::min(threads, n));
+  std::atomic<int> next{0};
+  std::exception_ptr error;
+  std::mutex mu;
+  auto worker = [&] {
+    try {
+      auto ctl = factory();
+      for (int i = next++; i < n; i = next++) {
+        {
+          std::lock_guard<std::mutex> lock(mu);
+          if (error) return;
+        }
+        job(i, *ctl);
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mu);
+      if (!error) error = std::current_exception();
+    }
+  };
+  if (threads == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
+  if (error) std::rethrow_exception(error);
+}
+
+std::vector<RunResult> runBatch(const ScenarioSpec& spec, const BipedModel& controller_model,
+                                const BipedModel& plant_model, const ControllerFactory& factory,
+                                int runs, uint64_t seed, int threads, const RunOptions& options) {
+  std::vector<RunResult> results(static_cast<size_t>(runs));
+  parallelRuns(runs, threads, factory, [&](int i, Controller& c) {
+    results[i] = runScenario(spec, controller_model, plant_model, c, runSeed(seed, i), true, options);
+    if (i != 0) results[i].trajectory.samples.clear();
+  });
+  return results;
+}
+
+io::Json metricsJson(const RunMetrics& m) {
+  io::Json j = io::Json::object();
+  j.set("survived", m.survived);
+  j.set("time_to_failure", m.time_to_failure ? io::Json(*m.time_to_failure) : io::Json());
+  j.set("failure", m.failure);
+  j.set("balance_time", m.balance_time);
+  j.set("duration", m.duration);
+  j.set("peak_theta1", m.peak_theta1);
+  j.set("peak_theta2", m.peak_theta2);
+  j.set("rms_theta1", m.rms_theta1);
+  j.set("rms_theta2", m.rms_theta2);
+  j.set("limit_cycle_theta1", m.limit_cycle_theta1);
+  j.set("limit_cycle_theta2", m.limit_cycle_theta2);
+  j.set("control_effort_rms", m.control_effort_rms);
+  j.set("peak_torque", m.peak_torque);
+  io::Json x = io::Json::array();
+  for (int i = 0; i < 4; ++i) x.push(m.initial[i]);
+  j.set("initial", x);
+  j.set("seed", std::to_string(m.seed));
+  return j;
+}
+
+io::Json batchJson(const std::vector<RunResult>& runs, uint64_t seed) {
+  io::Json j = runs.empty() ? io::Json::object() : metricsJson(runs.front().metrics);
+  int alive = 0;
+  double bt = 0, p1 = 0, p2 = 0, lc1 = 0, lc2 = 0, eff = 0;
+  for (const auto& r : runs) {
+    alive += r.metrics.survived;
+    bt += r.metrics.balance_time;
+    p1 += r.metrics.peak_theta1;
+    p2 += r.metrics.peak_theta2;
+    lc1 += r.metrics.limit_cycle_theta1;
+    lc2 += r.metrics.limit_cycle_theta2;
+    eff += r.metrics.control_effort_rms;
+  }
+  const double n = std::max<size_t>(1, runs.size());
+  j.set("trajectory_run", 0);
+  j.set("runs", static_cast<long>(runs.size()));
+  j.set("batch_seed", std::to_string(seed));
+  j.set("survivors", alive);
+  j.set("survival_rate", alive / n);
+  j.set("mean_balance_time", bt / n);
+  j.set("mean_peak_theta1", p1 / n);
+  j.set("mean_peak_theta2", p2 / n);
+  j.set("mean_limit_cycle_theta1", lc1 / n);
+  j.set("mean_limit_cycle_theta2", lc2 / n);
+  j.set("mean_control_effort_rms", eff / n);
+  io::Json rows = io::Json::array();
+  for (const auto& r : runs) {
+    io::Json row = io::Json::object();
+    row.set("seed", std::to_string(r.metrics.seed));
+    row.set("survived", r.metrics.survived);
+    row.set("balance_time", r.metrics.balance_time);
+    row.set("peak_theta1", r.metrics.peak_theta1);
+    row.set("peak_theta2", r.metrics.peak_theta2);
+    rows.push(row);
+  }
+  j.set("per_run", rows);
+  return j;
+}
+
+}  // namespace biped::scenario

@@ -1,0 +1,19 @@
+#pragma once
+// The pictures of a scenario run: phase portraits and the stacked time series of
+// angles, applied torque and carried trunk mass, with the scenario's failure bounds
+// and the plant's torque limits drawn in.
+#include <string>
+
+#include "control/trajectory.h"
+#include "report/plots.h"
+#include "scenario/scenario_spec.h"
+
+namespace biped::scenario {
+
+report::TrajectoryData plotData(const Trajectory& t);
+
+// Writes DIR/phase_theta1.svg, DIR/phase_theta2.svg and DIR/time_series.svg.
+void writeRunPlots(const Trajectory& t, const ScenarioSpec& spec, const BipedModel& plant_model,
+                   const std::string& dir, const std::string& what);
+
+}  // namespace biped::scenario
