@@ -1,0 +1,1 @@
+biped_library(sweep SOURCES sweep_spec.cc sweep_runner.cc DEPS biped_learn Threads::Threads)
