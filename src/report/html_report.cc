@@ -25,7 +25,7 @@ h1{border-bottom:2px solid #444;padding-bottom:.2em}h2{border-bottom:1px solid #
 table{border-collapse:collapse;margin:.6em 0}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left;font-size:13px}
 th{background:#f0f0f0}td.n{text-align:right;font-family:monospace}figure{margin:1em 0;display:inline-block;vertical-align:top}
 figcaption{font-size:12px;color:#555}pre{background:#f7f7f7;padding:.6em;overflow-x:auto;font-size:12px}
-.toc{font-size:14px}.note{color:#666;font-size:13px}svg{max-width:100%;height:auto})";
+figure.half svg{width:520px}.toc{font-size:14px}.note{color:#666;font-size:13px}svg{max-width:100%;height:auto})";
 
 std::string esc(const std::string& s) { return escapeXml(s); }
 
@@ -221,8 +221,8 @@ HtmlReport& HtmlReport::table(const std::vector<std::string>& header,
   return *this;
 }
 
-HtmlReport& HtmlReport::svg(const std::string& svg_text, const std::string& caption) {
-  body_ += "<figure>\n" + stripXmlHeader(svg_text);
+HtmlReport& HtmlReport::svg(const std::string& svg_text, const std::string& caption, bool half) {
+  body_ += std::string(half ? "<figure class=\"half\">\n" : "<figure>\n") + stripXmlHeader(svg_text);
   if (!caption.empty()) body_ += "<figcaption>" + esc(caption) + "</figcaption>\n";
   body_ += "</figure>\n";
   return *this;
@@ -302,7 +302,10 @@ ReportSummary buildReport(const std::string& dir_text, const std::string& out_te
         const io::Json j = io::Json::parse(text, f.string());
         if (j.has("parameters") && j["parameters"].isObject()) {
           std::vector<std::vector<std::string>> rows;
-          for (auto& [k, v] : j["parameters"].items()) {
+          for (auto& kv : j["parameters"].items()) {
+            // Not a structured binding: clang 14 (the fuzz build) cannot capture one.
+            const std::string& k = kv.first;
+            const io::Json& v = kv.second;
             auto get = [&](const char* key) { return v.isObject() && v.has(key) ? jsonText(v[key]) : ""; };
             rows.push_back({k, get("value"), get("std_error"), get("ci95")});
           }
@@ -357,8 +360,8 @@ ReportSummary buildReport(const std::string& dir_text, const std::string& out_te
         } else if (n == "trajectory.csv" && !has_phase) {
           const auto d = TrajectoryData::fromCsv(io::CsvTable::read(f.string()));
           if (!d.omega1.empty()) {
-            part.svg(phasePortrait(d, 1, rel).str(), "from " + n);
-            part.svg(phasePortrait(d, 2, rel).str(), "from " + n);
+            part.svg(phasePortrait(d, 1, rel).str(), "from " + n, true);
+            part.svg(phasePortrait(d, 2, rel).str(), "from " + n, true);
             sum.figures += 2;
             content = true;
           }
@@ -368,7 +371,7 @@ ReportSummary buildReport(const std::string& dir_text, const std::string& out_te
       }
     }
     for (auto& f : svgs) {
-      part.svg(io::readFile(f.string()), name(f));
+      part.svg(io::readFile(f.string()), name(f), name(f).rfind("phase_", 0) == 0);
       ++sum.figures;
       content = true;
     }

@@ -17,7 +17,8 @@ class HtmlReport {
   HtmlReport& keyValues(const std::vector<std::pair<std::string, std::string>>& rows);
   HtmlReport& table(const std::vector<std::string>& header,
                     const std::vector<std::vector<std::string>>& rows);
-  HtmlReport& svg(const std::string& svg_text, const std::string& caption = "");
+  // `half`: drawn at half the page width, so two sit side by side (phase portraits).
+  HtmlReport& svg(const std::string& svg_text, const std::string& caption = "", bool half = false);
   HtmlReport& preformatted(const std::string& text);
   std::string str() const;
   const std::string& body() const { return body_; }  // the content without the page frame

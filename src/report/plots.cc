@@ -236,7 +236,7 @@ std::string barChartSvg(const std::string& title, const std::vector<std::string>
     o << "<line x1=\"" << L << "\" y1=\"" << f2(Y(v)) << "\" x2=\"" << R << "\" y2=\"" << f2(Y(v))
       << "\" stroke=\"#eee\"/>\n";
     char b[32];
-    std::snprintf(b, sizeof b, "%g", v);
+    std::snprintf(b, sizeof b, "%g", std::fabs(v) < 1e-12 ? 0.0 : v);
     o << "<text x=\"" << L - 6 << "\" y=\"" << f2(Y(v) + 4) << "\" text-anchor=\"end\">" << b << "</text>\n";
   }
   o << "<text transform=\"translate(18," << (T + B) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"

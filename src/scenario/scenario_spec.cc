@@ -44,29 +44,30 @@ PhaseSpec readPhase(io::FieldReader p) {
   s.step_length = p.positive("step_length", 0.3);
   if (p.has("mass")) s.constant_mass = p.positive("mass", 1.0);
   else p.number("mass", 0.0);  // registers the key for suggestions
-  if (s.kind != PhaseSpec::Kind::kConstant && s.constant_mass)
-    p.fail("mass", "only a constant schedule takes a mass");
   double last_end = -1e300;
   bool in_single = s.start_in_single;
-  for (auto& t : p.children("transitions", true)) {
+  std::vector<io::FieldReader> list = p.children("transitions", true);
+  p.finish();
+  if (s.kind != PhaseSpec::Kind::kConstant && s.constant_mass)
+    p.fail("mass", "only a constant schedule takes a mass");
+  for (auto& t : list) {
     PhaseTransition tr;
     tr.start = t.number("start", std::nullopt, 0.0);
     tr.duration = t.number("duration", 0.5, 0.0);
     tr.to_single = t.choice("to", {"single", "double"}) == "single";
+    t.finish();
     if (tr.start < last_end) t.fail("start", "transition starts before the previous one ends");
     if (tr.to_single == in_single)
       t.fail("to", std::string("the leg is already in ") + (in_single ? "single" : "double") +
                        " support here (phases must alternate)");
     in_single = tr.to_single;
     last_end = tr.start + tr.duration;
-    t.finish();
     s.transitions.push_back(tr);
   }
   if (s.kind == PhaseSpec::Kind::kTime && s.transitions.empty())
     p.fail("transitions", "a time schedule needs at least one transition");
   if (s.kind != PhaseSpec::Kind::kTime && !s.transitions.empty())
     p.fail("transitions", "only a time schedule takes transitions");
-  p.finish();
   return s;
 }
 
@@ -79,6 +80,7 @@ Push readPush(io::FieldReader& r) {
   const double force = r.number("force", 0.0);
   const double impulse = r.number("impulse", 0.0);
   const std::vector<double> torque = r.numbers("torque", std::vector<double>{0.0, 0.0});
+  r.finish();  // unknown (e.g. misspelt) keys first: they explain a missing one
   if (int(f) + int(j) + int(t) != 1)
     r.fail(f ? "force" : j ? "impulse" : "time",
            "a push needs exactly one of force (N), impulse (N s) or torque ([tau1, tau2] N m)");
@@ -89,14 +91,18 @@ Push readPush(io::FieldReader& r) {
   } else {
     p.force = f ? force : impulse / p.duration;
   }
-  r.finish();
   return p;
 }
 
 Mismatch readMismatch(io::FieldReader& r) {
   Mismatch m;
   m.where = elementWhere(r, "field");
-  m.field = r.string("field");
+  m.field = r.string("field", "");
+  const bool v = r.has("value"), s = r.has("scale");
+  const double value = r.number("value", 0.0);
+  const double scale = r.number("scale", 1.0);
+  r.finish();
+  if (m.field.empty()) r.fail("field", "missing (a model field path such as ankle.damping)");
   BipedModel probe;
   if (!findField(probe, m.field)) {
     std::string best;
@@ -108,13 +114,9 @@ Mismatch readMismatch(io::FieldReader& r) {
     r.fail("field", "no model field '" + m.field + "'" +
                         (bestd <= 4 ? " (did you mean '" + best + "'?)" : ""));
   }
-  const bool v = r.has("value"), s = r.has("scale");
-  const double value = r.number("value", 0.0);
-  const double scale = r.number("scale", 1.0);
   if (v == s) r.fail("field", "a mismatch needs exactly one of value or scale");
   m.is_scale = s;
   m.amount = s ? scale : value;
-  r.finish();
   return m;
 }
 
@@ -184,10 +186,10 @@ ScenarioSpec scenarioFromYaml(const YAML::Node& root, const std::string& source)
   const bool has_delay = a.has("delay"), has_steps = a.has("delay_steps");
   s.actuation.delay = a.number("delay", 0.0, 0.0);
   s.actuation.delay_steps = a.integer("delay_steps", 0, 0, 1000);
-  if (has_delay && has_steps) a.fail("delay_steps", "give the delay in seconds or in steps, not both");
   s.actuation.lag = a.number("lag", 0.0, 0.0);
   s.actuation.torque_noise = a.number("torque_noise", 0.0, 0.0);
   a.finish();
+  if (has_delay && has_steps) a.fail("delay_steps", "give the delay in seconds or in steps, not both");
 
   for (auto& m : r.children("mismatch", true)) s.mismatch.push_back(readMismatch(m));
 
