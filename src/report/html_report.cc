@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -150,6 +151,26 @@ int svgOrder(const std::string& name) {
   return it == first.end() ? 100 : static_cast<int>(it - first.begin());
 }
 
+// A CSV in the SPEC log columns (a trajectory or a recorded log): its header has
+// time, theta1, theta2, omega1, omega2.
+bool isTrajectoryCsv(const fs::path& p) {
+  if (p.extension() != ".csv") return false;
+  std::ifstream in(p);
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#') break;
+  std::vector<std::string> names;
+  std::stringstream ss(line);
+  std::string c;
+  while (std::getline(ss, c, ',')) {
+    while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
+    names.push_back(c);
+  }
+  for (const char* need : {"time", "theta1", "theta2", "omega1", "omega2"})
+    if (std::find(names.begin(), names.end(), need) == names.end()) return false;
+  return true;
+}
+
 struct Section {
   fs::path dir;
   int priority = 9;
@@ -166,6 +187,14 @@ Section classify(const fs::path& dir) {
   else if (has("metrics.json")) s = {dir, 3, "scenario"};
   else if (has("robustness.csv")) s = {dir, 4, "robustness"};
   else if (has("results.csv")) s = {dir, 5, "paper reproduction"};
+  else {
+    std::error_code ec;
+    for (auto& e : fs::directory_iterator(dir, ec))
+      if (e.is_regular_file() && isTrajectoryCsv(e.path())) {
+        s = {dir, 0, "recorded log / trajectory"};
+        break;
+      }
+  }
   return s;
 }
 
@@ -357,14 +386,14 @@ ReportSummary buildReport(const std::string& dir_text, const std::string& out_te
           part.svg(learningCurveSvg(io::CsvTable::read(f.string()), rel), "learning curves from " + n);
           ++sum.figures;
           content = true;
-        } else if (n == "trajectory.csv" && !has_phase) {
+        } else if (!has_phase && isTrajectoryCsv(f)) {
           const auto d = TrajectoryData::fromCsv(io::CsvTable::read(f.string()));
-          if (!d.omega1.empty()) {
-            part.svg(phasePortrait(d, 1, rel).str(), "from " + n, true);
-            part.svg(phasePortrait(d, 2, rel).str(), "from " + n, true);
-            sum.figures += 2;
-            content = true;
-          }
+          const std::string what = rel + "/" + n;
+          part.svg(phasePortrait(d, 1, what).str(), "from " + n, true);
+          part.svg(phasePortrait(d, 2, what).str(), "from " + n, true);
+          part.svg(timeSeriesSvg(d, what), "from " + n);
+          sum.figures += 3;
+          content = true;
         }
       } catch (const InputError& e) {
         part.rawHtml("<p class=\"note\">" + esc(std::string("could not plot: ") + e.what()) + "</p>\n");
@@ -396,7 +425,9 @@ ReportSummary buildReport(const std::string& dir_text, const std::string& out_te
                        esc(io::readFile(f.string())) + "</pre></details>\n");
     }
     if (!content && others.empty()) continue;
-    page.heading(sec.kind + ": " + rel, 2);
+    page.heading(sec.dir == dir && fs::exists(dir / "README.md") ? std::string("overview")
+                                                                  : sec.kind + ": " + rel,
+                 2);
     page.rawHtml(part.body());
     ++sum.sections;
   }
