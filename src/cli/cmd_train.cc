@@ -29,6 +29,7 @@ struct Args {
   int threads = 0;
   std::string out;
   bool resume = false;
+  long stop_after = 0;
 };
 
 bool isModelKey(const std::string& key) {
@@ -124,9 +125,15 @@ void run(const Args& a) {
                  frac > 0 ? el * (1 - frac) / frac : 0.0);
     std::fflush(stderr);
   };
+  opt.stop_after = a.stop_after;
   auto trainers = learn::trainSeeds(config, model, seeds, opt);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (tty) std::fprintf(stderr, "\n");
+  if (a.stop_after > 0 && !trainers[0]->done()) {
+    std::printf("stopped after %ld of %ld episodes; checkpoint in %s; continue with --resume\n",
+                trainers[0]->episode(), config.episodes, opt.checkpoint_path(0).c_str());
+    return;
+  }
 
   // Pick the seed with the best greedy check (ties: the lower seed).
   auto score = [](const learn::Trainer& t) {
@@ -229,6 +236,9 @@ void setup(CLI::App& root) {
   cmd->add_flag("--resume", args->resume,
                 "Continue from DIR's checkpoint (same config, seed and model): same bytes as an "
                 "uninterrupted run");
+  cmd->add_option("--stop-after", args->stop_after,
+                  "Stop after N episodes leaving only the checkpoint, as an interrupted run would "
+                  "(for testing --resume)");
   cmd->callback([args] { run(*args); });
 }
 

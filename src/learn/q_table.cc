@@ -102,6 +102,16 @@ std::string headerYaml(const Policy& p) {
     emitList(e, g.edges(4));
   }
   e << YAML::EndMap;
+  if (g.coordinateKind() == Coordinates::kEigen) {
+    e << YAML::Key << "transforms" << YAML::Value << YAML::BeginSeq;
+    for (const auto& T : g.transforms()) {
+      std::vector<double> v;
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) v.push_back(T(i, j));
+      emitList(e, v);
+    }
+    e << YAML::EndSeq;
+  }
   e << YAML::Key << "cells" << YAML::Value << g.cells();
   e << YAML::Key << "actions" << YAML::Value << YAML::BeginSeq;
   for (const auto& a : p.table.actions()) emitList(e, {a[0], a[1]});
@@ -181,9 +191,24 @@ Policy decodePolicy(const std::string& s, const std::string& source) {
     mass_edges = e.numbers("trunk_mass", std::vector<double>{});
     e.finish();
   }
+  std::vector<Eigen::Matrix4d> transforms;
+  if (coords == Coordinates::kEigen) {
+    YAML::Node t = r.raw("transforms");
+    if (!t.IsSequence()) r.fail("transforms", "expected a list of 4x4 matrices (16 numbers each)");
+    for (size_t k = 0; k < t.size(); ++k) {
+      Eigen::Matrix4d T;
+      if (!t[k].IsSequence() || t[k].size() != 16) r.fail("transforms", "expected 16 numbers per matrix");
+      try {
+        for (int i = 0; i < 16; ++i) T(i / 4, i % 4) = t[k][i].as<double>();
+      } catch (const YAML::Exception&) {
+        r.fail("transforms", "element " + std::to_string(k) + ": expected numbers");
+      }
+      transforms.push_back(T);
+    }
+  }
   StateGrid grid;
   try {
-    grid = StateGrid(coords, edges, mass_edges);
+    grid = StateGrid(coords, edges, mass_edges, transforms);
   } catch (const std::invalid_argument& e) {
     r.fail("edges", e.what());
   }

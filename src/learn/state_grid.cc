@@ -1,23 +1,85 @@
 #include "learn/state_grid.h"
 
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <stdexcept>
+
+#include "io/csv.h"
+#include "io/error.h"
+#include "model/mass_schedule.h"
+#include "plant/analytic_plant.h"
+#include "plant/linearize.h"
 
 namespace biped::learn {
 
-const char* coordinatesName(Coordinates c) { return c == Coordinates::kAngles ? "angles" : "modal"; }
+const char* coordinatesName(Coordinates c) {
+  switch (c) {
+    case Coordinates::kAngles: return "angles";
+    case Coordinates::kModal: return "modal";
+    case Coordinates::kEigen: return "eigen";
+  }
+  return "modal";
+}
 
 Coordinates parseCoordinates(const std::string& s) {
   if (s == "angles") return Coordinates::kAngles;
   if (s == "modal") return Coordinates::kModal;
-  throw std::invalid_argument("unknown coordinates '" + s + "' (expected angles or modal)");
+  if (s == "eigen") return Coordinates::kEigen;
+  throw std::invalid_argument("unknown coordinates '" + s + "' (expected angles, modal or eigen)");
 }
 
 const std::array<std::string, 4>& axisNames(Coordinates c) {
   static const std::array<std::string, 4> angles = {"theta1", "theta2", "omega1", "omega2"};
   static const std::array<std::string, 4> modal = {"s", "f", "s_rate", "f_rate"};
-  return c == Coordinates::kAngles ? angles : modal;
+  static const std::array<std::string, 4> eigen = {"mode1", "mode2", "mode3", "mode4"};
+  return c == Coordinates::kAngles ? angles : c == Coordinates::kModal ? modal : eigen;
+}
+
+Eigen::Matrix4d eigenTransform(const BipedModel& model, double trunk_mass,
+                               std::vector<double>* eigenvalues) {
+  AnalyticPlant plant(model);
+  plant.setSchedule(MassSchedule::constant(trunk_mass));
+  plant.reset(0.0, State4::Zero());
+  const LinearModel lin = linearize(plant);
+  Eigen::EigenSolver<Eigen::Matrix4d> es(lin.A);
+  if (es.info() != Eigen::Success)
+    throw InputError("eigen coordinates: no eigen-decomposition of the linearization at " +
+                     io::formatDouble(trunk_mass) + " kg");
+  std::vector<int> order = {0, 1, 2, 3};
+  const auto ev = es.eigenvalues();
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    if (ev[a].real() != ev[b].real()) return ev[a].real() > ev[b].real();
+    return ev[a].imag() > ev[b].imag();
+  });
+  Eigen::Matrix4d V;
+  if (eigenvalues) eigenvalues->clear();
+  for (int k = 0; k < 4; ++k) {
+    const int i = order[k];
+    Eigen::Vector4cd v = es.eigenvectors().col(i);
+    Eigen::Vector4d col;
+    if (std::fabs(ev[i].imag()) < 1e-9 * std::max(1.0, std::abs(ev[i]))) {
+      col = v.real();
+    } else {
+      // A complex pair spans the real and imaginary parts: one each.
+      if (ev[i].imag() > 0) col = v.real();
+      else col = v.imag();
+    }
+    const int big = std::fabs(col[0]) >= std::fabs(col[1]) ? 0 : 1;
+    const double scale = col[big];
+    if (std::fabs(scale) < 1e-12)
+      throw InputError("eigen coordinates: a mode of the linearization at " +
+                       io::formatDouble(trunk_mass) + " kg has no angle part; use modal");
+    V.col(k) = col / scale;
+    if (eigenvalues) eigenvalues->push_back(ev[i].real());
+  }
+  Eigen::FullPivLU<Eigen::Matrix4d> lu(V);
+  if (!lu.isInvertible() || lu.rcond() < 1e-10)
+    throw InputError("eigen coordinates: the linearization at " + io::formatDouble(trunk_mass) +
+                     " kg has no eigenbasis (repeated eigenvalues); use modal");
+  return lu.inverse();
 }
 
 namespace {
@@ -68,9 +130,33 @@ std::vector<double> MassAxisSpec::resolve() const {
   return out;
 }
 
+std::vector<double> MassAxisSpec::centers() const {
+  if (bins > 1) {
+    std::vector<double> c;
+    for (int j = 0; j < bins; ++j) c.push_back(min + (max - min) * (j + 0.5) / bins);
+    return c;
+  }
+  const std::vector<double> e = resolve();
+  if (e.empty()) return {};
+  if (e.size() == 1) return {e[0], e[0]};
+  std::vector<double> c = {e[0] - 0.5 * (e[1] - e[0])};
+  for (size_t j = 1; j < e.size(); ++j) c.push_back(0.5 * (e[j - 1] + e[j]));
+  c.push_back(e.back() + 0.5 * (e.back() - e[e.size() - 2]));
+  return c;
+}
+
 StateGrid::StateGrid(Coordinates c, std::array<std::vector<double>, 4> edges,
-                     std::vector<double> mass_edges)
+                     std::vector<double> mass_edges, std::vector<Eigen::Matrix4d> transforms)
     : coords_(c) {
+  if (c == Coordinates::kEigen) {
+    const size_t want = mass_edges.size() + 1;
+    if (transforms.size() != 1 && transforms.size() != want)
+      throw std::invalid_argument("eigen coordinates need one transform or one per mass bin (" +
+                                  std::to_string(want) + "), got " + std::to_string(transforms.size()));
+    for (const auto& t : transforms)
+      if (!t.allFinite()) throw std::invalid_argument("eigen transform is not finite");
+    transforms_ = std::move(transforms);
+  }
   for (int i = 0; i < 4; ++i) edges_[i] = std::move(edges[i]);
   edges_[4] = std::move(mass_edges);
   cells_ = 1;
@@ -82,23 +168,33 @@ StateGrid::StateGrid(Coordinates c, std::array<std::vector<double>, 4> edges,
   }
 }
 
-std::array<double, 4> StateGrid::coordinates(const State4& x) const {
-  if (coords_ == Coordinates::kAngles) return {x[0], x[1], x[2], x[3]};
-  return {0.5 * (x[0] + x[1]), 0.5 * (x[0] - x[1]), 0.5 * (x[2] + x[3]), 0.5 * (x[2] - x[3])};
+size_t StateGrid::massBin(double trunk_mass) const {
+  const auto& e = edges_[4];
+  return static_cast<size_t>(std::upper_bound(e.begin(), e.end(), trunk_mass) - e.begin());
+}
+
+std::array<double, 4> StateGrid::coordinates(const State4& x, double trunk_mass) const {
+  switch (coords_) {
+    case Coordinates::kAngles: return {x[0], x[1], x[2], x[3]};
+    case Coordinates::kModal:
+      return {0.5 * (x[0] + x[1]), 0.5 * (x[0] - x[1]), 0.5 * (x[2] + x[3]), 0.5 * (x[2] - x[3])};
+    case Coordinates::kEigen: {
+      const Eigen::Matrix4d& T = transforms_.size() == 1 ? transforms_[0] : transforms_[massBin(trunk_mass)];
+      const Eigen::Vector4d z = T * x;
+      return {z[0], z[1], z[2], z[3]};
+    }
+  }
+  return {x[0], x[1], x[2], x[3]};
 }
 
 size_t StateGrid::cell(const State4& x, double trunk_mass) const {
-  const auto c = coordinates(x);
+  const auto c = coordinates(x, trunk_mass);
   size_t idx = 0;
   for (int i = 0; i < 4; ++i) {
     const auto& e = edges_[i];
     idx += stride_[i] * static_cast<size_t>(std::upper_bound(e.begin(), e.end(), c[i]) - e.begin());
   }
-  if (!edges_[4].empty()) {
-    const auto& e = edges_[4];
-    idx += stride_[4] *
-           static_cast<size_t>(std::upper_bound(e.begin(), e.end(), trunk_mass) - e.begin());
-  }
+  if (!edges_[4].empty()) idx += stride_[4] * massBin(trunk_mass);
   return idx;
 }
 

@@ -4,10 +4,12 @@
 // grid owns only bin edges; how the edges were chosen (the paper's Table 1, uniform,
 // geometric) is the business of GridAxisSpec. A cell index is the mixed-radix number
 // of the per-axis bins, axis 0 fastest.
+#include <Eigen/Core>
 #include <array>
 #include <string>
 #include <vector>
 
+#include "model/biped_model.h"
 #include "plant/plant.h"
 
 namespace biped::learn {
@@ -16,10 +18,12 @@ namespace biped::learn {
 enum class Coordinates {
   kAngles,  // (θ1, θ2, ω1, ω2) as measured
   kModal,   // s = (θ1 + θ2)/2, f = (θ1 − θ2)/2 and their rates: lean and knee fold
+  kEigen,   // the modes of the plant linearized at upright, z = V⁻¹ x (see eigenTransform)
 };
 const char* coordinatesName(Coordinates c);
 Coordinates parseCoordinates(const std::string& s);  // throws std::invalid_argument
-// Names of the four axes ("theta1", ... or "s", "f", "s_rate", "f_rate").
+// Names of the four axes ("theta1", ... or "s", "f", "s_rate", "f_rate", or
+// "mode1".."mode4" from the most unstable eigenvalue down).
 const std::array<std::string, 4>& axisNames(Coordinates c);
 
 // How one axis is cut. Either generated (bins > 0) or explicit interior edges.
@@ -45,16 +49,31 @@ struct MassAxisSpec {
   std::vector<double> edges;
   std::vector<double> resolve() const;
   bool enabled() const { return bins > 1 || !edges.empty(); }
+  // A representative mass of every bin (bin centres; outer bins of explicit edges
+  // half a neighbouring width outside).
+  std::vector<double> centers() const;
 };
+
+// The eigen coordinates of `model` carrying `trunk_mass` kg: T = V⁻¹ where the columns
+// of V are the eigenvectors of the linearization at upright (the closed-form twin),
+// ordered by decreasing real part (complex pairs as real and imaginary parts), each
+// scaled so its angle part has max-norm 1: z_i is the amplitude of mode i in rad.
+// Decoupled: near upright ż_i = λ_i z_i + b_i τ. Throws InputError if there is no
+// eigenbasis (repeated eigenvalues).
+Eigen::Matrix4d eigenTransform(const BipedModel& model, double trunk_mass,
+                               std::vector<double>* eigenvalues = nullptr);
 
 class StateGrid {
  public:
   StateGrid() = default;
+  // `transforms`: the eigen coordinates' T, one per mass bin or a single one (ignored
+  // for angles and modal, which have fixed transforms).
   StateGrid(Coordinates c, std::array<std::vector<double>, 4> edges,
-            std::vector<double> mass_edges = {});
+            std::vector<double> mass_edges = {}, std::vector<Eigen::Matrix4d> transforms = {});
 
-  // The four grid coordinates of a state.
-  std::array<double, 4> coordinates(const State4& x) const;
+  // The four grid coordinates of a state (carried with trunk_mass kg).
+  std::array<double, 4> coordinates(const State4& x, double trunk_mass = 0.0) const;
+  const std::vector<Eigen::Matrix4d>& transforms() const { return transforms_; }
   // Cell of a state carried with `trunk_mass` kg, in [0, cells()).
   size_t cell(const State4& x, double trunk_mass) const;
   size_t cells() const { return cells_; }
@@ -72,6 +91,8 @@ class StateGrid {
   std::array<std::vector<double>, 5> edges_;
   std::array<size_t, 5> stride_{};
   size_t cells_ = 1;
+  std::vector<Eigen::Matrix4d> transforms_;  // eigen only
+  size_t massBin(double trunk_mass) const;
 };
 
 }  // namespace biped::learn

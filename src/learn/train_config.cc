@@ -25,47 +25,58 @@ double Schedule::at(double progress) const {
 }
 
 TrainConfig TrainConfig::defaults() {
+  // Measured in docs/README_learn.md: eigen coordinates (fine in the two unstable
+  // modes, coarse in the two stable ones), 11 torque levels, one table for every
+  // trunk mass in [4, 8.5] kg.
   TrainConfig c;
   c.plant = "analytic";
   c.plant_options.substep = 0.002;
-  c.episodes = 20000;
+  c.episodes = 150000;
   c.max_steps = 500;
-  c.coordinates = Coordinates::kModal;
-  c.axes[0] = {16, 0.1, 1.3, {}};   // s
-  c.axes[1] = {16, 0.05, 1.3, {}};  // f
-  c.axes[2] = {16, 1.0, 1.3, {}};   // s rate
-  c.axes[3] = {10, 2.0, 1.3, {}};   // f rate
+  c.coordinates = Coordinates::kEigen;
+  c.axes[0] = {24, 0.1, 1.15, {}};   // fast unstable mode (knee folding), rad
+  c.axes[1] = {24, 0.05, 1.15, {}};  // slow unstable mode (leaning), rad
+  c.axes[2] = {4, 0.06, 1.0, {}};    // slow stable mode
+  c.axes[3] = {4, 0.1, 1.0, {}};     // fast stable mode
   c.ankle_levels = {-10, -4, -2, -1, -0.5, 0, 0.5, 1, 2, 4, 10};
-  c.alpha = {0.2, 0.02, "exponential", 1.0};
-  c.epsilon = {0.1, 0.0, "linear", 0.8};
+  c.alpha = {0.2, 0.05, "exponential", 1.0};
+  c.epsilon = {0.01, 0.0, "linear", 0.8};
   c.gamma = 0.95;
   c.reward = {-1.0, 0.0, 1.0, 0.0, 0.0};
   c.initial = State4(0.05, 0.05, 0.05, 0.05);
   c.random_mass = true;
   c.mass_min = 4.0;
   c.mass_max = 8.5;
-  c.check = {1000, 50, {4.0, 8.5}, true};
+  c.check = {10000, 100, {4.0, 8.5}, true};
+  c.progress_every = 1000;
+  c.checkpoint_every = 10000;
   return c;
 }
 
 TrainConfig TrainConfig::paper() {
-  TrainConfig c;
-  c.plant = "analytic";
+  TrainConfig c = defaults();  // what the paper leaves open stays as in the default
   c.episodes = 14000;
   c.max_steps = 500;
   c.coordinates = Coordinates::kAngles;
-  // Table 1: θ1 6 boxes, θ̇1 3, θ2 3, θ̇2 3 (= 162).
+  // Table 1: θ1 6 boxes, θ2 3, θ̇1 3, θ̇2 3 (= 162).
+  for (auto& a : c.axes) a = GridAxisSpec{};
   c.axes[0].edges = {-0.21, -0.11, 0.0, 0.11, 0.21};
   c.axes[1].edges = {-0.104, 0.104};
   c.axes[2].edges = {-2.09, 2.09};
   c.axes[3].edges = {-1.05, 1.05};
+  c.mass_axis = MassAxisSpec{};
+  c.eigen_masses.clear();
   c.ankle_levels = {-10.0, 10.0};
+  c.knee_levels = {0.0};
   c.alpha = {0.5, 0.5, "constant", 1.0};
   c.epsilon = {0.1, 0.1, "constant", 1.0};
   c.gamma = 0.85;
+  c.lambda = 0.0;
+  c.q_init = 0.0;
   c.reward = {-1.0, 0.0, 0.0, 0.0, 0.0};
   c.random_mass = false;
-  c.check = {0, 50, {}, false};
+  c.check.every = 0;
+  c.check.keep_best = false;
   return c;
 }
 
@@ -133,7 +144,7 @@ TrainConfig readTrainConfig(const YAML::Node& root, const std::string& source,
   {
     FieldReader s = r.child("state", true);
     const std::string coords =
-        s.choice("coordinates", {"angles", "modal"}, coordinatesName(base.coordinates));
+        s.choice("coordinates", {"angles", "modal", "eigen"}, coordinatesName(base.coordinates));
     c.coordinates = parseCoordinates(coords);
     // Changing the coordinates without giving the axes would silently reuse axes
     // cut for other quantities: refuse it.
@@ -161,6 +172,12 @@ TrainConfig readTrainConfig(const YAML::Node& root, const std::string& source,
       m.fail(m.has("edges") ? "edges" : "bins", e.what());
     }
     m.finish();
+    c.eigen_masses = s.numbers("eigen_masses", base.eigen_masses);
+    for (double m : c.eigen_masses)
+      if (!(m > 0)) s.fail("eigen_masses", "every mass must be > 0 kg");
+    const size_t mass_bins = c.mass_axis.resolve().size() + 1;
+    if (c.eigen_masses.size() > 1 && c.eigen_masses.size() != mass_bins)
+      s.fail("eigen_masses", "give one mass or one per mass bin (" + std::to_string(mass_bins) + ")");
     s.finish();
   }
   {
@@ -254,7 +271,7 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
   o << "episodes: " << c.episodes << "\n";
   o << "max_steps: " << c.max_steps << "           # control steps per episode\n";
   o << "state:\n";
-  o << "  coordinates: " << coordinatesName(c.coordinates) << "    # angles | modal\n";
+  o << "  coordinates: " << coordinatesName(c.coordinates) << "    # angles | modal | eigen\n";
   const auto& names = axisNames(c.coordinates);
   for (int i = 0; i < 4; ++i) {
     const auto& a = c.axes[i];
@@ -269,6 +286,7 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
       << ", max: " << f(c.mass_axis.max) << "}\n";
   else if (!c.mass_axis.edges.empty())
     o << "  mass: {edges: " << list(c.mass_axis.edges) << "}\n";
+  if (!c.eigen_masses.empty()) o << "  eigen_masses: " << list(c.eigen_masses) << "   # kg\n";
   o << "actions:                 # N m; the action set is ankle x knee\n";
   o << "  ankle: " << list(c.ankle_levels) << "\n";
   o << "  knee: " << list(c.knee_levels) << "\n";

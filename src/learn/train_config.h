@@ -59,6 +59,10 @@ struct TrainConfig {
   Coordinates coordinates = Coordinates::kModal;
   std::array<GridAxisSpec, 4> axes;
   MassAxisSpec mass_axis;  // optional table dimension: the carried trunk mass
+  // Eigen coordinates: the trunk masses (kg) the linearization is taken at, one per
+  // mass bin or a single one; empty: the mass-bin centres, or without a mass axis the
+  // middle of the training mass range (random_mass) or the model's trunk mass.
+  std::vector<double> eigen_masses;
 
   std::vector<double> ankle_levels;  // N m, the action set is ankle × knee levels
   std::vector<double> knee_levels = {0.0};

@@ -29,10 +29,20 @@ const std::vector<std::string>& progressColumns() {
 
 namespace {
 
-StateGrid gridOf(const TrainConfig& c) {
+StateGrid gridOf(const TrainConfig& c, const BipedModel& model) {
   std::array<std::vector<double>, 4> edges;
   for (int i = 0; i < 4; ++i) edges[i] = c.axes[i].resolve();
-  return StateGrid(c.coordinates, edges, c.mass_axis.resolve());
+  std::vector<Eigen::Matrix4d> transforms;
+  if (c.coordinates == Coordinates::kEigen) {
+    std::vector<double> masses = c.eigen_masses;
+    if (masses.empty()) {
+      if (c.mass_axis.enabled()) masses = c.mass_axis.centers();
+      else if (c.random_mass) masses = {0.5 * (c.mass_min + c.mass_max)};
+      else masses = {model.initialTrunkMass()};
+    }
+    for (double m : masses) transforms.push_back(eigenTransform(model, m));
+  }
+  return StateGrid(c.coordinates, edges, c.mass_axis.resolve(), transforms);
 }
 
 }  // namespace
@@ -41,7 +51,7 @@ Trainer::Trainer(const TrainConfig& config, const BipedModel& model)
     : config_(config), model_(model), model_hash_(modelHashHex(model)) {
   dt_ = config_.dt > 0 ? config_.dt : model_.control_dt;
   plant_ = makePlant(config_.plant, model_, config_.plant_options);
-  table_ = QTable(gridOf(config_), makeActions(config_.ankle_levels, config_.knee_levels),
+  table_ = QTable(gridOf(config_, model_), makeActions(config_.ankle_levels, config_.knee_levels),
                   static_cast<float>(config_.q_init));
   if (config_.failure.violated(State4::Zero()))
     throw InputError("training config: the failure bounds exclude the upright state");
@@ -397,10 +407,13 @@ std::vector<std::unique_ptr<Trainer>> trainSeeds(const TrainConfig& config, cons
         const long every = t.config().checkpoint_every;
         const long chunk = std::max<long>(1, std::min(t.config().progress_every,
                                                       every > 0 ? every : t.config().progress_every));
-        while (!t.done()) {
-          const long next_stop = (t.episode() / chunk + 1) * chunk;
+        const long stop = options.stop_after > 0 ? options.stop_after : t.config().episodes;
+        while (!t.done() && t.episode() < stop) {
+          const long next_stop = std::min(stop, (t.episode() / chunk + 1) * chunk);
           t.run(next_stop);
-          if (every > 0 && !ck.empty() && (t.episode() % every == 0 || t.done()))
+          const bool stopping = t.episode() >= stop;
+          if (!ck.empty() && ((every > 0 && (t.episode() % every == 0 || t.done())) ||
+                              (stopping && options.stop_after > 0)))
             io::writeFileAtomic(ck, t.checkpoint());
           if (options.on_progress) options.on_progress(i, t.episode());
         }

@@ -115,6 +115,9 @@ struct MultiTrainOptions {
   bool resume = false;
   std::function<std::string(size_t)> checkpoint_path;
   std::function<void(size_t, long)> on_progress;
+  // > 0: stop every seed after this many episodes (checkpoint written), as an
+  // interrupted run would; the caller then writes no outputs.
+  long stop_after = 0;
 };
 std::vector<std::unique_ptr<Trainer>> trainSeeds(const TrainConfig& config, const BipedModel& model,
                                                  const std::vector<long>& seeds,

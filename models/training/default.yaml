@@ -1,0 +1,38 @@
+# The project's default training config: the best working tabular Q-learning
+# configuration measured (docs/README_learn.md). `biped train` without --config uses
+# exactly these values (a test keeps this file and the built-in defaults equal).
+#   biped train --model models/paper_biped.yaml --seed 1 --out runs/default
+plant: analytic              # train on the closed-form twin (about 50x cheaper than Simbody)
+plant_options: {substep: 0.002}      # s, RK4 substep of the twin
+dt: 0                        # s; 0: the model's control_dt (0.02)
+episodes: 150000
+max_steps: 500               # 10 s episodes; reaching the end is a truncation, not a failure
+state:
+  # Eigen coordinates: z = V^-1 x, the modes of the plant linearized at upright (at the
+  # middle of the trunk-mass range, 6.25 kg). mode1 is the knee folding (pole ~36 1/s),
+  # mode2 the whole leg leaning (~5 1/s), mode3 and mode4 their stable partners.
+  # Fine where the decision is made, coarse where the state decays by itself.
+  coordinates: eigen
+  mode1: {bins: 24, range: 0.1, ratio: 1.15}   # rad; geometric: fine near 0
+  mode2: {bins: 24, range: 0.05, ratio: 1.15}
+  mode3: {bins: 4, range: 0.06, ratio: 1}
+  mode4: {bins: 4, range: 0.1, ratio: 1}
+actions:
+  # 0 and small levels set the residual cycle (~0.03 rad per N m of the smallest),
+  # the largest the region of attraction.
+  ankle: [-10, -4, -2, -1, -0.5, 0, 0.5, 1, 2, 4, 10]
+  knee: [0]                  # passive knee, as in the paper
+learning:
+  alpha: {start: 0.2, end: 0.05, shape: exponential, over: 1}
+  epsilon: {start: 0.01, end: 0, shape: linear, over: 0.8}
+  gamma: 0.95
+  lambda: 0                  # one-step Q-learning, the paper's update
+  q_init: 0
+reward: {failure: -1, step: 0, angle_cost: 1, rate_cost: 0, torque_cost: 0}
+failure: {theta1: 0.209, theta2: 0.1046}                       # rad, the paper's bounds
+initial: {theta1: 0.05, theta2: 0.05, omega1: 0.05, omega2: 0.05}  # uniform in +-
+trunk_mass: {random: true, min: 4, max: 8.5}                   # kg, new draw every episode
+check: {every: 10000, episodes: 100, masses: [4, 8.5], keep_best: true}
+progress_every: 1000
+checkpoint_every: 10000
+seed: 0                      # train --seed sets it
