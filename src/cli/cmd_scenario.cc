@@ -28,11 +28,14 @@ struct Args {
   int threads = 2;
 };
 
-// --set paths starting with "scenario." go to the scenario file, the rest to the model.
+// --set paths starting with "scenario." go to the scenario file, "plant." to the
+// plant's model only, the rest to --model (and so to the plant too when there is no
+// --plant-model).
 void splitSets(const std::vector<std::string>& all, std::vector<std::string>& model,
-               std::vector<std::string>& scen) {
+               std::vector<std::string>& scen, std::vector<std::string>& plant) {
   for (const auto& s : all) {
     if (s.rfind("scenario.", 0) == 0) scen.push_back(s.substr(9));
+    else if (s.rfind("plant.", 0) == 0) plant.push_back(s.substr(6));
     else model.push_back(s);
   }
 }
@@ -42,11 +45,13 @@ void run(const Args& a) {
     throw InputError("give --policy P or --controller lqr");
   if (a.runs < 0) throw InputError("--runs must be >= 1");
   ModelArgs margs = a.model;
-  std::vector<std::string> scen_sets;
+  std::vector<std::string> scen_sets, plant_sets;
   margs.sets.clear();
-  splitSets(a.model.sets, margs.sets, scen_sets);
+  splitSets(a.model.sets, margs.sets, scen_sets, plant_sets);
   const BipedModel model = margs.load();
-  const BipedModel robot = a.plant_model.empty() ? model : loadModel(a.plant_model, margs.sets);
+  std::vector<std::string> robot_sets = a.plant_model.empty() ? margs.sets : std::vector<std::string>{};
+  robot_sets.insert(robot_sets.end(), plant_sets.begin(), plant_sets.end());
+  const BipedModel robot = loadModel(a.plant_model.empty() ? a.model.path : a.plant_model, robot_sets);
   const scenario::ScenarioSpec spec = scenario::loadScenario(a.scenario, scen_sets);
   const BipedModel plant_model = spec.plantModel(robot);  // validates the mismatch early
   const double dt = spec.dt ? *spec.dt : model.control_dt;
@@ -114,7 +119,8 @@ void setup(CLI::App& root) {
   addModelOptions(cmd, args->model);
   cmd->footer(
       "--set paths starting with 'scenario.' change the scenario file (e.g. --set scenario.duration=3), "
-      "all others the model.");
+      "'plant.' the plant's model only (e.g. --set plant.ankle.damping=0.05: the robot differs from "
+      "what the controller was designed on), all others --model.");
   addPlantOptions(cmd, args->plant, "simbody");
   auto* pol = cmd->add_option("--policy", args->controller.policy, "Trained policy file (policy.qtable)");
   cmd->add_option("--controller", args->controller.spec, "Controller: lqr or none (instead of --policy)")

@@ -1,6 +1,7 @@
 #include "report/html_report.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -89,12 +90,29 @@ std::vector<std::vector<std::string>> readSimpleCsv(const std::string& path) {
   return rows;
 }
 
-// Markdown subset: '#' headings, '|' tables, other lines as paragraphs.
+// `code` spans of an already escaped line.
+std::string inlineCode(const std::string& escaped) {
+  std::string o;
+  bool open = false;
+  for (char c : escaped) {
+    if (c == '`') {
+      o += open ? "</code>" : "<code>";
+      open = !open;
+    } else {
+      o += c;
+    }
+  }
+  if (open) o += "</code>";
+  return o;
+}
+
+// Markdown subset: '#' headings, '|' tables, '- ' lists, `code`, paragraphs of
+// consecutive lines.
 std::string markdownHtml(const std::string& text) {
   std::ostringstream o;
   std::istringstream in(text);
-  std::string line;
-  bool in_table = false, header = true;
+  std::string line, para;
+  bool in_table = false, header = true, in_list = false;
   auto cellsOf = [](const std::string& l) {
     std::vector<std::string> cells;
     std::string t = l;
@@ -108,31 +126,57 @@ std::string markdownHtml(const std::string& text) {
     }
     return cells;
   };
+  auto flushPara = [&] {
+    if (!para.empty()) o << "<p>" << inlineCode(esc(para)) << "</p>\n";
+    para.clear();
+  };
+  auto closeBlocks = [&] {
+    flushPara();
+    if (in_table) { o << "</table>\n"; in_table = false; }
+    if (in_list) { o << "</ul>\n"; in_list = false; }
+  };
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (!line.empty() && line[0] == '|') {
-      const auto cells = cellsOf(line);
-      if (!in_table) { o << "<table>\n"; in_table = true; header = true; }
+    const size_t first = line.find_first_not_of(' ');
+    const std::string body = first == std::string::npos ? "" : line.substr(first);
+    if (!body.empty() && body[0] == '|') {
+      const auto cells = cellsOf(body);
+      if (!in_table) { closeBlocks(); o << "<table>\n"; in_table = true; header = true; }
       if (std::all_of(cells.begin(), cells.end(), [](const std::string& c) {
             return !c.empty() && c.find_first_not_of("-: ") == std::string::npos;
           }))
         continue;
       o << "<tr>";
-      for (auto& c : cells)
-        o << (header ? "<th>" : looksNumeric(c) ? "<td class=\"n\">" : "<td>") << esc(c)
+      for (auto& c : cells) {
+        std::string cell = c;
+        const bool bold = cell.size() > 4 && cell.rfind("**", 0) == 0 && cell.substr(cell.size() - 2) == "**";
+        if (bold) cell = cell.substr(2, cell.size() - 4);
+        o << (header ? "<th>" : looksNumeric(cell) || (!cell.empty() && std::isdigit(static_cast<unsigned char>(cell[0])))
+                                    ? "<td class=\"n\">" : "<td>")
+          << (bold ? "<b>" : "") << inlineCode(esc(cell)) << (bold ? "</b>" : "")
           << (header ? "</th>" : "</td>");
+      }
       o << "</tr>\n";
       header = false;
       continue;
     }
-    if (in_table) { o << "</table>\n"; in_table = false; }
-    if (line.empty()) continue;
+    if (body.rfind("- ", 0) == 0) {
+      if (!in_list) { closeBlocks(); o << "<ul>\n"; in_list = true; }
+      o << "<li>" << inlineCode(esc(body.substr(2))) << "</li>\n";
+      continue;
+    }
+    if (body.empty()) { closeBlocks(); continue; }
     size_t h = 0;
-    while (h < line.size() && line[h] == '#') ++h;
-    if (h > 0) o << "<h4>" << esc(line.substr(std::min(line.size(), h + 1))) << "</h4>\n";
-    else o << "<p>" << esc(line) << "</p>\n";
+    while (h < body.size() && body[h] == '#') ++h;
+    if (h > 0) {
+      closeBlocks();
+      o << "<h4>" << esc(body.substr(std::min(body.size(), h + 1))) << "</h4>\n";
+      continue;
+    }
+    if (in_table || in_list) closeBlocks();
+    para += (para.empty() ? "" : " ") + body;
   }
-  if (in_table) o << "</table>\n";
+  closeBlocks();
   return o.str();
 }
 
