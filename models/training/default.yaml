@@ -5,7 +5,7 @@
 plant: analytic              # train on the closed-form twin (about 50x cheaper than Simbody)
 plant_options: {substep: 0.002}      # s, RK4 substep of the twin
 dt: 0                        # s; 0: the model's control_dt (0.02)
-episodes: 150000
+episodes: 100000
 max_steps: 500               # 10 s episodes; reaching the end is a truncation, not a failure
 state:
   # Eigen coordinates: z = V^-1 x, the modes of the plant linearized at upright (at the

@@ -140,8 +140,9 @@ void setup(CLI::App& root) {
   addModelOptions(cmd, args->model);
   addPlantOptions(cmd, args->plant, "simbody");
   auto* pol = cmd->add_option("--policy", args->controller.policy, "Trained policy.qtable");
-  cmd->add_option("--controller", args->controller.spec, "Controller: lqr, none, or a policy.qtable path")
-      ->excludes(pol);
+  auto* ctl = cmd->add_option("--controller", args->controller.spec,
+                              "Controller: lqr, none, or a policy.qtable path");
+  ctl->excludes(pol);
   addLqrOptions(cmd, args->controller);
   cmd->add_option("--episodes", args->episodes, "Episodes")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the initial states (keep it apart from training seeds)")
@@ -155,8 +156,8 @@ void setup(CLI::App& root) {
   cmd->add_option("--threads", args->threads, "Worker threads")->capture_default_str();
   cmd->add_option("--json", args->json, "Result JSON to write")->required();
   cmd->add_option("--plots", args->plots, "Also write phase portraits of the best episode here");
-  cmd->callback([args] {
-    if (args->controller.policy.empty() && args->controller.spec == "none")
+  cmd->callback([args, ctl] {
+    if (args->controller.policy.empty() && ctl->count() == 0)
       throw InputError("evaluate needs --policy P or --controller lqr|none|P");
     run(*args);
   });

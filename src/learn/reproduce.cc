@@ -119,8 +119,12 @@ void phasePlots(const std::string& dir, const std::string& name, const std::stri
   report::SvgPlot p1("Phase portrait theta1 (paper Fig. 4): " + title, "theta1 [rad]", "omega1 [rad/s]");
   report::SvgPlot p2("Phase portrait theta2 (paper Fig. 5): " + title, "theta2 [rad]", "omega2 [rad/s]");
   for (const auto& [lab, tr] : runs) {
-    report::Series s1{lab, tr.column(1), tr.column(3)};
-    report::Series s2{lab, tr.column(2), tr.column(4)};
+    report::Series s1, s2;
+    s1.label = s2.label = lab;
+    s1.x = tr.column(1);
+    s1.y = tr.column(3);
+    s2.x = tr.column(2);
+    s2.y = tr.column(4);
     if (tr.samples.size() < 10) s1.markers = s2.markers = true;
     p1.add(s1);
     p2.add(s2);
@@ -371,12 +375,21 @@ std::vector<ReproduceRow> reproducePaper(const ReproduceOptions& o) {
        << " random starts |x| <= 0.05" << (a.depth_limited ? " (search depth limited)" : "")
        << " (the step that leaves the bounds counted).\n\n";
   }
-  md << "So the smallest action the paper allows is already too large for one control period: one step "
-        "of +-10 N m throws the 0.5 kg knee to nearly the theta2 bound with a rate of several rad/s, and "
-        "no torque in the next period can stop it before it crosses. Every episode therefore ends within "
-        "two or three steps whatever the learner does; Q-learning's table can only learn that every box "
-        "fails, and its greedy policy balances 0 % of the episodes. The paper's reported limit cycle is "
-        "not reproducible with the model it describes.\n\n";
+  long worst = 0;
+  std::string growth;
+  for (double mass : o.masses) {
+    const PaperAnalysis a = analysePaperSetting(atMass(o.model, mass), mass, dt, levels, bounds, "analytic", 12, 20);
+    worst = std::max({worst, a.longest_from_upright, a.longest_from_random});
+    growth += (growth.empty() ? "x" : " and x") + fmt(a.growth_per_step, 1) + " at " + g(mass) + " kg";
+  }
+  md << "So the smallest action the paper allows is already too large for one control period. With a "
+        "passive knee the ankle torque folds the knee: one step of +-10 N m moves theta1 and theta2 by "
+        "about 0.095 rad in opposite directions, with rates of about 8 rad/s, so theta2 ends next to its "
+        "0.1046 rad bound and still moving away; no torque in the next period can stop it before it "
+        "crosses (left alone the fold grows " << growth << " per step). Every episode "
+        "therefore ends within " << worst << " steps whatever the learner does; the Q-table can only "
+        "learn that every box fails, and its greedy policy balances 0 % of the episodes. The limit cycle "
+        "the paper reports is not reproducible with the model it describes.\n\n";
   md << "What does balance the same plant: actions that include 0 and small torques (the smallest level "
         "sets the residual cycle, about 0.03 rad per N m; the largest the region of attraction), and a "
         "state discretization that resolves the two unstable modes: the **working** rows. LQR, "

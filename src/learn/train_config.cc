@@ -31,7 +31,7 @@ TrainConfig TrainConfig::defaults() {
   TrainConfig c;
   c.plant = "analytic";
   c.plant_options.substep = 0.002;
-  c.episodes = 150000;
+  c.episodes = 100000;
   c.max_steps = 500;
   c.coordinates = Coordinates::kEigen;
   c.axes[0] = {24, 0.1, 1.15, {}};   // fast unstable mode (knee folding), rad

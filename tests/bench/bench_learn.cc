@@ -1,0 +1,68 @@
+// The learner's inner costs: one Q-learning update (two cell lookups in eigen
+// coordinates, a max over the actions, the update), and training episodes on the
+// closed-form twin (the environment step dominates). Counters: environment steps per
+// episode and microseconds per environment step.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+
+#include "learn/rng.h"
+#include "learn/trainer.h"
+#include "model/model_yaml.h"
+
+namespace {
+
+using namespace biped;
+
+BipedModel paper() { return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml"); }
+
+void BM_QLearningUpdate(benchmark::State& st) {
+  learn::TrainConfig cfg = learn::TrainConfig::defaults();
+  cfg.episodes = 1;
+  learn::Trainer t(cfg, paper());
+  learn::QTable q = t.table();  // the default grid and actions
+  std::vector<State4> xs(1024);
+  learn::Rng rng(5);
+  for (auto& x : xs)
+    for (int k = 0; k < 4; ++k) x[k] = rng.uniform(-0.05, 0.05);
+  const size_t na = q.actionCount();
+  size_t i = 0;
+  for (auto _ : st) {
+    const State4& x = xs[i & 1023];
+    const State4& y = xs[(i + 1) & 1023];
+    const size_t s = q.grid().cell(x, 6.0), s2 = q.grid().cell(y, 6.0);
+    const size_t a = i % na;
+    float& v = q.row(s)[a];
+    v += 0.1f * (-0.001f + 0.95f * q.maxValue(s2) - v);
+    benchmark::DoNotOptimize(v);
+    ++i;
+  }
+  st.SetItemsProcessed(st.iterations());
+  st.SetLabel(q.grid().shape() + " cells x " + std::to_string(na) + " actions");
+}
+BENCHMARK(BM_QLearningUpdate);
+
+// One training episode, after `warm` episodes so the table (and the episode length) is
+// past its first failures. arg 0: the paper's config (episodes end within 2 steps);
+// arg 1: the default config.
+void BM_TrainingEpisode(benchmark::State& st) {
+  const bool paper_cfg = st.range(0) == 0;
+  learn::TrainConfig cfg = paper_cfg ? learn::TrainConfig::paper() : learn::TrainConfig::defaults();
+  cfg.episodes = 1000000;
+  cfg.check.every = 0;
+  cfg.check.keep_best = false;
+  cfg.progress_every = 1000000;
+  learn::Trainer t(cfg, paper());
+  t.run(paper_cfg ? 1000 : 30000);
+  const long steps0 = t.envSteps();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto _ : st) benchmark::DoNotOptimize(t.step());
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const long steps = t.envSteps() - steps0;
+  st.counters["steps_per_episode"] = static_cast<double>(steps) / st.iterations();
+  st.counters["us_per_env_step"] = steps > 0 ? 1e6 * sec / steps : 0.0;
+  st.SetLabel(paper_cfg ? "paper config" : "default config after 30000 episodes");
+}
+BENCHMARK(BM_TrainingEpisode)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
