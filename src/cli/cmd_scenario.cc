@@ -87,7 +87,7 @@ void run(const Args& a) {
       "biped scenario " + name + ": controller " + ctl_name + ", plant " + a.plant.kind + ", dt " +
           io::formatDouble(dt) + " s, seed " + std::to_string(first.metrics.seed) +
           (a.runs >= 1 ? " (run 0 of " + std::to_string(a.runs) + ")" : ""));
-  scenario::writeRunPlots(first.trajectory, spec, plant_model, a.out, what);
+  scenario::writeRunPlots(first, spec, plant_model, a.out, what);
   io::writeFileAtomic(io::joinPath(a.out, "scenario.yaml"),
                       scenario::resolvedScenarioYaml(a.scenario, scen_sets));
   io::writeFileAtomic(io::joinPath(a.out, "metrics.json"), metrics.dump(2) + "\n");

@@ -114,6 +114,7 @@ std::string timeSeriesSvg(const TrajectoryData& d, const std::string& what, cons
     a.subtitle("failure bounds |theta1| = " + fmt3(b.theta1) + " rad, |theta2| = " + fmt3(b.theta2) +
                " rad lie outside this view");
   }
+  for (auto& [t, label] : b.events) a.vline(t, label);
   panels.push_back(a);
   if (!d.tau1.empty()) {
     SvgPlot t("Applied joint torque", "time [s]", "torque [N m]");
@@ -125,6 +126,7 @@ std::string timeSeriesSvg(const TrajectoryData& d, const std::string& what, cons
       t.hline(b.torque_limit1, "ankle torque limit").hline(-b.torque_limit1);
     else if (b.torque_limit1 > 0)
       t.subtitle("ankle torque limit +-" + fmt3(b.torque_limit1) + " N m lies outside this view");
+    for (auto& [tt, label] : b.events) t.vline(tt, "");
     panels.push_back(t);
   }
   if (!d.trunk_mass.empty()) {

@@ -4,6 +4,7 @@
 // same way: phase portraits, time series of angles / torque / trunk mass, learning
 // curves from a progress.csv, measured-vs-predicted fits, grouped bar charts.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "report/svg_plot.h"
@@ -27,6 +28,8 @@ struct PlotBounds {
   double torque_limit1 = 0.0;  // 0: no line
   double torque_limit2 = 0.0;
   bool show_angle_bounds = true;
+  // Events marked on the time axes (e.g. pushes): time (s) and label.
+  std::vector<std::pair<double, std::string>> events;
 };
 
 // θ̇ vs θ of link 1 or 2, start and end marked, failure bounds dashed.

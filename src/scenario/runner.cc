@@ -140,6 +140,7 @@ RunResult runScenario(const ScenarioSpec& spec, const BipedModel& controller_mod
   const FailureBounds bounds{spec.fail_theta1, spec.fail_theta2};
 
   RunResult out;
+  for (const auto& p : pushes) out.push_times.push_back(p.start);
   Trajectory& tr = out.trajectory;
   const long steps = std::lround(spec.duration / dt);
   tr.samples.reserve(static_cast<size_t>(steps) + 1);

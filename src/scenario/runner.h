@@ -43,6 +43,7 @@ struct RunMetrics {
 struct RunResult {
   Trajectory trajectory;  // true state, applied torque (step average), carried mass
   RunMetrics metrics;
+  std::vector<double> push_times;  // s, when each of spec.pushes started in this run
 };
 
 // One run. `controller_model` is what the controller was designed on (its phase

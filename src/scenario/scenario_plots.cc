@@ -21,14 +21,16 @@ report::TrajectoryData plotData(const Trajectory& t) {
   return d;
 }
 
-void writeRunPlots(const Trajectory& t, const ScenarioSpec& spec, const BipedModel& plant_model,
+void writeRunPlots(const RunResult& r, const ScenarioSpec& spec, const BipedModel& plant_model,
                    const std::string& dir, const std::string& what) {
   report::PlotBounds b;
   b.theta1 = spec.fail_theta1;
   b.theta2 = spec.fail_theta2;
   b.torque_limit1 = plant_model.ankle.torque_limit;
   b.torque_limit2 = plant_model.knee.torque_limit;
-  report::writeTrajectoryPlots(plotData(t), dir, what, b);
+  for (size_t i = 0; i < spec.pushes.size() && i < r.push_times.size(); ++i)
+    b.events.push_back({r.push_times[i], spec.pushes[i].is_torque ? "torque pulse" : "push"});
+  report::writeTrajectoryPlots(plotData(r.trajectory), dir, what, b);
 }
 
 }  // namespace biped::scenario

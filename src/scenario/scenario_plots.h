@@ -6,14 +6,16 @@
 
 #include "control/trajectory.h"
 #include "report/plots.h"
+#include "scenario/runner.h"
 #include "scenario/scenario_spec.h"
 
 namespace biped::scenario {
 
 report::TrajectoryData plotData(const Trajectory& t);
 
-// Writes DIR/phase_theta1.svg, DIR/phase_theta2.svg and DIR/time_series.svg.
-void writeRunPlots(const Trajectory& t, const ScenarioSpec& spec, const BipedModel& plant_model,
+// Writes DIR/phase_theta1.svg, DIR/phase_theta2.svg and DIR/time_series.svg, the
+// run's pushes marked at the times they happened.
+void writeRunPlots(const RunResult& r, const ScenarioSpec& spec, const BipedModel& plant_model,
                    const std::string& dir, const std::string& what);
 
 }  // namespace biped::scenario
