@@ -134,7 +134,7 @@ TEST(HtmlReport, GathersNumbersAndInlineFiguresWithoutNetwork) {
   const ReportSummary s = buildReport(d);
   EXPECT_EQ(s.path, d + "/report.html");
   EXPECT_EQ(s.sections, 2);
-  EXPECT_EQ(s.figures, 3);  // two phase portraits from trajectory.csv, one learning curve
+  EXPECT_EQ(s.figures, 4);  // phase portraits and time series from trajectory.csv, learning curve
   const std::string html = slurp(s.path);
   EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
   EXPECT_NE(html.find("peak_theta1"), std::string::npos);
