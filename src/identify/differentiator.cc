@@ -1,0 +1,251 @@
+#include "identify/differentiator.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "io/csv.h"
+#include "io/error.h"
+
+namespace biped::identify {
+
+LocalWeights localPolynomialWeights(const std::vector<double>& t, size_t i, double H, int degree,
+                                    const std::vector<uint8_t>* rejected) {
+  const size_t n = t.size();
+  const double tol = 1e-9 * H;
+  LocalWeights lw;
+  size_t lo = i, hi = i;
+  while (lo > 0 && t[i] - t[lo - 1] <= H + tol) --lo;
+  while (hi + 1 < n && t[hi + 1] - t[i] <= H + tol) ++hi;
+  // Near the ends of a log the window is one-sided: widen it to enough samples for the
+  // fit (such rows are marked incomplete and left out of the equation-error fit).
+  const size_t need = static_cast<size_t>(degree) + 2;
+  while (hi - lo + 1 < need && (lo > 0 || hi + 1 < n)) {
+    if (lo == 0) ++hi;
+    else if (hi + 1 == n) --lo;
+    else if (t[i] - t[lo - 1] < t[hi + 1] - t[i]) --lo;
+    else ++hi;
+  }
+  const double Hw = std::max({H, t[i] - t[lo], t[hi] - t[i]});
+  lw.lo = lo;
+  lw.hi = hi;
+  const int m = degree + 1;
+  const size_t len = hi - lo + 1;
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(len), m);
+  Eigen::VectorXd wt(static_cast<Eigen::Index>(len));
+  int used = 0;
+  for (size_t j = lo; j <= hi; ++j) {
+    const auto r = static_cast<Eigen::Index>(j - lo);
+    const double u = (t[j] - t[i]) / Hw;
+    double p = 1.0;
+    for (int k = 0; k < m; ++k, p *= u) A(r, k) = p;
+    wt(r) = (rejected && (*rejected)[j]) ? 0.0 : 1.0;
+    used += wt(r) > 0;
+  }
+  if (used < m + 1)
+    throw InputError("differentiator: only " + std::to_string(used) + " samples within ±" +
+                     io::formatDouble(H) + " s of t = " + io::formatDouble(t[i]) +
+                     " s; a degree-" + std::to_string(degree) +
+                     " fit needs at least " + std::to_string(m + 1) +
+                     " (widen --window or lower --degree)");
+  const Eigen::MatrixXd AtW = A.transpose() * wt.asDiagonal();
+  const Eigen::MatrixXd G = AtW * A;
+  const Eigen::MatrixXd P = G.ldlt().solve(AtW);  // m × len: coefficients from samples
+  const double scale[3] = {1.0, 1.0 / Hw, 2.0 / (Hw * Hw)};
+  for (int k = 0; k < 3; ++k) {
+    lw.w[k].resize(len);
+    for (size_t j = 0; j < len; ++j)
+      lw.w[k][j] = k < m ? P(k, static_cast<Eigen::Index>(j)) * scale[k] : 0.0;
+  }
+  return lw;
+}
+
+double kernelTorque(const std::vector<double>& t, const std::vector<double>& tau,
+                    TorqueTiming timing, size_t i, const LocalWeights& lw, int order) {
+  const std::vector<double>& w = lw.w[order];
+  const size_t lo = lw.lo, hi = lw.hi;
+  auto u = [&](size_t j) { return t[j] - t[i]; };
+  // Kernel value at local time s on interval k (t_k ≤ s ≤ t_{k+1}), from partial sums
+  // of the weights to the right (k ≥ i) or to the left (k < i) of the interval.
+  double total = 0.0;
+  // Left side: prefix sums over j ≤ k.
+  double P0 = 0.0, P1 = 0.0;
+  for (size_t k = lo; k < i; ++k) {
+    P0 += w[k - lo];
+    P1 += w[k - lo] * u(k);
+    const double a = u(k), b = u(k + 1);
+    const double Ka = order == 2 ? P0 * a - P1 : -P0;
+    const double Kb = order == 2 ? P0 * b - P1 : -P0;
+    const double d = b - a;
+    if (timing == TorqueTiming::kZoh)
+      total += d * tau[k] * 0.5 * (Ka + Kb);
+    else
+      total += d * (Ka * tau[k] / 3 + Ka * tau[k + 1] / 6 + Kb * tau[k] / 6 + Kb * tau[k + 1] / 3);
+  }
+  // Right side: suffix sums over j ≥ k + 1.
+  double S0 = 0.0, S1 = 0.0;
+  for (size_t k = hi; k-- > i;) {
+    S0 += w[k + 1 - lo];
+    S1 += w[k + 1 - lo] * u(k + 1);
+    const double a = u(k), b = u(k + 1);
+    const double Ka = order == 2 ? S1 - S0 * a : S0;
+    const double Kb = order == 2 ? S1 - S0 * b : S0;
+    const double d = b - a;
+    if (timing == TorqueTiming::kZoh)
+      total += d * tau[k] * 0.5 * (Ka + Kb);
+    else
+      total += d * (Ka * tau[k] / 3 + Ka * tau[k + 1] / 6 + Kb * tau[k] / 6 + Kb * tau[k + 1] / 3);
+  }
+  return total;
+}
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const size_t m = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(m), v.end());
+  return v[m];
+}
+
+double apply(const std::vector<double>& w, const std::vector<double>& x, size_t lo) {
+  double s = 0.0;
+  for (size_t j = 0; j < w.size(); ++j) s += w[j] * x[lo + j];
+  return s;
+}
+
+double norm(const std::vector<double>& w) {
+  double s = 0.0;
+  for (double v : w) s += v * v;
+  return std::sqrt(s);
+}
+
+// Standardized residuals of x against its local fit, and their robust scale.
+struct Residuals {
+  std::vector<double> z;  // residual / sqrt(1 − leverage) (or the prediction variance)
+  double sigma = 0.0;
+};
+
+Residuals residuals(const std::vector<double>& x, const std::vector<LocalWeights>& W,
+                    const std::vector<uint8_t>& rejected) {
+  Residuals r;
+  const size_t n = x.size();
+  r.z.resize(n);
+  std::vector<double> kept;
+  double rms = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    const LocalWeights& lw = W[i];
+    const double fit = apply(lw.w[0], x, lw.lo);
+    const double h = lw.w[0][i - lw.lo];
+    const double var = rejected[i] ? 1.0 + std::pow(norm(lw.w[0]), 2) : std::max(1e-6, 1.0 - h);
+    r.z[i] = (x[i] - fit) / std::sqrt(var);
+    if (!rejected[i]) kept.push_back(std::fabs(r.z[i]));
+    rms += x[i] * x[i];
+  }
+  r.sigma = std::max(1.4826 * median(kept), 1e-12 * (1.0 + std::sqrt(rms / n)));
+  return r;
+}
+
+}  // namespace
+
+SmoothedLog smoothLog(const MotionLog& log, const DifferentiatorOptions& o) {
+  if (o.degree < 2) throw InputError("differentiator: degree must be at least 2");
+  if (!(o.half_window_s > 0)) throw InputError("differentiator: window must be > 0 s");
+  const size_t n = log.size();
+  const std::vector<double>& t = log.t;
+  const bool have_rates = log.hasVelocities() && o.use_rates != "angles";
+  const std::vector<const std::vector<double>*> channels =
+      have_rates ? std::vector<const std::vector<double>*>{&log.theta1, &log.theta2, &log.omega1,
+                                                           &log.omega2}
+                 : std::vector<const std::vector<double>*>{&log.theta1, &log.theta2};
+
+  SmoothedLog out;
+  std::vector<uint8_t> rejected(n, 0);
+  std::vector<LocalWeights> W(n);
+  auto weights = [&] {
+    for (size_t i = 0; i < n; ++i)
+      W[i] = localPolynomialWeights(t, i, o.half_window_s, o.degree, &rejected);
+  };
+  weights();
+  std::vector<double> sigma(channels.size(), 0.0);
+  const int passes = o.outlier_z > 0 ? std::max(1, o.outlier_passes) : 0;
+  for (int pass = 0; pass < passes; ++pass) {
+    std::vector<uint8_t> next(n, 0);
+    std::vector<double> worst(n, 0.0);
+    for (size_t c = 0; c < channels.size(); ++c) {
+      const Residuals r = residuals(*channels[c], W, rejected);
+      sigma[c] = r.sigma;
+      for (size_t i = 0; i < n; ++i) {
+        const double z = std::fabs(r.z[i]) / r.sigma;
+        worst[i] = std::max(worst[i], z);
+        if (z > o.outlier_z) next[i] = 1;
+      }
+    }
+    // At most 5 % of the rows: beyond that it is not outliers but a bad window or model.
+    size_t count = std::count(next.begin(), next.end(), 1);
+    const size_t cap = n / 20;
+    if (count > cap) {
+      std::vector<double> z = worst;
+      std::nth_element(z.begin(), z.begin() + static_cast<long>(n - cap - 1), z.end());
+      const double cut = z[n - cap - 1];
+      for (size_t i = 0; i < n; ++i) next[i] = worst[i] > cut && next[i];
+    }
+    if (next == rejected) break;
+    rejected = next;
+    weights();
+  }
+  if (passes == 0)
+    for (size_t c = 0; c < channels.size(); ++c) sigma[c] = residuals(*channels[c], W, rejected).sigma;
+  // The noise scale after the last refit.
+  for (size_t c = 0; c < channels.size(); ++c) sigma[c] = residuals(*channels[c], W, rejected).sigma;
+  out.outlier = rejected;
+  out.outliers = static_cast<size_t>(std::count(rejected.begin(), rejected.end(), 1));
+  out.angle_noise[0] = sigma[0];
+  out.angle_noise[1] = sigma[1];
+  if (have_rates) {
+    out.rate_noise[0] = sigma[2];
+    out.rate_noise[1] = sigma[3];
+  }
+
+  // Which path gives the quieter acceleration: σ_θ ||w2|| from angles, σ_ω ||w1|| from rates.
+  if (have_rates) {
+    double via_angles = 0, via_rates = 0;
+    const size_t mid = n / 2;
+    for (int j = 0; j < 2; ++j) {
+      via_angles += out.angle_noise[j] * norm(W[mid].w[2]);
+      via_rates += out.rate_noise[j] * norm(W[mid].w[1]);
+    }
+    out.rates_used = o.use_rates == "rates" || via_rates < via_angles;
+  }
+
+  const std::vector<double>* th[2] = {&log.theta1, &log.theta2};
+  const std::vector<double>* om[2] = {&log.omega1, &log.omega2};
+  const std::vector<double>* tq[2] = {&log.tau1, &log.tau2};
+  for (int j = 0; j < 2; ++j) {
+    out.theta[j].resize(n);
+    out.omega[j].resize(n);
+    out.alpha[j].resize(n);
+    out.tau[j].resize(n);
+  }
+  out.complete.resize(n);
+  const double tol = 1e-9 * o.half_window_s;
+  for (size_t i = 0; i < n; ++i) {
+    const LocalWeights& lw = W[i];
+    for (int j = 0; j < 2; ++j) {
+      out.theta[j][i] = apply(lw.w[0], *th[j], lw.lo);
+      if (out.rates_used) {
+        out.omega[j][i] = apply(lw.w[0], *om[j], lw.lo);
+        out.alpha[j][i] = apply(lw.w[1], *om[j], lw.lo);
+      } else {
+        out.omega[j][i] = apply(lw.w[1], *th[j], lw.lo);
+        out.alpha[j][i] = apply(lw.w[2], *th[j], lw.lo);
+      }
+      out.tau[j][i] = kernelTorque(t, *tq[j], log.timing, i, lw, out.rates_used ? 1 : 2);
+    }
+    out.complete[i] = t[i] - t.front() >= o.half_window_s - tol &&
+                      t.back() - t[i] >= o.half_window_s - tol;
+  }
+  return out;
+}
+
+}  // namespace biped::identify

@@ -1,0 +1,91 @@
+#include "identify/fit_parameters.h"
+
+#include <algorithm>
+#include <sstream>
+
+#include "io/error.h"
+
+namespace biped::identify {
+namespace {
+
+struct Entry {
+  const char* path;
+  Target target;
+  double lower;
+  const char* unit;
+};
+
+// Lower bounds: a passive joint cannot have negative stiffness, damping, friction or
+// rotor inertia; links need positive mass and a centre of mass on the link's side.
+const std::vector<Entry>& table() {
+  static const std::vector<Entry> t = {
+      {"ankle.stiffness", Target::kAnkleStiffness, 0.0, "N m/rad"},
+      {"ankle.damping", Target::kAnkleDamping, 0.0, "N m s/rad"},
+      {"ankle.coulomb", Target::kAnkleCoulomb, 0.0, "N m"},
+      {"ankle.armature", Target::kAnkleArmature, 0.0, "kg m^2"},
+      {"knee.stiffness", Target::kKneeStiffness, 0.0, "N m/rad"},
+      {"knee.damping", Target::kKneeDamping, 0.0, "N m s/rad"},
+      {"knee.coulomb", Target::kKneeCoulomb, 0.0, "N m"},
+      {"knee.armature", Target::kKneeArmature, 0.0, "kg m^2"},
+      {"shank.mass", Target::kShankMass, 1e-6, "kg"},
+      {"shank.com", Target::kShankCom, 0.0, "m"},
+      {"shank.inertia", Target::kShankInertia, 0.0, "kg m^2"},
+      {"trunk.mass", Target::kTrunkMass, 1e-6, "kg"},
+      {"trunk.com", Target::kTrunkCom, 0.0, "m"},
+      {"trunk.inertia", Target::kTrunkInertia, 0.0, "kg m^2"},
+  };
+  return t;
+}
+
+}  // namespace
+
+const std::vector<std::string>& ParameterSet::fittablePaths() {
+  static const std::vector<std::string> paths = [] {
+    std::vector<std::string> p;
+    for (const auto& e : table()) p.push_back(e.path);
+    return p;
+  }();
+  return paths;
+}
+
+ParameterSet ParameterSet::parse(const std::string& list) {
+  ParameterSet ps;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    if (item.empty()) continue;
+    auto it = std::find_if(table().begin(), table().end(),
+                           [&](const Entry& e) { return item == e.path; });
+    if (it == table().end()) {
+      std::string known;
+      for (const auto& e : table()) known += (known.empty() ? "" : ", ") + std::string(e.path);
+      throw InputError("--fit '" + item + "': not a fittable parameter (choose from " + known + ")");
+    }
+    for (const auto& p : ps.params_)
+      if (p.path == item) throw InputError("--fit '" + item + "': listed twice");
+    ps.params_.push_back({it->path, it->target, it->lower, it->unit});
+  }
+  if (ps.params_.empty()) throw InputError("--fit: no parameters given");
+  if (ps.params_.size() > 12) throw InputError("--fit: at most 12 parameters at once");
+  return ps;
+}
+
+bool ParameterSet::fitsTrunkMass() const { return has(Target::kTrunkMass); }
+
+bool ParameterSet::has(Target t) const {
+  return std::any_of(params_.begin(), params_.end(), [&](const FitParameter& p) { return p.target == t; });
+}
+
+std::vector<double> ParameterSet::values(const BipedModel& m) const {
+  std::vector<double> v;
+  for (const auto& p : params_) v.push_back(fieldValue(m, p.path));
+  return v;
+}
+
+void ParameterSet::apply(BipedModel& m, const std::vector<double>& v) const {
+  for (size_t i = 0; i < params_.size(); ++i) *findField(m, params_[i].path) = v[i];
+}
+
+}  // namespace biped::identify
