@@ -4,6 +4,8 @@
 
 #include "io/csv.h"
 #include "io/error.h"
+#include "io/yaml_fields.h"
+#include "learn/train_config.h"
 #include "model/model_yaml.h"
 
 namespace biped::learn {
@@ -63,6 +65,20 @@ PolicyFit checkPolicyFit(const Policy& policy, const std::string& source, const 
           msg += (i ? ", " : " ") + f + " (" + formatDouble(fieldValue(trained, f)) + " -> " +
                  formatDouble(fieldValue(model, f)) + ")";
         }
+      }
+    }
+    // A table trained on random trunk masses covers a range of them: say so.
+    if (parsed && fit.differing_fields == std::vector<std::string>{"trunk.mass"} &&
+        !policy.info.config_yaml.empty()) {
+      try {
+        const TrainConfig c = readTrainConfig(io::parseYaml(policy.info.config_yaml, source), source);
+        if (c.random_mass) {
+          const bool inside = model.trunk.mass >= c.mass_min - 1e-12 && model.trunk.mass <= c.mass_max + 1e-12;
+          msg += "; it was trained on random trunk masses in [" + formatDouble(c.mass_min) + ", " +
+                 formatDouble(c.mass_max) + "] kg, " + (inside ? "which include" : "which do not include") +
+                 " this one";
+        }
+      } catch (const InputError&) {
       }
     }
     fit.warnings.push_back(msg);

@@ -390,10 +390,10 @@ std::vector<ReproduceRow> reproducePaper(const ReproduceOptions& o) {
         "therefore ends within " << worst << " steps whatever the learner does; the Q-table can only "
         "learn that every box fails, and its greedy policy balances 0 % of the episodes. The limit cycle "
         "the paper reports is not reproducible with the model it describes.\n\n";
-  md << "What does balance the same plant: actions that include 0 and small torques (the smallest level "
-        "sets the residual cycle, about 0.03 rad per N m; the largest the region of attraction), and a "
-        "state discretization that resolves the two unstable modes: the **working** rows. LQR, "
-        "continuous in its torque, is the reference.\n\n";
+  md << "What does balance the same plant: torque levels that include 0 and small values next to the "
+        "large ones, and a state discretization that resolves the two unstable modes (the **working** "
+        "rows: the eigen coordinates of the linearized plant). LQR, continuous in its torque, is the "
+        "reference.\n\n";
   md << "## Phase portraits (paper Fig. 4 and 5)\n\n";
   for (double mass : o.masses)
     md << "- " << g(mass) << " kg, paper (0.5, 0.85) / working / LQR side by side: [theta1](fig_m" << g(mass)
