@@ -18,7 +18,7 @@ using testing::runBiped;
 
 // Long enough (a few seconds) that the kill lands mid-run, with frequent checkpoints.
 const std::string kTrainArgs =
-    "train --model models/paper_biped.yaml --seed 5 --set episodes=40000 --set checkpoint_every=500";
+    "train --model models/paper_biped.yaml --seed 5 --set episodes=25000 --set checkpoint_every=500";
 
 TEST(KillResume, SigkillThenResumeGivesTheUninterruptedBytes) {
   const std::string dir = testing::tempDir("killresume");
@@ -40,7 +40,7 @@ TEST(KillResume, SigkillThenResumeGivesTheUninterruptedBytes) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (!exists(out + "/checkpoint.qckpt") && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ::kill(pid, SIGKILL);
   ::system(("pkill -9 -f -- '--out " + out + "' 2>/dev/null").c_str());
   int status = 0;
