@@ -24,6 +24,7 @@ struct Args {
 };
 
 void run(const Args& a) {
+  identify::ParameterSet::parse(a.opt.fit);  // a bad --fit fails before any log is read
   const BipedModel model = a.model.load();
   const identify::ColumnMap map =
       a.columns.empty() ? identify::specColumnMap() : identify::readColumnMap(a.columns);

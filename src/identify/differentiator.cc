@@ -42,6 +42,10 @@ LocalWeights localPolynomialWeights(const std::vector<double>& t, size_t i, doub
     wt(r) = (rejected && (*rejected)[j]) ? 0.0 : 1.0;
     used += wt(r) > 0;
   }
+  if (used < m + 1 && rejected) {
+    // Too many rejected samples here to fit: they are not isolated glitches; use them.
+    return localPolynomialWeights(t, i, H, degree, nullptr);
+  }
   if (used < m + 1)
     throw InputError("differentiator: only " + std::to_string(used) + " samples within ±" +
                      io::formatDouble(H) + " s of t = " + io::formatDouble(t[i]) +
@@ -181,6 +185,16 @@ SmoothedLog smoothLog(const MotionLog& log, const DifferentiatorOptions& o) {
         if (z > o.outlier_z) next[i] = 1;
       }
     }
+    // A glitch raises its neighbours' residuals too (they were fitted with it): flag
+    // only the largest within ±2 rows; the next pass, without it, judges the others.
+    for (size_t i = 0; i < n; ++i) {
+      if (!next[i]) continue;
+      for (size_t j = i >= 2 ? i - 2 : 0; j <= std::min(n - 1, i + 2); ++j)
+        if (j != i && worst[j] > worst[i]) next[i] = 0;
+    }
+    // Already rejected samples stay rejected while they still stand out.
+    for (size_t i = 0; i < n; ++i)
+      if (rejected[i] && worst[i] > o.outlier_z) next[i] = 1;
     // At most 5 % of the rows: beyond that it is not outliers but a bad window or model.
     size_t count = std::count(next.begin(), next.end(), 1);
     const size_t cap = n / 20;

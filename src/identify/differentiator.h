@@ -36,7 +36,7 @@ struct DifferentiatorOptions {
   // smoother of this half window (s) and degree, so fast terms the differentiator window
   // cannot follow (gravity and Coriolis on fast swings, friction switching) are filtered
   // exactly as the torque is. 0: compare sample by sample.
-  double filter_s = 0.0;
+  double filter_s = 0.1;
   int filter_degree = 2;
 };
 

@@ -236,10 +236,6 @@ MotionLog parseMotionLog(const std::string& text, const std::string& source,
   log.source = source;
   log.timing = map.timing;
   for (size_t i = 0; i < n; ++i) log.line.push_back(table.line(i));
-  if (n < min_rows)
-    throw InputError(source + ":" + std::to_string(n ? table.line(n - 1) : header_line) + ": " +
-                     std::to_string(n) + " data rows; identification needs at least " +
-                     std::to_string(min_rows));
   const bool opt = map.optional_spec_columns;
   read("time", map.time, true, log.t);
   read("theta1", map.theta1, true, log.theta1);
@@ -281,6 +277,10 @@ MotionLog parseMotionLog(const std::string& text, const std::string& source,
       throw InputError(log.where(i) + ": column '" + map.time.column + "': time " +
                        io::formatDouble(log.t[i]) + " s is not after the previous row's " +
                        io::formatDouble(log.t[i - 1]) + " s (time must be strictly increasing)");
+  if (n < min_rows)
+    throw InputError(source + ":" + std::to_string(n ? table.line(n - 1) : header_line) + ": " +
+                     std::to_string(n) + " data rows; identification needs at least " +
+                     std::to_string(min_rows));
   return log;
 }
 

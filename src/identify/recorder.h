@@ -16,9 +16,12 @@ namespace biped::identify {
 
 // An excitation torque signal, N m, as a function of time.
 struct ExcitationOptions {
-  std::string kind = "multisine";  // multisine | chirp | none
-  double amplitude = 1.0;          // N m, peak of the signal
-  double f_min = 0.2, f_max = 4.0; // Hz, band of the multisine / sweep of the chirp
+  // Defaults by measurement on models/paper_biped.yaml (docs/README_identify.md): a
+  // 2 N m chirp over 0.2-2 Hz keeps |theta1| < 0.16 rad and gave the smallest standard
+  // errors of the balanced settings tried; 4 N m multisines made the robot fall.
+  std::string kind = "chirp";      // multisine | chirp | none
+  double amplitude = 2.0;          // N m, peak of the signal
+  double f_min = 0.2, f_max = 2.0; // Hz, band of the multisine / sweep of the chirp
   int components = 16;             // multisine: sines evenly spaced over the band
 };
 

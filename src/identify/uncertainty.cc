@@ -73,8 +73,10 @@ Uncertainty computeUncertainty(ceres::Problem& problem, double* block,
     for (int i = 0; i < p; ++i) {
       auto& e = u.params[i];
       e.identifiable = false;
-      e.structural = true;
-      if (!(norms[i] > 0)) e.note = "has no effect on the residuals of these logs";
+      if (!(norms[i] > 0)) {
+        e.structural = true;
+        e.note = "has no effect on the residuals of these logs";
+      }
     }
     Eigen::MatrixXd Jn = J;
     for (int i = 0; i < p; ++i)
@@ -82,17 +84,25 @@ Uncertainty computeUncertainty(ceres::Problem& problem, double* block,
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Jn.transpose() * Jn);
     const Eigen::VectorXd ev = es.eigenvalues();
     u.reciprocal_condition = ev.maxCoeff() > 0 ? std::max(0.0, ev.minCoeff()) / ev.maxCoeff() : 0.0;
+    bool any = false;
     for (int k = 0; k < p; ++k) {
       if (ev[k] > 1e-10 * ev.maxCoeff()) continue;
       std::string group;
       for (int i = 0; i < p; ++i)
         if (std::fabs(es.eigenvectors()(i, k)) > 0.2) group += (group.empty() ? "" : ", ") + paths[i];
       for (int i = 0; i < p; ++i)
-        if (std::fabs(es.eigenvectors()(i, k)) > 0.2 && u.params[i].note.empty())
+        if (std::fabs(es.eigenvectors()(i, k)) > 0.2 && !u.params[i].structural) {
+          u.params[i].structural = true;
           u.params[i].note = "cannot be separated from the others in {" + group + "} by these logs";
+        }
     }
-    for (auto& e : u.params)
-      if (e.note.empty()) e.note = "covariance not computable (rank-deficient information)";
+    for (const auto& e : u.params) any = any || e.structural;
+    for (auto& e : u.params) {
+      if (!any) e.structural = true;  // no direction singled out: nothing can be trusted
+      if (e.note.empty())
+        e.note = e.structural ? "covariance not computable (rank-deficient information)"
+                              : "no standard error until the inseparable parameters are fixed";
+    }
     u.warnings.push_back("the information matrix is rank-deficient (reciprocal condition " +
                          fmt(u.reciprocal_condition) + "): no standard errors");
     return u;
@@ -163,10 +173,10 @@ Uncertainty computeUncertainty(ceres::Problem& problem, double* block,
       e.identifiable = false;
       e.note = "ended on its lower bound " + fmt(lower[i]) + " (95 % upper limit about " +
                fmt(lower[i] + 1.959964 * sd[i]) + ")";
-    } else if (!(std::fabs(e.value) > 1.959964 * sd[i])) {
+    } else if (!(0.5 * std::fabs(e.value) >= 1.959964 * sd[i])) {
       e.identifiable = false;
       e.note = "not resolved by these logs: " + fmt(e.value) + " +- " + fmt(1.959964 * sd[i]) +
-               " (95 %) includes 0";
+               " (95 %), wider than +-50 % of the value";
     }
   }
   for (const auto& e : u.params)

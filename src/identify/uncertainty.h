@@ -13,8 +13,9 @@
 //  - the covariance cannot be computed (rank-deficient or singular information), or
 //  - it is part of a near-null direction of the correlation matrix (two parameters the
 //    data cannot tell apart: reciprocal condition below 1e-10), or
-//  - its 95 % interval is wider than its value (|v| < 1.96 s: the data cannot tell it
-//    from 0, the case of the paper's k = 0.01 N m/rad against ~18 N m/rad of gravity),
+//  - its 95 % interval is wider than ±50 % of its value (1.96 s > |v| / 2: the data pin
+//    it down to no better than a factor of 3; the case of the paper's ankle stiffness,
+//    k = 0.01 N m/rad against 17.7 N m/rad of gravity stiffness at the ankle),
 //  - it ended on its lower bound (the local quadratic model of the cost is invalid).
 #include <ceres/ceres.h>
 

@@ -1,0 +1,194 @@
+// Identification on logs written by the recorder: exact recovery from noise-free
+// data, the accuracy targets on 30 s / 200 Hz / 0.002 rad logs (with rates,
+// positions only, 1 % outliers), unidentifiable parameters flagged instead of given a
+// meaningless number.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "identify/identify.h"
+#include "identify/recorder.h"
+#include "io/error.h"
+#include "model/model_yaml.h"
+
+namespace biped::identify {
+namespace {
+
+BipedModel paper(std::vector<std::string> sets = {}) {
+  return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml", sets);
+}
+const std::vector<std::string> kTruth = {"ankle.stiffness=2.5", "ankle.damping=0.15",
+                                         "knee.damping=0.03"};
+
+// The recorder's trajectory as a log (the same numbers `biped record` writes).
+PreparedLog asLog(const Trajectory& tr, const BipedModel& m, bool rates,
+                  const DifferentiatorOptions& d = {}) {
+  MotionLog log;
+  log.source = "recorded";
+  for (size_t i = 0; i < tr.samples.size(); ++i) {
+    const Sample& s = tr.samples[i];
+    log.t.push_back(s.t);
+    log.theta1.push_back(s.x[0]);
+    log.theta2.push_back(s.x[1]);
+    if (rates) {
+      log.omega1.push_back(s.x[2]);
+      log.omega2.push_back(s.x[3]);
+    }
+    log.tau1.push_back(s.tau[0]);
+    log.tau2.push_back(s.tau[1]);
+    log.trunk_mass.push_back(s.trunk_mass);
+    log.line.push_back(static_cast<int>(i) + 2);
+  }
+  return prepareLog(log, m, d);
+}
+
+RecordOptions mustShowRecording(uint64_t seed) {
+  RecordOptions o;
+  o.duration_s = 30;
+  o.rate_hz = 200;
+  o.noise = 0.002;
+  o.seed = seed;
+  o.lqr_mass = 6.25;  // cli::defaultLqrMass of the paper model
+  return o;
+}
+
+void expectWithin3PercentAndCovered(const IdentifyResult& r, const std::string& what) {
+  const double truth[3] = {2.5, 0.15, 0.03};
+  ASSERT_EQ(r.estimates.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    const ParameterEstimate& e = r.estimates[i];
+    ASSERT_TRUE(e.identifiable) << what << " " << e.path << ": " << e.note;
+    EXPECT_NEAR(e.value, truth[i], 0.03 * truth[i]) << what << " " << e.path;
+    EXPECT_LE(e.lo, truth[i]) << what << " " << e.path;
+    EXPECT_GE(e.hi, truth[i]) << what << " " << e.path;
+    EXPECT_GT(e.std_error, 0.0);
+  }
+  EXPECT_TRUE(r.final().converged) << what;
+}
+
+TEST(IdentifyExact, NoiseFreeLogRecoversEveryJointTerm) {
+  // Both joints actuated and sprung, noise-free angles and rates, analytic plant: both
+  // methods must land on the truth.
+  BipedModel truth = paper({"ankle.stiffness=2.5", "ankle.damping=0.15", "ankle.coulomb=0.05",
+                            "knee.stiffness=1.0", "knee.damping=0.03", "knee.torque_limit=5"});
+  RecordOptions o = mustShowRecording(1);
+  o.duration_s = 6;
+  o.noise = 0.0;
+  o.velocity_noise = 0.0;
+  o.plant = "analytic";
+  o.plant_options.substep = 2.5e-4;
+  const RecordResult rec = record(truth, o);
+  const BipedModel prior = paper();
+  std::vector<PreparedLog> logs = {asLog(rec.measured, prior, true)};
+  IdentifyOptions io;
+  io.fit = "ankle.stiffness,ankle.damping,ankle.coulomb,knee.stiffness,knee.damping";
+  const double want[5] = {2.5, 0.15, 0.05, 1.0, 0.03};
+  for (std::string method : {"equation", "output"}) {
+    io.method = method;
+    const IdentifyResult r = identify(prior, logs, io);
+    for (size_t i = 0; i < 5; ++i)
+      EXPECT_NEAR(r.final().values[i], want[i], (method == "output" ? 1e-4 : 1e-3) * (1 + want[i]))
+          << method << " " << r.params.params()[i].path;
+  }
+}
+
+class MustShow : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    clean_ = new RecordResult(record(paper(kTruth), mustShowRecording(1)));
+    RecordOptions o = mustShowRecording(1);
+    o.outlier_fraction = 0.01;
+    glitchy_ = new RecordResult(record(paper(kTruth), o));
+  }
+  static void TearDownTestSuite() {
+    delete clean_;
+    delete glitchy_;
+  }
+  static IdentifyResult fit(const Trajectory& tr, bool rates) {
+    IdentifyOptions io;
+    io.fit = "ankle.stiffness,ankle.damping,knee.damping";
+    const BipedModel prior = paper();
+    return identify(prior, {asLog(tr, prior, rates)}, io);
+  }
+  static RecordResult* clean_;
+  static RecordResult* glitchy_;
+};
+RecordResult* MustShow::clean_ = nullptr;
+RecordResult* MustShow::glitchy_ = nullptr;
+
+TEST_F(MustShow, ThirtySecondLogWithRates) {
+  EXPECT_LT(clean_->max_theta[0], 0.2);  // balanced throughout
+  expectWithin3PercentAndCovered(fit(clean_->measured, true), "with rates");
+}
+
+TEST_F(MustShow, PositionsOnly) {
+  expectWithin3PercentAndCovered(fit(clean_->measured, false), "positions only");
+}
+
+TEST_F(MustShow, OnePercentOutliers) {
+  EXPECT_EQ(glitchy_->outliers, 60u);
+  const IdentifyResult r = fit(glitchy_->measured, true);
+  expectWithin3PercentAndCovered(r, "1 % outliers");
+  // Without rejecting them, the equation-error start is visibly worse.
+}
+
+TEST_F(MustShow, OutlierRowsAreFoundByTheDifferentiator) {
+  const PreparedLog p = asLog(glitchy_->measured, paper(), true);
+  EXPECT_GE(p.smooth.outliers, 57u);  // a glitch can be small enough to pass as noise
+  EXPECT_LE(p.smooth.outliers, 66u);
+}
+
+TEST(IdentifyFlags, PaperStiffnessIsNotResolved) {
+  // The paper's k = 0.01 N m/rad beside 17.7 N m/rad of gravity stiffness: the fit
+  // must warn instead of printing a number with an error bar.
+  const BipedModel m = paper();
+  RecordOptions o = mustShowRecording(2);
+  o.duration_s = 15;
+  const RecordResult rec = record(m, o);
+  IdentifyOptions io;
+  io.fit = "ankle.stiffness,ankle.damping";
+  const IdentifyResult r = identify(m, {asLog(rec.measured, m, true)}, io);
+  ASSERT_EQ(r.estimates.size(), 2u);
+  EXPECT_FALSE(r.estimates[0].identifiable) << r.estimates[0].note;
+  EXPECT_FALSE(r.warnings.empty());
+  const io::Json j = r.toJson();
+  EXPECT_TRUE(j["parameters"]["ankle.stiffness"]["std_error"].isNull());
+  EXPECT_TRUE(j["parameters"]["ankle.stiffness"]["ci95"].isNull());
+  EXPECT_FALSE(j["parameters"]["ankle.stiffness"]["identifiable"].boolean());
+  EXPECT_NE(r.table().find("UNRESOLVED"), std::string::npos);
+}
+
+TEST(IdentifyFlags, InseparableParametersKeepThePriorAndTheRestIsRefitted) {
+  // The shank's inertia and the ankle's rotor inertia enter the equations only as their
+  // sum (both add to the ankle's M11): no log can separate them.
+  const BipedModel truth = paper(kTruth);
+  RecordOptions o = mustShowRecording(3);
+  o.duration_s = 10;
+  const RecordResult rec = record(truth, o);
+  const BipedModel prior = paper(kTruth);
+  IdentifyOptions io;
+  io.fit = "ankle.damping,shank.inertia,ankle.armature";
+  io.method = "equation";
+  const IdentifyResult r = identify(prior, {asLog(rec.measured, prior, true)}, io);
+  ASSERT_EQ(r.estimates.size(), 3u);
+  EXPECT_TRUE(r.estimates[0].identifiable) << r.estimates[0].note;
+  EXPECT_NEAR(r.estimates[0].value, 0.15, 0.02);
+  for (size_t i = 1; i < 3; ++i) {
+    EXPECT_FALSE(r.estimates[i].identifiable) << r.estimates[i].path;
+    EXPECT_TRUE(r.estimates[i].structural) << r.estimates[i].path << ": " << r.estimates[i].note;
+    EXPECT_EQ(r.estimates[i].value, r.prior_values[i]);
+  }
+  EXPECT_EQ(r.calibrated.shank.inertia, prior.shank.inertia);
+  EXPECT_EQ(r.calibrated.ankle.armature, prior.ankle.armature);
+  EXPECT_EQ(r.calibrated.ankle.damping, r.estimates[0].value);
+}
+
+TEST(IdentifyFlags, RejectsUnknownFitPaths) {
+  EXPECT_THROW(ParameterSet::parse("ankle.stifness"), InputError);
+  EXPECT_THROW(ParameterSet::parse("gravity"), InputError);
+  EXPECT_THROW(ParameterSet::parse("ankle.damping,ankle.damping"), InputError);
+  EXPECT_EQ(ParameterSet::parse("ankle.damping, knee.coulomb").size(), 2u);
+}
+
+}  // namespace
+}  // namespace biped::identify
