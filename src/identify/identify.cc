@@ -277,12 +277,27 @@ void writeReport(const IdentifyResult& r, const std::vector<PreparedLog>& logs, 
   io::writeFileAtomic(io::joinPath(dir, "ceres_summary.txt"), summary);
   if (logs.empty()) return;
   const PreparedLog& L = logs.front();
-  const TorquePrediction tp = predictTorques(r.calibrated, L);
-  const TorquePrediction t0 = predictTorques(r.prior, L);
+  // The first 5 s of the first log: enough to see the fit, small enough to open.
+  const double t_end = L.log.t.front() + 5.0;
+  auto head = [&](std::vector<double>& t, std::vector<double>* ys[], int k) {
+    size_t n = 0;
+    while (n < t.size() && !(t[n] > t_end)) ++n;
+    t.resize(n);
+    for (int i = 0; i < k; ++i) ys[i]->resize(n);
+  };
+  TorquePrediction tp = predictTorques(r.calibrated, L);
+  TorquePrediction t0 = predictTorques(r.prior, L);
+  {
+    std::vector<double>* a[4] = {&tp.measured[0], &tp.measured[1], &tp.predicted[0], &tp.predicted[1]};
+    std::vector<double>* b[4] = {&t0.measured[0], &t0.measured[1], &t0.predicted[0], &t0.predicted[1]};
+    head(tp.t, a, 4);
+    head(t0.t, b, 4);
+  }
   const char* names[2] = {"tau1 (ankle)", "tau2 (knee)"};
-  report::SvgPlot fit("Measured vs predicted torque, " + L.log.source, "time [s]", "torque [N m]");
-  report::SvgPlot res("Torque residual (measured - predicted), " + L.log.source, "time [s]",
-                      "residual [N m]");
+  report::SvgPlot fit("Measured vs predicted torque, first 5 s of " + L.log.source, "time [s]",
+                      "torque [N m]");
+  report::SvgPlot res("Torque residual (measured - predicted), first 5 s of " + L.log.source,
+                      "time [s]", "residual [N m]");
   for (int j = 0; j < 2; ++j) {
     const bool known = j == 0 ? L.log.tau1_known : L.log.tau2_known;
     if (!known) continue;
@@ -291,7 +306,7 @@ void writeReport(const IdentifyResult& r, const std::vector<PreparedLog>& logs, 
       e[i] = tp.measured[j][i] - tp.predicted[j][i];
       e0[i] = t0.measured[j][i] - t0.predicted[j][i];
     }
-    fit.add({std::string(names[j]) + " measured (kernel-filtered)", tp.t, tp.measured[j], ""});
+    fit.add({std::string(names[j]) + " measured (filtered)", tp.t, tp.measured[j], ""});
     fit.add({std::string(names[j]) + " predicted, calibrated", tp.t, tp.predicted[j], "", false, true});
     res.add({std::string(names[j]) + ", calibrated model", tp.t, e, ""});
     res.add({std::string(names[j]) + ", prior model", tp.t, e0, "", false, true});
@@ -299,8 +314,18 @@ void writeReport(const IdentifyResult& r, const std::vector<PreparedLog>& logs, 
   fit.write(io::joinPath(dir, "torque_fit.svg"));
   res.write(io::joinPath(dir, "torque_residuals.svg"));
   if (r.has_output) {
-    const AnglePrediction ap = predictAngles(r.calibrated, L, r.output_options, &r.output.segment_states);
-    report::SvgPlot a("Measured vs simulated angles (output error segments), " + L.log.source,
+    AnglePrediction ap = predictAngles(r.calibrated, L, r.output_options, &r.output.segment_states);
+    {
+      size_t n = 0;  // NaN separators between segments count as inside the window
+      while (n < ap.t.size() && !(ap.t[n] > t_end)) ++n;
+      ap.t.resize(n);
+      for (int j = 0; j < 2; ++j) {
+        ap.measured[j].resize(n);
+        ap.predicted[j].resize(n);
+      }
+    }
+    report::SvgPlot a("Measured vs simulated angles (output-error segments), first 5 s of " +
+                          L.log.source,
                       "time [s]", "angle [rad]");
     a.add({"theta1 measured", ap.t, ap.measured[0], "", true});
     a.add({"theta1 simulated", ap.t, ap.predicted[0], ""});
