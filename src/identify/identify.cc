@@ -197,7 +197,6 @@ std::string IdentifyResult::table() const {
                 has_equation && has_output ? "both (equation error, then output error)" : f.method.c_str(),
                 (has_equation ? equation.seconds : 0.0) + (has_output ? output.seconds : 0.0));
   s += buf;
-  for (const auto& w : warnings) s += "WARNING: " + w + "\n";
   return s;
 }
 

@@ -34,7 +34,7 @@ struct IdentifyResult {
 
   const FitResult& final() const { return has_output ? output : equation; }
   io::Json toJson() const;
-  std::string table() const;
+  std::string table() const;  // the parameters, as in identify.json (warnings apart)
 };
 
 IdentifyResult identify(const BipedModel& model, const std::vector<PreparedLog>& logs,
