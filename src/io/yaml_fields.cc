@@ -11,6 +11,14 @@
 namespace biped::io {
 
 namespace {
+// Nodes set by --set carry marks of their own one-line document; messages about them
+// say "(from --set)" instead of a line of the file.
+thread_local std::vector<YAML::Node> t_override_nodes;
+bool fromOverride(const YAML::Node& n) {
+  for (const auto& o : t_override_nodes)
+    if (o.is(n)) return true;
+  return false;
+}
 std::string lineOf(const YAML::Mark& m) {
   if (m.line < 0) return "";
   return ":" + std::to_string(m.line + 1);
@@ -34,6 +42,7 @@ YAML::Node parseYaml(const std::string& text, const std::string& source,
   }
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw InputError(source + ": expected a YAML mapping at the top level");
+  t_override_nodes.clear();
   for (const auto& o : overrides) applyOverride(root, o, source);
   return root;
 }
@@ -74,6 +83,7 @@ void applyOverride(YAML::Node& root, const std::string& assignment, const std::s
     chain.push_back(next);
   }
   chain.back()[keys.back()] = parsed;
+  t_override_nodes.push_back(chain.back()[keys.back()]);
 }
 
 FieldReader::FieldReader(const YAML::Node& node, std::string source, std::string prefix)
@@ -98,6 +108,7 @@ bool FieldReader::has(const std::string& key) const {
 
 std::string FieldReader::where(const std::string& key) const {
   YAML::Node n = node(key);
+  if (n.IsDefined() && fromOverride(n)) return source_ + ": key '" + path(key) + "' (from --set)";
   std::string line = n.IsDefined() ? lineOf(n.Mark()) : lineOf(node_.Mark());
   return source_ + line + ": key '" + path(key) + "'";
 }
