@@ -1,6 +1,6 @@
 #!/bin/bash
 # Regenerates the example logs and fitted results in calibration/ with the commands of
-# docs/README_identify.md. Usage: calibration/reproduce.sh (from anywhere; needs build/biped).
+# README.md, "Identifying joint parameters". Usage: calibration/reproduce.sh (from anywhere; needs build/biped).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${BIPED:-build/biped}

@@ -48,7 +48,7 @@ struct ColumnMap {
 
 // The SPEC.md columns, read as they are.
 ColumnMap specColumnMap();
-// Reads a column map YAML (schema in docs/README_identify.md); InputError names the
+// Reads a column map YAML (schema in README.md, "Identifying joint parameters"); InputError names the
 // map file, line and key on anything wrong (unknown key or unit, bad sign, ...).
 ColumnMap readColumnMap(const std::string& path);
 ColumnMap parseColumnMap(const std::string& text, const std::string& source);

@@ -16,7 +16,7 @@ namespace biped::identify {
 
 // An excitation torque signal, N m, as a function of time.
 struct ExcitationOptions {
-  // Defaults by measurement on models/paper_biped.yaml (docs/README_identify.md): a
+  // Defaults by measurement on models/paper_biped.yaml (README.md, "Identifying joint parameters"): a
   // 2 N m chirp over 0.2-2 Hz keeps |theta1| < 0.16 rad and gave the smallest standard
   // errors of the balanced settings tried; 4 N m multisines made the robot fall.
   std::string kind = "chirp";      // multisine | chirp | none

@@ -25,7 +25,7 @@ double Schedule::at(double progress) const {
 }
 
 TrainConfig TrainConfig::defaults() {
-  // Measured in docs/README_learn.md: eigen coordinates (fine in the two unstable
+  // Measured in README.md, "What makes it work": eigen coordinates (fine in the two unstable
   // modes, coarse in the two stable ones), 11 torque levels, one table for every
   // trunk mass in [4, 8.5] kg.
   TrainConfig c;

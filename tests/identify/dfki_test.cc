@@ -92,7 +92,7 @@ TEST(DfkiHeldOut, FrictionFittedOnOneLogPredictsTheOthersNoWorseThanModel2) {
   IdentifyOptions o;
   o.fit = "ankle.damping,ankle.coulomb,knee.damping,knee.coulomb";
   o.method = "equation";
-  o.differentiator.half_window_s = 0.05;  // docs/README_identify.md: window and filter
+  o.differentiator.half_window_s = 0.05;  // README.md, "Identifying joint parameters": window and filter
   o.differentiator.filter_s = 0.15;
   std::vector<PreparedLog> train = {prepareLog(readMotionLog(kLogs[0], map), prior, o.differentiator)};
   std::vector<PreparedLog> held = {prepareLog(readMotionLog(kLogs[1], map), prior, o.differentiator),
