@@ -12,9 +12,10 @@ using namespace biped;
 void BM_TrainSeeds(benchmark::State& st) {
   const BipedModel m = loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml");
   learn::TrainConfig cfg = learn::TrainConfig::defaults();
-  cfg.episodes = 3000;
-  cfg.check.every = 0;
-  const std::vector<long> seeds = {1, 2, 3, 4};
+  // A real workload (late episodes run the full 10 s): with a few thousand short
+  // episodes the fixed costs and the uneven seeds hide the scaling.
+  cfg.episodes = 30000;
+  const std::vector<long> seeds = {1, 2};
   learn::MultiTrainOptions opt;
   opt.threads = static_cast<int>(st.range(0));
   long steps = 0;
@@ -23,8 +24,8 @@ void BM_TrainSeeds(benchmark::State& st) {
     for (auto& t : trainers) steps += t->envSteps();
   }
   st.SetItemsProcessed(steps);  // environment steps per second
-  st.SetLabel(std::to_string(st.range(0)) + " thread(s), 4 seeds x 3000 episodes");
+  st.SetLabel(std::to_string(st.range(0)) + " thread(s), 2 seeds x 30000 episodes");
 }
-BENCHMARK(BM_TrainSeeds)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_TrainSeeds)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
