@@ -264,7 +264,7 @@ void putFloats(std::string& s, const std::vector<float>& v) {
   putU64(s, v.size());
   const size_t at = s.size();
   s.resize(at + 4 * v.size());
-  std::memcpy(&s[at], v.data(), 4 * v.size());  // little-endian hosts only (x86, arm64)
+  if (!v.empty()) std::memcpy(&s[at], v.data(), 4 * v.size());  // little-endian hosts only
 }
 
 std::string num(double v) { return io::formatDouble(v); }
@@ -330,7 +330,7 @@ void Trainer::restore(const std::string& s, const std::string& source) {
     at += 8;
     if (at + 4 * n > s.size() - 8) fail("truncated checkpoint");
     v.resize(n);
-    std::memcpy(v.data(), &s[at], 4 * n);
+    if (n) std::memcpy(v.data(), &s[at], 4 * n);
     at += 4 * n;
   };
   std::vector<float> values, best;
