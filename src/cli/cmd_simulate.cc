@@ -94,8 +94,10 @@ void run(const Args& a) {
               max1, max2, xf[0], xf[1], xf[2], xf[3]);
   if (!a.plots.empty()) {
     writePlots(tr, a.plots, what);
+    std::string dir = a.plots;
+    while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
     std::printf("plots in %s/ (phase_theta1.svg, phase_theta2.svg, angles.svg, torque_mass.svg)\n",
-                a.plots.c_str());
+                dir.c_str());
   }
 }
 
