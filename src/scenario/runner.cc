@@ -37,7 +37,7 @@ struct ActivePush {
 // j steps ago), then a first-order lag with time constant `lag`.
 class Actuator {
  public:
-  Actuator(double delay, double lag, double dt) : lag_(lag), dt_(dt) {
+  Actuator(double delay, double lag, double dt) : lag_(lag) {
     whole_ = static_cast<long>(std::floor(delay / dt + 1e-9));
     frac_ = delay - whole_ * dt;
     if (frac_ < 1e-9) frac_ = 0.0;
@@ -68,7 +68,7 @@ class Actuator {
   }
 
  private:
-  double lag_, dt_;
+  double lag_;
   long whole_ = 0;
   double frac_ = 0.0;
   std::deque<Torque2> history_;
