@@ -1,12 +1,9 @@
 #include "learn/evaluator.h"
 
-#include <atomic>
 #include <cmath>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 #include "io/error.h"
+#include "io/parallel.h"
 #include "learn/rng.h"
 #include "model/mass_schedule.h"
 
@@ -89,30 +86,15 @@ EvalResult evaluateController(const BipedModel& model, const ControllerFactory& 
   EvalResult r;
   r.episodes = spec.episodes;
   r.outcomes.resize(static_cast<size_t>(spec.episodes));
-  std::atomic<long> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&] {
-    try {
-      auto plant = planFor(model, spec);
-      auto ctl = make();
-      for (long i = next++; i < spec.episodes; i = next++)
-        r.outcomes[static_cast<size_t>(i)] = runEpisode(*plant, *ctl, spec, i, nullptr);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next = spec.episodes;
-    }
+  struct Worker {
+    std::unique_ptr<Plant> plant;
+    std::unique_ptr<Controller> ctl;
   };
-  const int threads = std::max(1, std::min<int>(spec.threads, static_cast<int>(spec.episodes)));
-  if (threads == 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-  }
-  if (error) std::rethrow_exception(error);
+  io::parallelFor(
+      spec.episodes, spec.threads, [&] { return Worker{planFor(model, spec), make()}; },
+      [&](long i, Worker& w) {
+        r.outcomes[static_cast<size_t>(i)] = runEpisode(*w.plant, *w.ctl, spec, i, nullptr);
+      });
 
   double time_sum = 0, a1 = 0, a2 = 0;
   double best_amp = INFINITY;

@@ -11,6 +11,7 @@
 
 #include "control/metrics.h"
 #include "io/error.h"
+#include "io/parallel.h"
 
 namespace biped::scenario {
 
@@ -225,33 +226,9 @@ RunResult runScenario(const ScenarioSpec& spec, const BipedModel& controller_mod
 
 void parallelRuns(int n, int threads, const ControllerFactory& factory,
                   const std::function<void(int, Controller&)>& job) {
-  threads = std::max(1, std::min(threads, n));
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  std::mutex mu;
-  auto worker = [&] {
-    try {
-      auto ctl = factory();
-      for (int i = next++; i < n; i = next++) {
-        {
-          std::lock_guard<std::mutex> lock(mu);
-          if (error) return;
-        }
-        job(i, *ctl);
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mu);
-      if (!error) error = std::current_exception();
-    }
-  };
-  if (threads == 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-  }
-  if (error) std::rethrow_exception(error);
+  io::parallelFor(n, threads, factory, [&](long i, std::unique_ptr<Controller>& ctl) {
+    job(static_cast<int>(i), *ctl);
+  });
 }
 
 std::vector<RunResult> runBatch(const ScenarioSpec& spec, const BipedModel& controller_model,

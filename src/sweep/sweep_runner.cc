@@ -1,14 +1,13 @@
 #include "sweep/sweep_runner.h"
 
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
-#include <thread>
 
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "io/error.h"
+#include "io/parallel.h"
 #include "learn/evaluator.h"
 #include "learn/q_policy.h"
 #include "learn/trainer.h"
@@ -76,30 +75,19 @@ size_t runAll(const SweepSpec& spec, const std::string& dir, int threads) {
     if (f) std::fclose(f);
     else todo.push_back(i);
   }
-  std::atomic<size_t> next{0};
   std::mutex print;
-  std::exception_ptr failure;
-  auto worker = [&] {
-    for (size_t k; (k = next.fetch_add(1)) < todo.size();) {
-      try {
-        const io::Json r = runCell(spec, todo[k]);
-        io::writeFileAtomic(cellPath(dir, todo[k]), r.dump());
+  io::parallelFor(
+      static_cast<long>(todo.size()), threads, [] { return 0; },
+      [&](long k, int&) {
+        const size_t index = todo[static_cast<size_t>(k)];
+        const io::Json r = runCell(spec, index);
+        io::writeFileAtomic(cellPath(dir, index), r.dump());
         std::lock_guard<std::mutex> lock(print);
-        std::printf("cell %zu/%zu done: %s seed %ld, success %.3f\n", todo[k] + 1, spec.cellCount(),
+        std::printf("cell %zu/%zu done: %s seed %ld, success %.3f\n", index + 1, spec.cellCount(),
                     r["config"].string().c_str(), static_cast<long>(r["seed"].number()),
                     r["evaluations"][0]["success_rate"].number());
         std::fflush(stdout);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(print);
-        if (!failure) failure = std::current_exception();
-        next = todo.size();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+      });
   return todo.size();
 }
 
