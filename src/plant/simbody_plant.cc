@@ -200,10 +200,14 @@ SimbodyPlant::~SimbodyPlant() = default;
 
 void SimbodyPlant::reset(double t_s, const State4& x) {
   impl_->setTrunkMass(schedule_.massAt(t_s, x[0], x[1]));
-  SimTK::State& s = impl_->integ->updAdvancedState();
+  // A full initialize (≈ 0.1 ms), not reinitialize(): the error-controlled integrator
+  // would otherwise carry its step-size guess over from the previous episode, and an
+  // episode's result would depend on which episodes the same plant ran before (and so
+  // on the number of threads of an evaluation).
+  SimTK::State s = impl_->integ->getState();
   s.setTime(t_s);
   impl_->setQU(s, x);
-  impl_->integ->reinitialize(SimTK::Stage::Time, false);
+  impl_->integ->initialize(s);
 }
 
 Torque2 SimbodyPlant::step(const Torque2& tau_in, double dt) {

@@ -241,3 +241,30 @@ TEST(PlantAgreement, TwinFastPathMatchesTheTemplatedEquations) {
 
 }  // namespace
 }  // namespace biped
+
+namespace biped {
+namespace {
+
+TEST(PlantReset, AnEpisodeDoesNotDependOnTheEpisodesBeforeIt) {
+  // Evaluations reuse one plant per thread; an episode's result must not depend on which
+  // episodes ran on it before (else results would depend on the thread count).
+  BipedModel m = paperModel({"ankle.coulomb=0.02"});
+  LqrController lqr = LqrController::design(m, 6.25, 0.02);
+  for (const std::string kind : {"simbody", "analytic"}) {
+    auto used = makePlant(kind, m);
+    used->setSchedule(MassSchedule::constant(4.0));
+    rollout(*used, lqr, State4(0.01, 0.02, 0, 0), 1.0, 0.02);        // another mass
+    used->setSchedule(MassSchedule::fromModel(m));
+    rollout(*used, lqr, State4(0.08, -0.06, 0.4, -0.3), 3.0, 0.02);  // same mass, other motion
+    auto fresh = makePlant(kind, m);
+    const State4 x0(0.03, -0.02, 0.1, 0.05);
+    const Trajectory a = rollout(*used, lqr, x0, 2.0, 0.02);
+    const Trajectory b = rollout(*fresh, lqr, x0, 2.0, 0.02);
+    ASSERT_EQ(a.samples.size(), b.samples.size());
+    for (size_t i = 0; i < a.samples.size(); ++i)
+      ASSERT_EQ(a.samples[i].x, b.samples[i].x) << kind << " sample " << i;
+  }
+}
+
+}  // namespace
+}  // namespace biped
