@@ -1,7 +1,6 @@
 // biped scenario and biped robustness as a user runs them: SPEC outputs, same seed ⇒
 // same bytes (on any thread count), one-line errors that leave nothing behind.
 #include <gtest/gtest.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -10,6 +9,7 @@
 
 #include <algorithm>
 
+#include "../cli/cli_test_util.h"
 #include "control/lqr.h"
 #include "io/json.h"
 #include "model/model_yaml.h"
@@ -18,40 +18,12 @@
 namespace biped {
 namespace {
 
-struct Ran {
-  int code = -1;
-  std::string out;
-};
-
-Ran biped(const std::string& args) {
-  const std::string cmd = std::string("cd ") + BIPED_SOURCE_DIR + " && " + BIPED_EXE + " " + args + " 2>&1";
-  Ran r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = ::pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-std::string tmp(const std::string& name) {
-  const std::string d = "/tmp/biped-scenario-test-" + name + "-" + std::to_string(::getpid());
-  std::system(("rm -rf " + d + " && mkdir -p " + d).c_str());
-  return d;
-}
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-bool exists(const std::string& p) {
-  struct stat st {};
-  return ::stat(p.c_str(), &st) == 0;
-}
+// The shared CLI test helpers (tests/cli/cli_test_util.h).
+const auto& biped = testing::runBiped;
+const auto& tmp = testing::tempDir;
+using Ran = testing::RunResult;
+using testing::exists;
+using testing::slurp;
 
 const std::string kBase =
     "scenario --model models/paper_biped.yaml --controller lqr --scenario models/scenarios/dsp_to_ssp.yaml ";
