@@ -36,17 +36,40 @@ find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
 
-# biped_library(<area> SOURCES ... DEPS ...): one static library per src/ folder,
-# so the dependency arrows between folders are visible here and stay one-way.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# biped_library(<area> SOURCES ... DEPS ... [PRIVATE_DEPS ...]): one static library per
+# src/ folder, so the dependency arrows between folders are visible here and stay
+# one-way. Public headers live in include/biped/<area>/, internal ones in src/<area>/.
+# Exported as biped::<area>; biped::biped is all of them.
 function(biped_library area)
-  cmake_parse_arguments(BL "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(BL "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(biped_${area} STATIC ${BL_SOURCES})
-  target_include_directories(biped_${area} PUBLIC ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(biped_${area} PUBLIC ${BL_DEPS})
+  add_library(biped::${area} ALIAS biped_${area})
+  target_include_directories(biped_${area}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(biped_${area} PUBLIC ${BL_DEPS} PRIVATE ${BL_PRIVATE_DEPS})
   target_compile_options(biped_${area} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+  set_target_properties(biped_${area} PROPERTIES EXPORT_NAME ${area} OUTPUT_NAME biped_${area})
+  install(TARGETS biped_${area} EXPORT bipedTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
 add_subdirectory(src)
+
+# Install: headers, libraries, the program, and a package config so that another
+# project does find_package(biped) and links biped::biped (examples/ is one).
+install(DIRECTORY include/biped DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT bipedTargets NAMESPACE biped:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/biped)
+configure_package_config_file(cmake/bipedConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/bipedConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/biped)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/bipedConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/bipedConfig.cmake ${PROJECT_BINARY_DIR}/bipedConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/biped)
 
 if(BIPED_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -1,14 +1,26 @@
 include(GoogleTest)
-# One test program per tests/<area>/ folder, linked with every biped library;
-# each TEST becomes its own ctest entry so `ctest -j2` spreads them over the cores.
+# One test program per tests/<area>/ folder, mirroring src/<area>/. Each links only the
+# library of its area (and what that library declares), so an undeclared dependency
+# between folders fails to link here. cli tests drive the built program (all of it);
+# perf checks the allocation-free step loops of plant, control and learn.
+set(BIPED_TEST_LIBS_cli biped_all)
+set(BIPED_TEST_LIBS_perf biped_learn)
 file(GLOB BIPED_TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
      CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(area ${BIPED_TEST_AREAS})
-  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area} AND NOT area STREQUAL "data" AND NOT area STREQUAL "bench" AND NOT area STREQUAL "fuzz")
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area} AND NOT area MATCHES "^(data|bench|fuzz)$")
     file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cc)
     if(srcs)
+      if(DEFINED BIPED_TEST_LIBS_${area})
+        set(libs ${BIPED_TEST_LIBS_${area}})
+      elseif(TARGET biped_${area})
+        set(libs biped_${area})
+      else()
+        message(FATAL_ERROR "tests/${area}/: no library biped_${area}; map it in tests/CMakeLists.txt")
+      endif()
       add_executable(test_${area} ${srcs})
-      target_link_libraries(test_${area} PRIVATE ${BIPED_ALL_LIBS} GTest::gtest_main Threads::Threads)
+      target_link_libraries(test_${area} PRIVATE ${libs} GTest::gtest_main Threads::Threads)
+      target_include_directories(test_${area} PRIVATE ${PROJECT_SOURCE_DIR}/src)
       target_compile_definitions(test_${area} PRIVATE
         BIPED_EXE="$<TARGET_FILE:biped>"
         BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -23,7 +35,7 @@ endforeach()
 if(benchmark_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench)
   file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cc)
   add_executable(biped_bench ${bench_srcs})
-  target_link_libraries(biped_bench PRIVATE ${BIPED_ALL_LIBS} benchmark::benchmark Threads::Threads)
+  target_link_libraries(biped_bench PRIVATE biped_all benchmark::benchmark Threads::Threads)
   target_compile_definitions(biped_bench PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(biped_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

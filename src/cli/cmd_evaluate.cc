@@ -5,15 +5,15 @@
 #include <cstdio>
 
 #include "cli/command.h"
-#include "control/lqr.h"
-#include "io/atomic_file.h"
-#include "io/csv.h"
-#include "io/error.h"
-#include "io/json.h"
-#include "learn/evaluator.h"
-#include "learn/q_policy.h"
-#include "model/model_yaml.h"
-#include "report/svg_plot.h"
+#include "biped/control/lqr.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
+#include "biped/io/json.h"
+#include "biped/learn/evaluator.h"
+#include "biped/learn/q_policy.h"
+#include "biped/model/model_yaml.h"
+#include "biped/report/svg_plot.h"
 
 namespace biped::cli {
 namespace {

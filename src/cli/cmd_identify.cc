@@ -4,10 +4,10 @@
 #include <cstdio>
 
 #include "cli/command.h"
-#include "identify/identify.h"
-#include "io/atomic_file.h"
-#include "io/error.h"
-#include "model/model_yaml.h"
+#include "biped/identify/identify.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/error.h"
+#include "biped/model/model_yaml.h"
 
 namespace biped::cli {
 namespace {

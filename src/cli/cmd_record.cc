@@ -3,9 +3,9 @@
 #include <cstdio>
 
 #include "cli/command.h"
-#include "identify/recorder.h"
-#include "io/csv.h"
-#include "model/model_yaml.h"
+#include "biped/identify/recorder.h"
+#include "biped/io/csv.h"
+#include "biped/model/model_yaml.h"
 
 namespace biped::cli {
 namespace {

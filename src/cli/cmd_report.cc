@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "cli/command.h"
-#include "report/html_report.h"
+#include "biped/report/html_report.h"
 
 namespace biped::cli {
 namespace {

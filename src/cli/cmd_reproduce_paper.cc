@@ -6,9 +6,9 @@
 #include <iostream>
 
 #include "cli/command.h"
-#include "io/error.h"
-#include "learn/reproduce.h"
-#include "model/model_yaml.h"
+#include "biped/io/error.h"
+#include "biped/learn/reproduce.h"
+#include "biped/model/model_yaml.h"
 
 namespace biped::cli {
 namespace {

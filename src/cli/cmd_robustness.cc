@@ -4,10 +4,10 @@
 #include <cstdio>
 
 #include "cli/command.h"
-#include "io/atomic_file.h"
-#include "io/error.h"
-#include "scenario/robustness.h"
-#include "scenario/scenario_spec.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/error.h"
+#include "biped/scenario/robustness.h"
+#include "biped/scenario/scenario_spec.h"
 
 namespace biped::cli {
 namespace {

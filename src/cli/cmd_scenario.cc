@@ -5,13 +5,13 @@
 #include <thread>
 
 #include "cli/command.h"
-#include "io/atomic_file.h"
-#include "io/csv.h"
-#include "io/error.h"
-#include "model/model_yaml.h"
-#include "scenario/runner.h"
-#include "scenario/scenario_plots.h"
-#include "scenario/scenario_spec.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
+#include "biped/model/model_yaml.h"
+#include "biped/scenario/runner.h"
+#include "biped/scenario/scenario_plots.h"
+#include "biped/scenario/scenario_spec.h"
 
 namespace biped::cli {
 namespace {

@@ -4,12 +4,12 @@
 #include <cstdio>
 
 #include "cli/command.h"
-#include "control/trajectory.h"
-#include "io/atomic_file.h"
-#include "io/csv.h"
-#include "io/error.h"
-#include "model/model_yaml.h"
-#include "report/svg_plot.h"
+#include "biped/control/trajectory.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
+#include "biped/model/model_yaml.h"
+#include "biped/report/svg_plot.h"
 
 namespace biped::cli {
 namespace {

@@ -5,9 +5,9 @@
 #include <cstdio>
 
 #include "cli/command.h"
-#include "io/atomic_file.h"
-#include "io/error.h"
-#include "sweep/sweep_runner.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/error.h"
+#include "biped/sweep/sweep_runner.h"
 
 namespace biped::cli {
 namespace {

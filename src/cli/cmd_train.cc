@@ -11,12 +11,12 @@
 #include <mutex>
 
 #include "cli/command.h"
-#include "io/atomic_file.h"
-#include "io/csv.h"
-#include "io/error.h"
-#include "io/json.h"
-#include "learn/trainer.h"
-#include "model/model_yaml.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
+#include "biped/io/json.h"
+#include "biped/learn/trainer.h"
+#include "biped/model/model_yaml.h"
 
 namespace biped::cli {
 namespace {

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "control/lqr.h"
-#include "io/error.h"
-#include "model/model_yaml.h"
+#include "biped/control/lqr.h"
+#include "biped/io/error.h"
+#include "biped/model/model_yaml.h"
 
 namespace biped::cli {
 

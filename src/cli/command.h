@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "control/controller.h"
-#include "model/biped_model.h"
-#include "plant/plant.h"
+#include "biped/control/controller.h"
+#include "biped/model/biped_model.h"
+#include "biped/plant/plant.h"
 
 namespace biped::cli {
 

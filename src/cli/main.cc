@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "cli/command.h"
-#include "io/error.h"
+#include "biped/io/error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{

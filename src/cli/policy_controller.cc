@@ -5,8 +5,8 @@
 #include <iostream>
 
 #include "cli/command.h"
-#include "io/error.h"
-#include "learn/q_policy.h"
+#include "biped/io/error.h"
+#include "biped/learn/q_policy.h"
 
 namespace biped::cli {
 

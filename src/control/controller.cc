@@ -1,1 +1,1 @@
-#include "control/controller.h"
+#include "biped/control/controller.h"

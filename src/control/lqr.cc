@@ -1,4 +1,4 @@
-#include "control/lqr.h"
+#include "biped/control/lqr.h"
 
 #include <Eigen/Dense>
 #include <stdexcept>

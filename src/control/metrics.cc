@@ -1,4 +1,4 @@
-#include "control/metrics.h"
+#include "biped/control/metrics.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,9 +1,9 @@
-#include "control/trajectory.h"
+#include "biped/control/trajectory.h"
 
 #include <cmath>
 
-#include "control/controller.h"
-#include "io/csv.h"
+#include "biped/control/controller.h"
+#include "biped/io/csv.h"
 
 namespace biped {
 

@@ -1,11 +1,11 @@
-#include "identify/differentiator.h"
+#include "biped/identify/differentiator.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 
-#include "io/csv.h"
-#include "io/error.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
 
 namespace biped::identify {
 

@@ -1,4 +1,4 @@
-#include "identify/equation_error.h"
+#include "biped/identify/equation_error.h"
 
 #include <ceres/ceres.h>
 
@@ -8,7 +8,7 @@
 #include <cstring>
 #include <memory>
 
-#include "io/error.h"
+#include "biped/io/error.h"
 
 namespace biped::identify {
 namespace {

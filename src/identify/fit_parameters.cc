@@ -1,9 +1,9 @@
-#include "identify/fit_parameters.h"
+#include "biped/identify/fit_parameters.h"
 
 #include <algorithm>
 #include <sstream>
 
-#include "io/error.h"
+#include "biped/io/error.h"
 
 namespace biped::identify {
 namespace {

@@ -1,11 +1,11 @@
-#include "identify/identify.h"
+#include "biped/identify/identify.h"
 
 #include <cmath>
 #include <cstdio>
 
-#include "io/atomic_file.h"
-#include "io/error.h"
-#include "report/svg_plot.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/error.h"
+#include "biped/report/svg_plot.h"
 
 namespace biped::identify {
 namespace {

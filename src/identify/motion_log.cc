@@ -1,11 +1,11 @@
-#include "identify/motion_log.h"
+#include "biped/identify/motion_log.h"
 
 #include <cmath>
 #include <utility>
 
-#include "io/atomic_file.h"
-#include "io/csv.h"
-#include "io/error.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
 #include "io/yaml_fields.h"
 
 namespace biped::identify {

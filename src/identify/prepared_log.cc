@@ -1,10 +1,10 @@
-#include "identify/prepared_log.h"
+#include "biped/identify/prepared_log.h"
 
 #include <cmath>
 #include <cstdio>
 
-#include "io/error.h"
-#include "model/mass_schedule.h"
+#include "biped/io/error.h"
+#include "biped/model/mass_schedule.h"
 
 namespace biped::identify {
 

@@ -1,13 +1,13 @@
-#include "identify/recorder.h"
+#include "biped/identify/recorder.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <random>
 
-#include "control/lqr.h"
-#include "io/csv.h"
-#include "io/error.h"
+#include "biped/control/lqr.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
 
 namespace biped::identify {
 

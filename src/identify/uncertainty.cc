@@ -1,4 +1,4 @@
-#include "identify/uncertainty.h"
+#include "biped/identify/uncertainty.h"
 
 #include <Eigen/Dense>
 #include <cmath>

@@ -1,1 +1,2 @@
-biped_library(io SOURCES atomic_file.cc csv.cc json.cc yaml_fields.cc DEPS yaml-cpp Eigen3::Eigen)
+biped_library(io SOURCES atomic_file.cc csv.cc json.cc yaml_fields.cc
+              DEPS Eigen3::Eigen Threads::Threads PRIVATE_DEPS yaml-cpp)

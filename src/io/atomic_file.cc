@@ -1,4 +1,4 @@
-#include "io/atomic_file.h"
+#include "biped/io/atomic_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -12,7 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/error.h"
+#include "biped/io/error.h"
 
 namespace biped::io {
 

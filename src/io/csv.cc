@@ -1,4 +1,4 @@
-#include "io/csv.h"
+#include "biped/io/csv.h"
 
 #include <cmath>
 #include <cstdio>
@@ -6,8 +6,8 @@
 #include <set>
 #include <sstream>
 
-#include "io/atomic_file.h"
-#include "io/error.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/error.h"
 
 namespace biped::io {
 namespace {

@@ -1,12 +1,12 @@
-#include "io/json.h"
+#include "biped/io/json.h"
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 
-#include "io/csv.h"
-#include "io/error.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
 
 namespace biped::io {
 

@@ -1,11 +1,11 @@
-#include "learn/evaluator.h"
+#include "biped/learn/evaluator.h"
 
 #include <cmath>
 
-#include "io/error.h"
+#include "biped/io/error.h"
 #include "io/parallel.h"
-#include "learn/rng.h"
-#include "model/mass_schedule.h"
+#include "biped/learn/rng.h"
+#include "biped/model/mass_schedule.h"
 
 namespace biped::learn {
 

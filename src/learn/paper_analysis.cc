@@ -1,14 +1,14 @@
-#include "learn/paper_analysis.h"
+#include "biped/learn/paper_analysis.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <functional>
 
-#include "learn/rng.h"
-#include "model/mass_schedule.h"
-#include "plant/linearize.h"
-#include "plant/plant.h"
+#include "biped/learn/rng.h"
+#include "biped/model/mass_schedule.h"
+#include "biped/plant/linearize.h"
+#include "biped/plant/plant.h"
 
 namespace biped::learn {
 

@@ -1,12 +1,12 @@
-#include "learn/q_policy.h"
+#include "biped/learn/q_policy.h"
 
 #include <cmath>
 
-#include "io/csv.h"
-#include "io/error.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
 #include "io/yaml_fields.h"
-#include "learn/train_config.h"
-#include "model/model_yaml.h"
+#include "biped/learn/train_config.h"
+#include "biped/model/model_yaml.h"
 
 namespace biped::learn {
 
@@ -71,7 +71,7 @@ PolicyFit checkPolicyFit(const Policy& policy, const std::string& source, const 
     if (parsed && fit.differing_fields == std::vector<std::string>{"trunk.mass"} &&
         !policy.info.config_yaml.empty()) {
       try {
-        const TrainConfig c = readTrainConfig(io::parseYaml(policy.info.config_yaml, source), source);
+        const TrainConfig c = parseTrainConfig(policy.info.config_yaml, source);
         if (c.random_mass) {
           const bool inside = model.trunk.mass >= c.mass_min - 1e-12 && model.trunk.mass <= c.mass_max + 1e-12;
           msg += "; it was trained on random trunk masses in [" + formatDouble(c.mass_min) + ", " +

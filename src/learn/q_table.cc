@@ -1,4 +1,4 @@
-#include "learn/q_table.h"
+#include "biped/learn/q_table.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -7,9 +7,9 @@
 #include <cstring>
 #include <numeric>
 
-#include "io/atomic_file.h"
-#include "io/csv.h"
-#include "io/error.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
 #include "io/yaml_fields.h"
 
 namespace biped::learn {

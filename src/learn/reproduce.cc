@@ -1,4 +1,4 @@
-#include "learn/reproduce.h"
+#include "biped/learn/reproduce.h"
 
 #include <chrono>
 #include <cmath>
@@ -6,15 +6,15 @@
 #include <memory>
 #include <sstream>
 
-#include "control/lqr.h"
-#include "io/atomic_file.h"
-#include "io/csv.h"
-#include "learn/evaluator.h"
-#include "learn/paper_analysis.h"
-#include "learn/q_policy.h"
-#include "learn/trainer.h"
-#include "model/model_yaml.h"
-#include "report/svg_plot.h"
+#include "biped/control/lqr.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/csv.h"
+#include "biped/learn/evaluator.h"
+#include "biped/learn/paper_analysis.h"
+#include "biped/learn/q_policy.h"
+#include "biped/learn/trainer.h"
+#include "biped/model/model_yaml.h"
+#include "biped/report/svg_plot.h"
 
 namespace biped::learn {
 

@@ -1,4 +1,4 @@
-#include "learn/state_grid.h"
+#include "biped/learn/state_grid.h"
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
@@ -7,11 +7,11 @@
 #include <complex>
 #include <stdexcept>
 
-#include "io/csv.h"
-#include "io/error.h"
-#include "model/mass_schedule.h"
-#include "plant/analytic_plant.h"
-#include "plant/linearize.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
+#include "biped/model/mass_schedule.h"
+#include "biped/plant/analytic_plant.h"
+#include "biped/plant/linearize.h"
 
 namespace biped::learn {
 

@@ -1,4 +1,4 @@
-#include "learn/train_config.h"
+#include "biped/learn/train_config.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -6,8 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/csv.h"
-#include "io/error.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
 #include "io/yaml_fields.h"
 
 namespace biped::learn {
@@ -123,8 +123,8 @@ std::string list(const std::vector<double>& v) {
 
 }  // namespace
 
-TrainConfig readTrainConfig(const YAML::Node& root, const std::string& source,
-                            const TrainConfig& base) {
+static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& source,
+                            const TrainConfig& base = TrainConfig::defaults()) {
   FieldReader r(root, source);
   TrainConfig c = base;
   c.plant = r.choice("plant", {"analytic", "simbody"}, base.plant);
@@ -247,6 +247,11 @@ TrainConfig readTrainConfig(const YAML::Node& root, const std::string& source,
   c.seed = r.integer("seed", base.seed, 0);
   r.finish();
   return c;
+}
+
+TrainConfig parseTrainConfig(const std::string& text, const std::string& source,
+                             const std::vector<std::string>& overrides, const TrainConfig& base) {
+  return readTrainConfig(io::parseYaml(text, source, overrides), source, base);
 }
 
 TrainConfig loadTrainConfig(const std::string& path, const std::vector<std::string>& overrides) {

@@ -1,4 +1,4 @@
-#include "learn/trainer.h"
+#include "biped/learn/trainer.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -11,13 +11,13 @@
 #include <sstream>
 #include <thread>
 
-#include "io/atomic_file.h"
-#include "io/csv.h"
-#include "io/error.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
 #include "io/yaml_fields.h"
-#include "learn/q_policy.h"
-#include "model/mass_schedule.h"
-#include "model/model_yaml.h"
+#include "biped/learn/q_policy.h"
+#include "biped/model/mass_schedule.h"
+#include "biped/model/model_yaml.h"
 
 namespace biped::learn {
 

@@ -1,10 +1,10 @@
-#include "model/biped_model.h"
+#include "biped/model/biped_model.h"
 
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-#include "model/model_yaml.h"
+#include "biped/model/model_yaml.h"
 
 namespace biped {
 

@@ -1,4 +1,4 @@
-#include "model/mass_schedule.h"
+#include "biped/model/mass_schedule.h"
 
 #include <algorithm>
 #include <cmath>

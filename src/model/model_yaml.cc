@@ -1,12 +1,12 @@
-#include "model/model_yaml.h"
+#include "biped/model/model_yaml.h"
 
 #include <yaml-cpp/yaml.h>
 
 #include <sstream>
 
-#include "io/atomic_file.h"
-#include "io/csv.h"
-#include "io/error.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
 #include "io/yaml_fields.h"
 
 namespace biped {
@@ -64,7 +64,7 @@ const char* scheduleName(ScheduleKind k) {
   return "constant";
 }
 
-BipedModel modelFromYaml(const YAML::Node& root, const std::string& source) {
+static BipedModel modelFromYaml(const YAML::Node& root, const std::string& source) {
   FieldReader r(root, source);
   BipedModel m;
   m.gravity = r.number("gravity", 9.81, 0.0);

@@ -1,2 +1,2 @@
 biped_library(plant SOURCES plant.cc analytic_plant.cc simbody_plant.cc linearize.cc
-              DEPS biped_model SimTKsimbody SimTKmath SimTKcommon)
+              DEPS biped_model PRIVATE_DEPS SimTKsimbody SimTKmath SimTKcommon)

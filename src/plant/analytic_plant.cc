@@ -1,9 +1,9 @@
-#include "plant/analytic_plant.h"
+#include "biped/plant/analytic_plant.h"
 
 #include <cmath>
 #include <string>
 
-#include "io/error.h"
+#include "biped/io/error.h"
 
 namespace biped {
 

@@ -1,4 +1,4 @@
-#include "plant/linearize.h"
+#include "biped/plant/linearize.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

@@ -1,11 +1,11 @@
-#include "plant/plant.h"
+#include "biped/plant/plant.h"
 
 #include <algorithm>
 #include <stdexcept>
 
-#include "io/error.h"
-#include "plant/analytic_plant.h"
-#include "plant/simbody_plant.h"
+#include "biped/io/error.h"
+#include "biped/plant/analytic_plant.h"
+#include "biped/plant/simbody_plant.h"
 
 namespace biped {
 

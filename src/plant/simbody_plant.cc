@@ -4,14 +4,14 @@
 #error "simbody_plant.cc must not be compiled with NDEBUG (Debian Simbody ABI, NOTES.md §2)"
 #endif
 
-#include "plant/simbody_plant.h"
+#include "biped/plant/simbody_plant.h"
 
 #include <Simbody.h>
 
 #include <cmath>
 #include <string>
 
-#include "io/error.h"
+#include "biped/io/error.h"
 
 namespace biped {
 

@@ -1,4 +1,4 @@
-#include "report/html_report.h"
+#include "biped/report/html_report.h"
 
 #include <algorithm>
 #include <cctype>
@@ -9,12 +9,12 @@
 #include <map>
 #include <sstream>
 
-#include "io/atomic_file.h"
-#include "io/csv.h"
-#include "io/error.h"
-#include "io/json.h"
-#include "report/plots.h"
-#include "report/svg_plot.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
+#include "biped/io/json.h"
+#include "biped/report/plots.h"
+#include "biped/report/svg_plot.h"
 
 namespace biped::report {
 

@@ -1,13 +1,13 @@
-#include "report/plots.h"
+#include "biped/report/plots.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-#include "io/atomic_file.h"
-#include "io/csv.h"
-#include "io/error.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
 
 namespace biped::report {
 

@@ -1,4 +1,4 @@
-#include "report/svg_plot.h"
+#include "biped/report/svg_plot.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "io/atomic_file.h"
+#include "biped/io/atomic_file.h"
 
 namespace biped::report {
 

@@ -1,4 +1,4 @@
-#include "scenario/robustness.h"
+#include "biped/scenario/robustness.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,12 +7,12 @@
 #include <random>
 #include <sstream>
 
-#include "io/atomic_file.h"
-#include "io/csv.h"
-#include "io/error.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
 #include "io/yaml_fields.h"
-#include "report/plots.h"
-#include "report/svg_plot.h"
+#include "biped/report/plots.h"
+#include "biped/report/svg_plot.h"
 
 namespace biped::scenario {
 

@@ -1,4 +1,4 @@
-#include "scenario/runner.h"
+#include "biped/scenario/runner.h"
 
 #include <algorithm>
 #include <atomic>
@@ -9,8 +9,8 @@
 #include <random>
 #include <thread>
 
-#include "control/metrics.h"
-#include "io/error.h"
+#include "biped/control/metrics.h"
+#include "biped/io/error.h"
 #include "io/parallel.h"
 
 namespace biped::scenario {

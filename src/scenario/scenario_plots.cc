@@ -1,4 +1,4 @@
-#include "scenario/scenario_plots.h"
+#include "biped/scenario/scenario_plots.h"
 
 namespace biped::scenario {
 

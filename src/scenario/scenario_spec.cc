@@ -1,13 +1,13 @@
-#include "scenario/scenario_spec.h"
+#include "biped/scenario/scenario_spec.h"
 
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
 
-#include "io/csv.h"
-#include "io/error.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
 #include "io/yaml_fields.h"
-#include "model/model_yaml.h"
+#include "biped/model/model_yaml.h"
 
 namespace biped::scenario {
 
@@ -164,7 +164,7 @@ BipedModel ScenarioSpec::plantModel(const BipedModel& nominal) const {
   }
 }
 
-ScenarioSpec scenarioFromYaml(const YAML::Node& root, const std::string& source) {
+static ScenarioSpec scenarioFromYaml(const YAML::Node& root, const std::string& source) {
   io::FieldReader r(root, source);
   ScenarioSpec s;
   s.source = source;

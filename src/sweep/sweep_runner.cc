@@ -1,16 +1,16 @@
-#include "sweep/sweep_runner.h"
+#include "biped/sweep/sweep_runner.h"
 
 #include <cmath>
 #include <cstdio>
 #include <mutex>
 
-#include "io/atomic_file.h"
-#include "io/csv.h"
-#include "io/error.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
 #include "io/parallel.h"
-#include "learn/evaluator.h"
-#include "learn/q_policy.h"
-#include "learn/trainer.h"
+#include "biped/learn/evaluator.h"
+#include "biped/learn/q_policy.h"
+#include "biped/learn/trainer.h"
 
 namespace biped::sweep {
 

@@ -1,14 +1,14 @@
-#include "sweep/sweep_spec.h"
+#include "biped/sweep/sweep_spec.h"
 
 #include <yaml-cpp/yaml.h>
 
 #include <sstream>
 
-#include "io/atomic_file.h"
-#include "io/csv.h"
-#include "io/error.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
 #include "io/yaml_fields.h"
-#include "model/model_yaml.h"
+#include "biped/model/model_yaml.h"
 
 namespace biped::sweep {
 

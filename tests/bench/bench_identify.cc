@@ -4,10 +4,10 @@
 // for the whole fit from the CSV text: parse, differentiate, fit, covariance.
 #include <benchmark/benchmark.h>
 
-#include "identify/identify.h"
-#include "identify/recorder.h"
-#include "io/csv.h"
-#include "model/model_yaml.h"
+#include "biped/identify/identify.h"
+#include "biped/identify/recorder.h"
+#include "biped/io/csv.h"
+#include "biped/model/model_yaml.h"
 
 namespace {
 

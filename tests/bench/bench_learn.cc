@@ -6,9 +6,9 @@
 
 #include <chrono>
 
-#include "learn/rng.h"
-#include "learn/trainer.h"
-#include "model/model_yaml.h"
+#include "biped/learn/rng.h"
+#include "biped/learn/trainer.h"
+#include "biped/model/model_yaml.h"
 
 namespace {
 

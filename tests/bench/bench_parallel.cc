@@ -2,8 +2,8 @@
 // ratio of the two items_per_second figures is the parallel speed-up.
 #include <benchmark/benchmark.h>
 
-#include "learn/trainer.h"
-#include "model/model_yaml.h"
+#include "biped/learn/trainer.h"
+#include "biped/model/model_yaml.h"
 
 namespace {
 

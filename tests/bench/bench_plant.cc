@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "control/lqr.h"
-#include "model/model_yaml.h"
-#include "plant/analytic_plant.h"
-#include "plant/simbody_plant.h"
+#include "biped/control/lqr.h"
+#include "biped/model/model_yaml.h"
+#include "biped/plant/analytic_plant.h"
+#include "biped/plant/simbody_plant.h"
 
 namespace {
 

@@ -3,10 +3,10 @@
 // lag), and of a 100-run batch on 1 and 2 threads.
 #include <benchmark/benchmark.h>
 
-#include "control/lqr.h"
-#include "model/model_yaml.h"
-#include "scenario/runner.h"
-#include "scenario/scenario_spec.h"
+#include "biped/control/lqr.h"
+#include "biped/model/model_yaml.h"
+#include "biped/scenario/runner.h"
+#include "biped/scenario/scenario_spec.h"
 
 namespace {
 

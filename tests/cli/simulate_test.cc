@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "cli_test_util.h"
-#include "io/csv.h"
+#include "biped/io/csv.h"
 
 namespace biped {
 namespace {

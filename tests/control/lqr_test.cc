@@ -1,4 +1,4 @@
-#include "control/lqr.h"
+#include "biped/control/lqr.h"
 
 #include <gtest/gtest.h>
 
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <random>
 
-#include "control/trajectory.h"
-#include "model/model_yaml.h"
-#include "plant/plant.h"
+#include "biped/control/trajectory.h"
+#include "biped/model/model_yaml.h"
+#include "biped/plant/plant.h"
 
 namespace biped {
 namespace {

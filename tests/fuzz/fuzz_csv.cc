@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
-#include "io/csv.h"
-#include "io/error.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

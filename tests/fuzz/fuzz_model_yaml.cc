@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "io/error.h"
-#include "model/model_yaml.h"
+#include "biped/io/error.h"
+#include "biped/model/model_yaml.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

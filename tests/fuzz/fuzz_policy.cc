@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <string>
 
-#include "io/error.h"
-#include "learn/q_table.h"
+#include "biped/io/error.h"
+#include "biped/learn/q_table.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);

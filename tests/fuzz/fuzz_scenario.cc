@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
-#include "io/error.h"
-#include "scenario/scenario_spec.h"
+#include "biped/io/error.h"
+#include "biped/scenario/scenario_spec.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -8,9 +8,9 @@
 #include <fstream>
 #include <random>
 
-#include "identify/identify.h"
-#include "model/model_yaml.h"
-#include "plant/biped_dynamics.h"
+#include "biped/identify/identify.h"
+#include "biped/model/model_yaml.h"
+#include "biped/plant/biped_dynamics.h"
 
 namespace biped::identify {
 namespace {

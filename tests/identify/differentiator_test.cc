@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "identify/differentiator.h"
+#include "biped/identify/differentiator.h"
 
 namespace biped::identify {
 namespace {

@@ -11,9 +11,9 @@
 #include <sstream>
 #include <string>
 
-#include "io/atomic_file.h"
-#include "io/json.h"
-#include "model/model_yaml.h"
+#include "biped/io/atomic_file.h"
+#include "biped/io/json.h"
+#include "biped/model/model_yaml.h"
 
 namespace {
 

@@ -6,10 +6,10 @@
 
 #include <cmath>
 
-#include "identify/identify.h"
-#include "identify/recorder.h"
-#include "io/error.h"
-#include "model/model_yaml.h"
+#include "biped/identify/identify.h"
+#include "biped/identify/recorder.h"
+#include "biped/io/error.h"
+#include "biped/model/model_yaml.h"
 
 namespace biped::identify {
 namespace {

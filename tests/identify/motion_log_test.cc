@@ -6,10 +6,10 @@
 #include <cmath>
 #include <string>
 
-#include "identify/motion_log.h"
-#include "identify/prepared_log.h"
-#include "io/error.h"
-#include "model/model_yaml.h"
+#include "biped/identify/motion_log.h"
+#include "biped/identify/prepared_log.h"
+#include "biped/io/error.h"
+#include "biped/model/model_yaml.h"
 
 namespace biped::identify {
 namespace {

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "../cli/cli_test_util.h"
-#include "io/json.h"
+#include "biped/io/json.h"
 
 namespace biped {
 namespace {

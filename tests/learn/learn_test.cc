@@ -7,16 +7,16 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "control/lqr.h"
-#include "io/error.h"
+#include "biped/control/lqr.h"
+#include "biped/io/error.h"
 #include "io/yaml_fields.h"
-#include "learn/evaluator.h"
-#include "learn/paper_analysis.h"
-#include "learn/q_policy.h"
-#include "learn/trainer.h"
-#include "model/model_yaml.h"
-#include "plant/analytic_plant.h"
-#include "plant/linearize.h"
+#include "biped/learn/evaluator.h"
+#include "biped/learn/paper_analysis.h"
+#include "biped/learn/q_policy.h"
+#include "biped/learn/trainer.h"
+#include "biped/model/model_yaml.h"
+#include "biped/plant/analytic_plant.h"
+#include "biped/plant/linearize.h"
 
 namespace biped::learn {
 namespace {
@@ -249,14 +249,14 @@ TEST(TrainConfigFile, DefaultYamlIsTheBuiltInDefaultAndRoundTrips) {
   EXPECT_EQ(trainConfigToYaml(loadTrainConfig(paper)), trainConfigToYaml(TrainConfig::paper()));
   for (const TrainConfig& c : {TrainConfig::defaults(), TrainConfig::paper(), tinyConfig()}) {
     const std::string y = trainConfigToYaml(c);
-    EXPECT_EQ(trainConfigToYaml(readTrainConfig(io::parseYaml(y, "c.yaml"), "c.yaml")), y);
+    EXPECT_EQ(trainConfigToYaml(parseTrainConfig(y, "c.yaml")), y);
   }
 }
 
 TEST(TrainConfigFile, BadKeysAndValuesNameFileLineAndKey) {
   auto error = [](const std::string& text, std::vector<std::string> sets = {}) {
     try {
-      readTrainConfig(io::parseYaml(text, "t.yaml", sets), "t.yaml");
+      parseTrainConfig(text, "t.yaml", sets);
     } catch (const InputError& e) {
       return std::string(e.what());
     }

@@ -1,11 +1,11 @@
-#include "model/model_yaml.h"
+#include "biped/model/model_yaml.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "io/error.h"
-#include "model/mass_schedule.h"
+#include "biped/io/error.h"
+#include "biped/model/mass_schedule.h"
 
 namespace biped {
 namespace {

@@ -6,10 +6,10 @@
 #include <cstdlib>
 #include <new>
 
-#include "control/lqr.h"
-#include "learn/trainer.h"
-#include "model/model_yaml.h"
-#include "plant/analytic_plant.h"
+#include "biped/control/lqr.h"
+#include "biped/learn/trainer.h"
+#include "biped/model/model_yaml.h"
+#include "biped/plant/analytic_plant.h"
 
 namespace {
 std::atomic<bool> g_counting{false};

@@ -6,12 +6,10 @@
 #include <cmath>
 #include <random>
 
-#include "control/lqr.h"
-#include "control/trajectory.h"
-#include "model/model_yaml.h"
-#include "plant/analytic_plant.h"
-#include "plant/linearize.h"
-#include "plant/simbody_plant.h"
+#include "biped/model/model_yaml.h"
+#include "biped/plant/analytic_plant.h"
+#include "biped/plant/linearize.h"
+#include "biped/plant/simbody_plant.h"
 
 namespace biped {
 namespace {
@@ -80,33 +78,6 @@ TEST(PlantAgreement, DerivativesAgreeAtRandomStates) {
     const Torque2 tau(4 * u(rng), 2 * u(rng));
     EXPECT_LT((a.derivative(x, tau) - s.derivative(x, tau)).norm(), 1e-9);
   }
-}
-
-TEST(PlantAgreement, LqrBalancedWithRampFor2s) {
-  // Damping, springs, Coulomb friction and a 4 → 8.5 kg trunk ramp.
-  BipedModel m = paperModel({"ankle.stiffness=0.5", "ankle.damping=0.05", "ankle.coulomb=0.05",
-                             "knee.stiffness=0.3", "knee.damping=0.02", "knee.coulomb=0.01",
-                             "phase.schedule=time",
-                             "phase.transitions=[{start: 0.4, duration: 0.5, to: single}]"});
-  LqrController lqr = LqrController::design(m, 6.25, 0.02);
-  PlantOptions twin;
-  twin.substep = 2.5e-4;
-  PlantOptions ref;
-  ref.accuracy = 1e-10;
-  AnalyticPlant a(m, twin);
-  SimbodyPlant s(m, ref);
-  const State4 x0(0.04, -0.03, 0.1, 0.0);
-  Trajectory ta = rollout(a, lqr, x0, 2.0, 0.02);
-  Trajectory ts = rollout(s, lqr, x0, 2.0, 0.02);
-  ASSERT_EQ(ta.samples.size(), ts.samples.size());
-  double worst = 0;
-  for (size_t i = 0; i < ta.samples.size(); ++i) {
-    worst = std::max(worst, (ta.samples[i].x.head<2>() - ts.samples[i].x.head<2>()).cwiseAbs().maxCoeff());
-    EXPECT_DOUBLE_EQ(ta.samples[i].trunk_mass, ts.samples[i].trunk_mass);
-  }
-  EXPECT_LT(worst, 1e-6);
-  EXPECT_GT(s.massChanges(), 10);  // the ramp really changed Simbody's mass properties
-  EXPECT_DOUBLE_EQ(s.trunkMass(), 8.5);
 }
 
 TEST(PlantAgreement, OpenLoopTorqueSequenceFor0p3s) {
@@ -244,27 +215,6 @@ TEST(PlantAgreement, TwinFastPathMatchesTheTemplatedEquations) {
 
 namespace biped {
 namespace {
-
-TEST(PlantReset, AnEpisodeDoesNotDependOnTheEpisodesBeforeIt) {
-  // Evaluations reuse one plant per thread; an episode's result must not depend on which
-  // episodes ran on it before (else results would depend on the thread count).
-  BipedModel m = paperModel({"ankle.coulomb=0.02"});
-  LqrController lqr = LqrController::design(m, 6.25, 0.02);
-  for (const std::string kind : {"simbody", "analytic"}) {
-    auto used = makePlant(kind, m);
-    used->setSchedule(MassSchedule::constant(4.0));
-    rollout(*used, lqr, State4(0.01, 0.02, 0, 0), 1.0, 0.02);        // another mass
-    used->setSchedule(MassSchedule::fromModel(m));
-    rollout(*used, lqr, State4(0.08, -0.06, 0.4, -0.3), 3.0, 0.02);  // same mass, other motion
-    auto fresh = makePlant(kind, m);
-    const State4 x0(0.03, -0.02, 0.1, 0.05);
-    const Trajectory a = rollout(*used, lqr, x0, 2.0, 0.02);
-    const Trajectory b = rollout(*fresh, lqr, x0, 2.0, 0.02);
-    ASSERT_EQ(a.samples.size(), b.samples.size());
-    for (size_t i = 0; i < a.samples.size(); ++i)
-      ASSERT_EQ(a.samples[i].x, b.samples[i].x) << kind << " sample " << i;
-  }
-}
 
 }  // namespace
 }  // namespace biped

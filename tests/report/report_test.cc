@@ -8,11 +8,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/csv.h"
-#include "io/error.h"
-#include "report/html_report.h"
-#include "report/plots.h"
-#include "report/svg_plot.h"
+#include "biped/io/csv.h"
+#include "biped/io/error.h"
+#include "biped/report/html_report.h"
+#include "biped/report/plots.h"
+#include "biped/report/svg_plot.h"
 
 namespace biped::report {
 namespace {

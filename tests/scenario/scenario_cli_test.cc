@@ -10,10 +10,10 @@
 #include <algorithm>
 
 #include "../cli/cli_test_util.h"
-#include "control/lqr.h"
-#include "io/json.h"
-#include "model/model_yaml.h"
-#include "scenario/robustness.h"
+#include "biped/control/lqr.h"
+#include "biped/io/json.h"
+#include "biped/model/model_yaml.h"
+#include "biped/scenario/robustness.h"
 
 namespace biped {
 namespace {

@@ -7,10 +7,10 @@
 #include <cmath>
 #include <numeric>
 
-#include "control/lqr.h"
-#include "model/model_yaml.h"
-#include "scenario/runner.h"
-#include "scenario/scenario_spec.h"
+#include "biped/control/lqr.h"
+#include "biped/model/model_yaml.h"
+#include "biped/scenario/runner.h"
+#include "biped/scenario/scenario_spec.h"
 
 namespace biped::scenario {
 namespace {

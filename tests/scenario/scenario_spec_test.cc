@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "io/error.h"
-#include "model/model_yaml.h"
-#include "scenario/scenario_spec.h"
+#include "biped/io/error.h"
+#include "biped/model/model_yaml.h"
+#include "biped/scenario/scenario_spec.h"
 
 namespace biped::scenario {
 namespace {

@@ -1,0 +1,40 @@
+#pragma once
+// The classical baseline: discrete LQR on the zero-order-hold linearization of the
+// plant at upright, torque saturated at the joint limits by the plant.
+#include <Eigen/Core>
+
+#include "biped/control/controller.h"
+#include "biped/plant/linearize.h"
+
+namespace biped {
+
+struct LqrWeights {
+  Eigen::Vector4d q = Eigen::Vector4d(1.0, 1.0, 0.01, 0.01);  // state weights (diagonal)
+  double r = 0.01;                                            // torque weight, 1/(N m)²
+};
+
+// Solves the discrete algebraic Riccati equation for the actuated inputs only (joints
+// with torque_limit > 0) by fixed-point iteration; returns K (2×4, rows of unactuated
+// joints zero) for τ = −K x. Throws std::runtime_error if it does not converge.
+Eigen::Matrix<double, 2, 4> solveDlqr(const DiscreteModel& d, const LqrWeights& w,
+                                      const bool actuated[2]);
+
+// τ = −K x, with K designed on `plant` at its current trunk mass.
+class LqrController final : public Controller {
+ public:
+  explicit LqrController(const Eigen::Matrix<double, 2, 4>& K) : K_(K) {}
+  // Linearizes and designs on a fresh plant of `kind` built from `model` with the
+  // trunk mass fixed at `design_mass` and Coulomb friction left out (its smoothed
+  // slope is not a damping the controller can count on).
+  static LqrController design(const BipedModel& model, double design_mass, double dt_s,
+                              const LqrWeights& w = {}, const std::string& plant_kind = "analytic");
+
+  Torque2 act(const Observation& obs) override { return -K_ * obs.x; }
+  std::string name() const override { return "lqr"; }
+  const Eigen::Matrix<double, 2, 4>& gain() const { return K_; }
+
+ private:
+  Eigen::Matrix<double, 2, 4> K_;
+};
+
+}  // namespace biped

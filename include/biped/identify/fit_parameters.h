@@ -1,0 +1,80 @@
+#pragma once
+// Which model fields a fit estimates (`--fit ankle.stiffness,ankle.damping,...`), their
+// lower bounds, and the model with those fields replaced by a scalar type T (double or
+// a Ceres Jet), so every residual is written once and differentiated automatically.
+#include <string>
+#include <vector>
+
+#include "biped/model/biped_model.h"
+#include "biped/plant/biped_dynamics.h"
+
+namespace biped::identify {
+
+// The fields that can be fitted: joint terms of either joint, and link inertial terms.
+enum class Target {
+  kAnkleStiffness, kAnkleDamping, kAnkleCoulomb, kAnkleArmature,
+  kKneeStiffness, kKneeDamping, kKneeCoulomb, kKneeArmature,
+  kShankMass, kShankCom, kShankInertia, kTrunkMass, kTrunkCom, kTrunkInertia,
+};
+
+struct FitParameter {
+  std::string path;  // dotted model path, e.g. "ankle.damping"
+  Target target;
+  double lower = 0.0;  // physical lower bound
+  std::string unit;    // for the table
+};
+
+class ParameterSet {
+ public:
+  // Parses "a.b,c.d" (no duplicates, known paths only); InputError lists the choices.
+  static ParameterSet parse(const std::string& list);
+  static const std::vector<std::string>& fittablePaths();
+
+  const std::vector<FitParameter>& params() const { return params_; }
+  size_t size() const { return params_.size(); }
+  bool fitsTrunkMass() const;
+  bool has(Target t) const;
+  std::vector<double> values(const BipedModel& m) const;  // current model values
+  void apply(BipedModel& m, const std::vector<double>& v) const;
+
+ private:
+  std::vector<FitParameter> params_;
+};
+
+// The equations' parameters for scalar type T: the model's values, the fitted ones
+// from `p`, and the trunk mass `m2` (unless trunk.mass is fitted).
+template <typename T>
+struct ModelT {
+  dynamics::Inertial<T> in;
+  dynamics::Joint<T> ankle, knee;
+};
+
+template <typename T>
+ModelT<T> modelWith(const BipedModel& m, const ParameterSet& ps, const T* p, double m2) {
+  ModelT<T> out;
+  out.in = dynamics::inertialOf<T>(m, T(m2));
+  out.ankle = dynamics::jointOf<T>(m.ankle);
+  out.knee = dynamics::jointOf<T>(m.knee);
+  for (size_t i = 0; i < ps.size(); ++i) {
+    const T& v = p[i];
+    switch (ps.params()[i].target) {
+      case Target::kAnkleStiffness: out.ankle.k = v; break;
+      case Target::kAnkleDamping: out.ankle.c = v; break;
+      case Target::kAnkleCoulomb: out.ankle.f = v; break;
+      case Target::kAnkleArmature: out.in.a1 = v; break;
+      case Target::kKneeStiffness: out.knee.k = v; break;
+      case Target::kKneeDamping: out.knee.c = v; break;
+      case Target::kKneeCoulomb: out.knee.f = v; break;
+      case Target::kKneeArmature: out.in.a2 = v; break;
+      case Target::kShankMass: out.in.m1 = v; break;
+      case Target::kShankCom: out.in.c1 = v; break;
+      case Target::kShankInertia: out.in.I1 = v; break;
+      case Target::kTrunkMass: out.in.m2 = v; break;
+      case Target::kTrunkCom: out.in.c2 = v; break;
+      case Target::kTrunkInertia: out.in.I2 = v; break;
+    }
+  }
+  return out;
+}
+
+}  // namespace biped::identify

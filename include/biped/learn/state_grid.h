@@ -1,0 +1,98 @@
+#pragma once
+// The state discretization of a tabular learner: a box grid over four continuous
+// coordinates of the state, optionally times a grid over the carried trunk mass. The
+// grid owns only bin edges; how the edges were chosen (the paper's Table 1, uniform,
+// geometric) is the business of GridAxisSpec. A cell index is the mixed-radix number
+// of the per-axis bins, axis 0 fastest.
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "biped/model/biped_model.h"
+#include "biped/plant/plant.h"
+
+namespace biped::learn {
+
+// What the four grid axes measure.
+enum class Coordinates {
+  kAngles,  // (θ1, θ2, ω1, ω2) as measured
+  kModal,   // s = (θ1 + θ2)/2, f = (θ1 − θ2)/2 and their rates: lean and knee fold
+  kEigen,   // the modes of the plant linearized at upright, z = V⁻¹ x (see eigenTransform)
+};
+const char* coordinatesName(Coordinates c);
+Coordinates parseCoordinates(const std::string& s);  // throws std::invalid_argument
+// Names of the four axes ("theta1", ... or "s", "f", "s_rate", "f_rate", or
+// "mode1".."mode4" from the most unstable eigenvalue down).
+const std::array<std::string, 4>& axisNames(Coordinates c);
+
+// How one axis is cut. Either generated (bins > 0) or explicit interior edges.
+//  - generated, symmetric about 0: `bins` bins; the finite ones cover [−range, range]
+//    with widths growing by `ratio` away from 0 (ratio 1: uniform), and the two outer
+//    bins extend to ±infinity. An even count puts an edge at 0 (the sign is known);
+//    an odd count has a central bin around 0.
+//  - explicit: `edges` ascending; k edges make k + 1 bins, the outer ones unbounded.
+struct GridAxisSpec {
+  int bins = 0;
+  double range = 0.0;
+  double ratio = 1.0;
+  std::vector<double> edges;
+  // The interior edges; throws std::invalid_argument on an impossible spec.
+  std::vector<double> resolve() const;
+};
+
+// The trunk-mass axis (absent when `edges` is empty after resolve): either explicit
+// edges or `bins` equal bins over [min, max] (outer bins unbounded).
+struct MassAxisSpec {
+  int bins = 0;
+  double min = 0.0, max = 0.0;
+  std::vector<double> edges;
+  std::vector<double> resolve() const;
+  bool enabled() const { return bins > 1 || !edges.empty(); }
+  // A representative mass of every bin (bin centres; outer bins of explicit edges
+  // half a neighbouring width outside).
+  std::vector<double> centers() const;
+};
+
+// The eigen coordinates of `model` carrying `trunk_mass` kg: T = V⁻¹ where the columns
+// of V are the eigenvectors of the linearization at upright (the closed-form twin),
+// ordered by decreasing real part (complex pairs as real and imaginary parts), each
+// scaled so its angle part has max-norm 1: z_i is the amplitude of mode i in rad.
+// Decoupled: near upright ż_i = λ_i z_i + b_i τ. Throws InputError if there is no
+// eigenbasis (repeated eigenvalues).
+Eigen::Matrix4d eigenTransform(const BipedModel& model, double trunk_mass,
+                               std::vector<double>* eigenvalues = nullptr);
+
+class StateGrid {
+ public:
+  StateGrid() = default;
+  // `transforms`: the eigen coordinates' T, one per mass bin or a single one (ignored
+  // for angles and modal, which have fixed transforms).
+  StateGrid(Coordinates c, std::array<std::vector<double>, 4> edges,
+            std::vector<double> mass_edges = {}, std::vector<Eigen::Matrix4d> transforms = {});
+
+  // The four grid coordinates of a state (carried with trunk_mass kg).
+  std::array<double, 4> coordinates(const State4& x, double trunk_mass = 0.0) const;
+  const std::vector<Eigen::Matrix4d>& transforms() const { return transforms_; }
+  // Cell of a state carried with `trunk_mass` kg, in [0, cells()).
+  size_t cell(const State4& x, double trunk_mass) const;
+  size_t cells() const { return cells_; }
+  size_t binsOf(int axis) const { return edges_[axis].size() + 1; }  // axis 4: mass
+  Coordinates coordinateKind() const { return coords_; }
+  const std::vector<double>& edges(int axis) const { return edges_[axis]; }  // 0..3, 4 = mass
+  bool hasMassAxis() const { return !edges_[4].empty(); }
+  // Per-axis bin indices of a cell (inverse of the mixed radix).
+  std::array<size_t, 5> bins(size_t cell) const;
+  // "16x16x16x10" (+ "x3 mass").
+  std::string shape() const;
+
+ private:
+  Coordinates coords_ = Coordinates::kModal;
+  std::array<std::vector<double>, 5> edges_;
+  std::array<size_t, 5> stride_{};
+  size_t cells_ = 1;
+  std::vector<Eigen::Matrix4d> transforms_;  // eigen only
+  size_t massBin(double trunk_mass) const;
+};
+
+}  // namespace biped::learn

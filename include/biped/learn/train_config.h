@@ -1,0 +1,102 @@
+#pragma once
+// Everything that defines one tabular Q-learning run, as a plain struct with one
+// reader (YAML through io::FieldReader: unknown keys refused, errors name file, line
+// and key) and one writer (the fully resolved YAML that train writes to config.yaml).
+// The defaults of the struct are the project's best working configuration; the file
+// models/training/default.yaml spells them out and a test keeps the two equal.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "biped/control/metrics.h"
+#include "biped/learn/state_grid.h"
+#include "biped/plant/plant.h"
+
+namespace biped::learn {
+
+// A value that moves from `start` to `end` over the first `over` fraction of the
+// training episodes, then stays at `end`.
+struct Schedule {
+  double start = 0.0;
+  double end = 0.0;
+  std::string shape = "exponential";  // linear | exponential (geometric) | constant
+  double over = 1.0;                  // fraction of the episodes, (0, 1]
+  double at(double progress) const;   // progress = episode / episodes in [0, 1]
+};
+
+// r per step: `step` − angle_cost (θ1² + θ2²) − rate_cost (ω1² + ω2²) − torque_cost τ1²
+// (state after the step); `failure` instead on the step that leaves the bounds.
+// The paper: failure −1, everything else 0.
+struct RewardSpec {
+  double failure = -1.0;
+  double step = 0.0;
+  double angle_cost = 0.0;   // 1/rad² per step
+  double rate_cost = 0.0;    // s²/rad² per step
+  double torque_cost = 0.0;  // 1/(N m)² per step
+};
+
+// Greedy checks of the table during training, on the training plant: `episodes`
+// episodes of `max_steps` from the initial box at each mass. With keep_best the
+// written policy is the checked table with the highest mean success (validation,
+// with random streams apart from training and from evaluate's).
+struct CheckSpec {
+  long every = 0;  // episodes between checks; 0: none
+  long episodes = 50;
+  std::vector<double> masses;  // kg; empty: the model's schedule
+  bool keep_best = false;
+};
+
+struct TrainConfig {
+  // Plant the learner trains against (any makePlant backend).
+  std::string plant = "analytic";
+  PlantOptions plant_options;
+  double dt = 0.0;       // s, control period; 0: the model's control_dt
+  long episodes = 0;
+  long max_steps = 0;    // per episode (then truncated, bootstrapped: not a failure)
+
+  Coordinates coordinates = Coordinates::kModal;
+  std::array<GridAxisSpec, 4> axes;
+  MassAxisSpec mass_axis;  // optional table dimension: the carried trunk mass
+  // Eigen coordinates: the trunk masses (kg) the linearization is taken at, one per
+  // mass bin or a single one; empty: the mass-bin centres, or without a mass axis the
+  // middle of the training mass range (random_mass) or the model's trunk mass.
+  std::vector<double> eigen_masses;
+
+  std::vector<double> ankle_levels;  // N m, the action set is ankle × knee levels
+  std::vector<double> knee_levels = {0.0};
+
+  Schedule alpha, epsilon;
+  double gamma = 0.95;
+  double lambda = 0.0;  // Watkins Q(λ) trace decay; 0: the paper's one-step update
+  double q_init = 0.0;  // initial value of every Q entry
+
+  RewardSpec reward;
+  FailureBounds failure;
+  State4 initial = State4::Constant(0.05);  // uniform in ± this, per component
+
+  // Trunk mass per episode: uniform in [mass_min, mass_max] kg when random_mass,
+  // else the model's own schedule.
+  bool random_mass = false;
+  double mass_min = 4.0, mass_max = 8.5;
+
+  CheckSpec check;
+  long progress_every = 100;   // episodes per progress.csv row
+  long checkpoint_every = 0;   // episodes between checkpoints; 0: none
+  long seed = 0;               // the run's seed (train --seed sets it)
+
+  static TrainConfig defaults();  // the project's best working configuration
+  static TrainConfig paper();     // the paper's configuration (Table 1, ±10 N m, ...)
+};
+
+// Reads a config document's text (`source` names it in errors) with --set overrides;
+// every absent key takes the value of `base`.
+TrainConfig parseTrainConfig(const std::string& text, const std::string& source,
+                             const std::vector<std::string>& overrides = {},
+                             const TrainConfig& base = TrainConfig::defaults());
+// Loads `path` (empty: no file, only the overrides on the defaults) with --set
+// PATH=VALUE overrides applied to the YAML before reading.
+TrainConfig loadTrainConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+// The fully resolved YAML; reading it back gives the same config.
+std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_comment = "");
+
+}  // namespace biped::learn

@@ -1,0 +1,126 @@
+#pragma once
+// Tabular Q-learning against a plant, one seed per Trainer:
+//   Q[s,a] ← Q[s,a] + α (r + γ max_a' Q[s',a'] − Q[s,a])      (the paper's update)
+// with ε-greedy exploration, α and ε schedules over the episodes, terminal failures
+// (no bootstrap), truncated episodes bootstrapped, and optionally Watkins's Q(λ)
+// (traces cut after an exploratory action; λ = 0 is exactly the update above).
+//
+// The Trainer owns the table and every counter a checkpoint needs. Episode e draws
+// its random numbers from the stream (seed, e) only, so a run resumed from a
+// checkpoint writes the same bytes as an uninterrupted run with the same seed.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "biped/learn/evaluator.h"
+#include "biped/learn/q_table.h"
+#include "biped/learn/rng.h"
+#include "biped/learn/train_config.h"
+#include "biped/model/biped_model.h"
+
+namespace biped::learn {
+
+// One progress.csv row: a block of progress_every episodes.
+struct ProgressRow {
+  long episode = 0;          // episodes done at the end of the block
+  double steps = 0;          // mean control steps per episode in the block
+  double ret = 0;            // mean return per episode
+  double epsilon = 0;        // at the end of the block
+  double alpha = 0;
+  double balance_time = 0;   // mean s per episode
+  long env_steps = 0;        // cumulative environment steps
+};
+const std::vector<std::string>& progressColumns();
+
+// One greedy check (checks.csv).
+struct CheckRow {
+  long episode = 0;
+  std::vector<double> success;  // per check mass
+  double score = 0;             // mean success (+ 1e-3 × mean balance fraction)
+};
+
+struct EpisodeStats {
+  long steps = 0;
+  double ret = 0;
+  bool failed = false;
+};
+
+class Trainer {
+ public:
+  Trainer(const TrainConfig& config, const BipedModel& model);
+  ~Trainer();
+
+  const TrainConfig& config() const { return config_; }
+  double dt() const { return dt_; }
+  long episode() const { return episode_; }
+  bool done() const { return episode_ >= config_.episodes; }
+  long envSteps() const { return env_steps_; }
+  long longestEpisode() const { return longest_; }
+  const QTable& table() const { return table_; }
+  const std::vector<ProgressRow>& progress() const { return rows_; }
+  const std::vector<CheckRow>& checks() const { return checks_; }
+  long bestEpisode() const { return best_episode_; }
+  double bestScore() const { return best_score_; }
+
+  // Runs episodes until `until` (capped at config.episodes), doing the greedy checks
+  // and progress rows on the way.
+  void run(long until);
+  // One training episode (index = episode()); advances the counters.
+  EpisodeStats step();
+
+  // The policy train writes: the best checked table with check.keep_best, else the
+  // current one.
+  Policy policy() const;
+
+  // Checkpoint bytes (everything needed to continue) and their restore; restore
+  // refuses a checkpoint of another config or model (InputError naming `source`).
+  std::string checkpoint() const;
+  void restore(const std::string& bytes, const std::string& source);
+
+  // The evaluation spec of the greedy checks (for reuse by reports).
+  EvalSpec checkSpec(double mass) const;
+
+ private:
+  void greedyCheck();
+  size_t select(size_t cell, Rng& rng, double epsilon, bool* exploratory);
+
+  TrainConfig config_;
+  BipedModel model_;
+  std::string model_hash_;
+  double dt_;
+  std::unique_ptr<Plant> plant_;
+  QTable table_;
+  long episode_ = 0;
+  long env_steps_ = 0;
+  long longest_ = 0;
+  // current progress block
+  long block_n_ = 0;
+  double block_steps_ = 0, block_return_ = 0, block_time_ = 0;
+  std::vector<ProgressRow> rows_;
+  std::vector<CheckRow> checks_;
+  std::vector<float> best_values_;
+  double best_score_ = -1;
+  long best_episode_ = -1;
+  long best_env_steps_ = 0;
+  // Q(λ) trace: (entry index, eligibility)
+  std::vector<std::pair<size_t, float>> trace_;
+};
+
+// Trains `seeds` (one Trainer each) on up to `threads` threads. `checkpoint_path(i)`
+// names seed i's checkpoint file (empty: none); with `resume` an existing checkpoint
+// is continued. `on_progress(i, episode)` is called from the worker threads.
+struct MultiTrainOptions {
+  int threads = 1;
+  bool resume = false;
+  std::function<std::string(size_t)> checkpoint_path;
+  std::function<void(size_t, long)> on_progress;
+  // > 0: stop every seed after this many episodes (checkpoint written), as an
+  // interrupted run would; the caller then writes no outputs.
+  long stop_after = 0;
+};
+std::vector<std::unique_ptr<Trainer>> trainSeeds(const TrainConfig& config, const BipedModel& model,
+                                                 const std::vector<long>& seeds,
+                                                 const MultiTrainOptions& options);
+
+}  // namespace biped::learn

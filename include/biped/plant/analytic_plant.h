@@ -1,0 +1,42 @@
+#pragma once
+// The closed-form twin: the Lagrange equations of biped_dynamics.h integrated with
+// classical RK4 at a fixed substep. About 50× cheaper than Simbody, so training runs
+// on it; Simbody stays the reference the two are checked against.
+#include "biped/plant/biped_dynamics.h"
+#include "biped/plant/plant.h"
+
+namespace biped {
+
+class AnalyticPlant final : public Plant {
+ public:
+  AnalyticPlant(const BipedModel& model, const PlantOptions& options = {});
+
+  void reset(double t_s, const State4& x) override;
+  Torque2 step(const Torque2& tau, double dt_s) override;
+  double time() const override { return t_; }
+  State4 state() const override { return x_; }
+  double trunkMass() const override { return inertial_.m2; }
+  double energy() const override;
+  State4 derivative(const State4& x, const Torque2& tau) const override;
+  const BipedModel& model() const override { return model_; }
+  std::string name() const override { return "analytic"; }
+  void setBodyForce(double fx_N) override { body_force_ = fx_N; }
+
+ private:
+  State4 f(const State4& x, const Torque2& tau) const;  // unclamped
+  void updateCoefficients();  // after a trunk-mass change
+  BipedModel model_;
+  double substep_;
+  dynamics::Inertial<double> inertial_;
+  dynamics::Joint<double> ankle_, knee_;
+  double body_force_ = 0.0;  // N, horizontal, at the trunk's centre of mass
+  // Mass-dependent constants of biped_dynamics.h, folded once per mass change:
+  // M11, M22, the M12 and Coriolis factor m2 l1 c2, the gravity factors.
+  struct Coefficients {
+    double M11 = 0, M22 = 0, a2 = 0, m2l1c2 = 0, g1 = 0, g2 = 0, c2 = 0, l1 = 0;
+  } k_;
+  double t_ = 0.0;
+  State4 x_ = State4::Zero();
+};
+
+}  // namespace biped

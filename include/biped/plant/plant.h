@@ -1,0 +1,75 @@
+#pragma once
+// The plant interface: the stance leg as something a controller drives one control
+// step at a time. A plant owns its mutable state (time, angles, rates, carried trunk
+// mass); the model it was built from is immutable. A plant never knows which
+// controller drives it.
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+#include "biped/model/biped_model.h"
+#include "biped/model/mass_schedule.h"
+
+namespace biped {
+
+// x = (θ1, θ2, ω1, ω2): absolute angles from upright (rad) and their rates (rad/s).
+using State4 = Eigen::Matrix<double, 4, 1>;
+// τ = (τ1 ankle, τ2 knee), N m.
+using Torque2 = Eigen::Matrix<double, 2, 1>;
+
+struct PlantOptions {
+  // Simbody: "rkm" (Runge-Kutta-Merson), "rkf" (Runge-Kutta-Feldberg), "rk3", "rk2".
+  std::string integrator = "rkm";
+  // Simbody error-controlled integrators: relative accuracy. 1e-5 measured 6e-6 rad
+  // error over 10 s of LQR-balanced motion at ~55 µs per control step.
+  double accuracy = 1e-5;
+  double fixed_step = 0.0;  // s; > 0 makes the Simbody integrator fixed-step
+  // s, the analytic twin's RK4 substep: 2 ms measured 5e-8 rad error over 10 s of
+  // LQR-balanced motion at ~400 k control steps/s (tests/bench/bench_plant.cc).
+  double substep = 0.002;
+};
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+
+  // Sets time and state; the trunk mass is set from the schedule at (t, x).
+  virtual void reset(double t_s, const State4& x) = 0;
+  // Holds the motor torque `tau`, clamped to the joints' torque limits, for dt
+  // seconds, landing exactly on t + dt. The schedule's mass at the step's start
+  // applies for the whole step. Returns the torque actually applied. Throws
+  // SimulationError if the state becomes non-finite or the integrator fails.
+  virtual Torque2 step(const Torque2& tau, double dt_s) = 0;
+
+  virtual double time() const = 0;
+  virtual State4 state() const = 0;
+  virtual double trunkMass() const = 0;
+  // Kinetic + gravitational + spring energy at the current state, J.
+  virtual double energy() const = 0;
+  // Continuous-time dynamics dx/dt at state x and torque tau (clamped), with the
+  // current trunk mass; does not advance the plant.
+  virtual State4 derivative(const State4& x, const Torque2& tau) const = 0;
+
+  virtual const BipedModel& model() const = 0;
+  virtual std::string name() const = 0;
+
+  // A horizontal force on the body (the trunk's centre of mass), N, positive toward
+  // +x; held until changed (pushes and shoves). Zero after construction.
+  virtual void setBodyForce(double fx_N) = 0;
+
+  // Replaces the trunk-mass schedule (default: the model's phase section).
+  void setSchedule(const MassSchedule& s) { schedule_ = s; }
+  const MassSchedule& schedule() const { return schedule_; }
+
+  // The motor torque after the joints' limits (a limit of 0 means no motor).
+  Torque2 clampTorque(const Torque2& tau) const;
+
+ protected:
+  MassSchedule schedule_;
+};
+
+// "simbody" (the reference) or "analytic" (the closed-form twin).
+std::unique_ptr<Plant> makePlant(const std::string& kind, const BipedModel& model,
+                                 const PlantOptions& options = {});
+
+}  // namespace biped

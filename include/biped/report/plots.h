@@ -1,0 +1,70 @@
+#pragma once
+// The project's standard pictures, built on SvgPlot from plain columns so any layer
+// (simulate, scenarios, training, identification, the HTML report) draws them the
+// same way: phase portraits, time series of angles / torque / trunk mass, learning
+// curves from a progress.csv, measured-vs-predicted fits, grouped bar charts.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "biped/report/svg_plot.h"
+
+namespace biped::io { class CsvTable; }
+
+namespace biped::report {
+
+// The SPEC.md trajectory columns as vectors (time,theta1,theta2,omega1,omega2,tau1,
+// tau2,trunk_mass); missing optional columns are left empty.
+struct TrajectoryData {
+  std::vector<double> t, theta1, theta2, omega1, omega2, tau1, tau2, trunk_mass;
+  // Throws InputError naming the file when time/theta1/theta2 are missing.
+  static TrajectoryData fromCsv(const io::CsvTable& table);
+};
+
+// What to draw as reference lines: failure bounds (rad) and torque limits (N m).
+struct PlotBounds {
+  double theta1 = 0.209;
+  double theta2 = 0.1046;
+  double torque_limit1 = 0.0;  // 0: no line
+  double torque_limit2 = 0.0;
+  bool show_angle_bounds = true;
+  // Events marked on the time axes (e.g. pushes): time (s) and label.
+  std::vector<std::pair<double, std::string>> events;
+};
+
+// θ̇ vs θ of link 1 or 2, start and end marked, failure bounds dashed.
+SvgPlot phasePortrait(const TrajectoryData& d, int link, const std::string& what,
+                      const PlotBounds& b = {});
+// Angles, applied torque and carried trunk mass over time, stacked on one time axis.
+std::string timeSeriesSvg(const TrajectoryData& d, const std::string& what, const PlotBounds& b = {});
+// Writes DIR/phase_theta1.svg, DIR/phase_theta2.svg and DIR/time_series.svg.
+void writeTrajectoryPlots(const TrajectoryData& d, const std::string& dir, const std::string& what,
+                          const PlotBounds& b = {});
+
+// Learning curves from a learner's progress.csv (columns episode, steps, return,
+// epsilon, balance time; "balance_time" or "balance time"): balance time and return
+// per episode (raw, faint, and a moving average) and epsilon. Throws InputError
+// naming the file and the missing column.
+std::string learningCurveSvg(const io::CsvTable& progress, const std::string& what = "");
+
+// Identification fit: measured vs predicted (e.g. torque) over time, with the
+// residual below. `quantity` names the signal with its unit, e.g. "tau1 [N m]".
+std::string fitSvg(const std::string& title, const std::vector<double>& t,
+                   const std::vector<double>& measured, const std::vector<double>& predicted,
+                   const std::string& quantity, const std::string& time_label = "time [s]");
+
+// Grouped bars: one group per category, one bar per series (e.g. controller), values
+// with their numbers printed on the bars. `y_max` 0: fitted.
+struct BarSeries {
+  std::string label;
+  std::vector<double> values;  // one per category
+  std::string color;
+};
+std::string barChartSvg(const std::string& title, const std::vector<std::string>& categories,
+                        const std::vector<BarSeries>& series, const std::string& y_label,
+                        double y_max = 0.0, const std::string& value_format = "%.2f");
+
+// A trailing moving average (window w samples) — the learning curves' smoothing.
+std::vector<double> movingAverage(const std::vector<double>& v, size_t w);
+
+}  // namespace biped::report
