@@ -4,7 +4,9 @@
 
 #include "cli/command.h"
 #include "biped/identify/recorder.h"
+#include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
+#include "biped/io/json.h"
 #include "biped/model/model_yaml.h"
 
 namespace biped::cli {
@@ -27,19 +29,40 @@ void run(Args& a) {
   a.rec.lqr_mass = a.controller.lqr_mass > 0 ? a.controller.lqr_mass : defaultLqrMass(model);
   const identify::RecordResult r = identify::record(model, a.rec);
   const auto& ex = a.rec.excitation;
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "biped record: plant %s, LQR at %g kg, %g Hz, excitation %s %g N m over %g-%g Hz, "
-                "noise %g rad / %g rad/s, %zu outlier rows, seed %llu, model %s (hash %s)",
-                a.rec.plant.c_str(), a.rec.lqr_mass, a.rec.rate_hz, ex.kind.c_str(), ex.amplitude,
-                ex.f_min, ex.f_max, a.rec.noise, r.velocity_noise, r.outliers,
-                static_cast<unsigned long long>(a.rec.seed), a.model.path.c_str(),
-                modelHashHex(model).c_str());
-  std::string comment = buf;
-  for (const auto& s : a.model.sets) comment += " --set " + s;
-  r.measured.writeCsv(a.out, comment);
-  std::printf("wrote %s: %zu rows over %.3f s at %g Hz (torque held between rows)\n", a.out.c_str(),
-              r.measured.samples.size(), r.measured.samples.back().t, a.rec.rate_hz);
+  // The log is plain CSV; what made it goes to a JSON beside it.
+  io::Json meta = io::Json::object();
+  meta.set("command", "biped record");
+  meta.set("model", a.model.path);
+  meta.set("model_hash", modelHashHex(model));
+  io::Json sets = io::Json::array();
+  for (const auto& s : a.model.sets) sets.push(s);
+  meta.set("set", sets);
+  meta.set("plant", a.rec.plant);
+  meta.set("lqr_mass", a.rec.lqr_mass);
+  meta.set("controller_rate_hz", a.rec.rate_hz);
+  meta.set("control_at_rows", a.rec.control_at_rows);
+  meta.set("log_rate_hz", a.rec.log_rate_hz);
+  meta.set("log_jitter_s", a.rec.log_jitter_s);
+  const bool own_clock = (a.rec.log_rate_hz > 0 || a.rec.log_jitter_s > 0) && !a.rec.control_at_rows;
+  meta.set("torque_timing", own_clock ? "held_sampled" : "zoh");
+  meta.set("excitation", ex.kind);
+  meta.set("amplitude", ex.amplitude);
+  meta.set("f_min", ex.f_min);
+  meta.set("f_max", ex.f_max);
+  meta.set("noise", a.rec.noise);
+  meta.set("velocity_noise", r.velocity_noise);
+  meta.set("quantization", a.rec.quantization);
+  meta.set("outlier_rows", static_cast<unsigned long>(r.outliers));
+  meta.set("seed", static_cast<unsigned long>(a.rec.seed));
+  meta.set("ankle_delay", model.ankle.delay);
+  meta.set("knee_delay", model.knee.delay);
+  r.measured.writeCsv(a.out);
+  io::writeFileAtomic(a.out + ".json", meta.dump(2) + "\n");
+  std::printf("wrote %s: %zu rows over %.3f s, %zu controller commands at %g Hz%s\n", a.out.c_str(),
+              r.measured.samples.size(), r.measured.samples.back().t, r.commands, a.rec.rate_hz,
+              own_clock ? " (a logger clock of its own: each row holds the command in force at its instant; "
+                          "identify with --torque-timing held_sampled)"
+                        : " (torque held between rows)");
   std::printf("max |theta1| = %.4f rad, max |theta2| = %.4f rad, max |tau1| = %.3f N m, "
               "max |tau2| = %.3f N m, torque at its limit in %.1f %% of rows\n",
               r.max_theta[0], r.max_theta[1], r.max_tau[0], r.max_tau[1], 100.0 * r.saturated);
@@ -54,7 +77,21 @@ void setup(CLI::App& root) {
   addLqrOptions(cmd, args->controller);
   auto& r = args->rec;
   cmd->add_option("--duration", r.duration_s, "Recorded time in s")->capture_default_str();
-  cmd->add_option("--rate", r.rate_hz, "Sample and control rate in Hz (torque held between samples)")
+  cmd->add_option("--rate", r.rate_hz,
+                  "Control rate in Hz (the command is held until the next); also the log's rate unless --log-rate")
+      ->capture_default_str();
+  cmd->add_option("--log-rate", r.log_rate_hz,
+                  "Logger rate in Hz, a clock apart from the controller's: each row holds the command in force "
+                  "at its instant (identify with --torque-timing held_sampled --controller-rate RATE); 0: rows at "
+                  "the control instants")
+      ->capture_default_str();
+  cmd->add_option("--log-jitter", r.log_jitter_s,
+                  "Each logger step is 1/log-rate plus a uniform jitter of +- this many s (uneven rows)")
+      ->capture_default_str();
+  cmd->add_flag("--control-at-rows", r.control_at_rows,
+                "The controller runs at the logger's (uneven) rows: the torque is held exactly from row to row");
+  cmd->add_option("--quantization", r.quantization,
+                  "Encoder resolution of the angles in rad (measured angles rounded to it; 0: none)")
       ->capture_default_str();
   cmd->add_option("--excitation", r.excitation.kind, "Excitation torque: multisine, chirp or none")
       ->check(CLI::IsMember({"multisine", "chirp", "none"}))
@@ -73,7 +110,8 @@ void setup(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--outlier-size", r.outlier_size, "Glitch sigma on the angles in rad (rates alike)")
       ->capture_default_str();
-  cmd->add_option("--seed", r.seed, "Seed of the noise (std::mt19937_64)")->capture_default_str();
+  cmd->add_option("--seed", r.seed, "Seed of the noise, the logger's clock and the glitches (SplitMix64)")
+      ->capture_default_str();
   cmd->add_option("--initial", args->initial, "Initial state theta1,theta2,omega1,omega2")
       ->capture_default_str();
   cmd->add_option("--fall-angle", r.fall_angle, "Fail if |theta1| or |theta2| exceeds this (rad)")

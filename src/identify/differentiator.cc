@@ -64,43 +64,40 @@ LocalWeights localPolynomialWeights(const std::vector<double>& t, size_t i, doub
   return lw;
 }
 
-double kernelTorque(const std::vector<double>& t, const std::vector<double>& tau,
-                    TorqueTiming timing, size_t i, const LocalWeights& lw, int order) {
+KernelPieces kernelPieces(const std::vector<double>& t, size_t i, const LocalWeights& lw, int order) {
   const std::vector<double>& w = lw.w[order];
   const size_t lo = lw.lo, hi = lw.hi;
   auto u = [&](size_t j) { return t[j] - t[i]; };
   // Kernel value at local time s on interval k (t_k ≤ s ≤ t_{k+1}), from partial sums
   // of the weights to the right (k ≥ i) or to the left (k < i) of the interval.
-  double total = 0.0;
-  // Left side: prefix sums over j ≤ k.
-  double P0 = 0.0, P1 = 0.0;
+  KernelPieces K;
+  K.a.resize(hi - lo + 1);
+  K.ka.resize(hi - lo);
+  K.kb.resize(hi - lo);
+  for (size_t j = lo; j <= hi; ++j) K.a[j - lo] = u(j);
+  double P0 = 0.0, P1 = 0.0;  // left side: prefix sums over j ≤ k
   for (size_t k = lo; k < i; ++k) {
     P0 += w[k - lo];
     P1 += w[k - lo] * u(k);
-    const double a = u(k), b = u(k + 1);
-    const double Ka = order == 2 ? P0 * a - P1 : -P0;
-    const double Kb = order == 2 ? P0 * b - P1 : -P0;
-    const double d = b - a;
-    if (timing == TorqueTiming::kZoh)
-      total += d * tau[k] * 0.5 * (Ka + Kb);
-    else
-      total += d * (Ka * tau[k] / 3 + Ka * tau[k + 1] / 6 + Kb * tau[k] / 6 + Kb * tau[k + 1] / 3);
+    K.ka[k - lo] = order == 2 ? P0 * u(k) - P1 : -P0;
+    K.kb[k - lo] = order == 2 ? P0 * u(k + 1) - P1 : -P0;
   }
-  // Right side: suffix sums over j ≥ k + 1.
-  double S0 = 0.0, S1 = 0.0;
+  double S0 = 0.0, S1 = 0.0;  // right side: suffix sums over j ≥ k + 1
   for (size_t k = hi; k-- > i;) {
     S0 += w[k + 1 - lo];
     S1 += w[k + 1 - lo] * u(k + 1);
-    const double a = u(k), b = u(k + 1);
-    const double Ka = order == 2 ? S1 - S0 * a : S0;
-    const double Kb = order == 2 ? S1 - S0 * b : S0;
-    const double d = b - a;
-    if (timing == TorqueTiming::kZoh)
-      total += d * tau[k] * 0.5 * (Ka + Kb);
-    else
-      total += d * (Ka * tau[k] / 3 + Ka * tau[k + 1] / 6 + Kb * tau[k] / 6 + Kb * tau[k + 1] / 3);
+    K.ka[k - lo] = order == 2 ? S1 - S0 * u(k) : S0;
+    K.kb[k - lo] = order == 2 ? S1 - S0 * u(k + 1) : S0;
   }
-  return total;
+  return K;
+}
+
+double kernelTorque(const std::vector<double>& t, const std::vector<double>& tau,
+                    TorqueTiming timing, size_t i, const LocalWeights& lw, int order) {
+  double v = 0.0;
+  kernelIntegral(kernelPieces(t, i, lw, order), rowSignal(t, tau, timing == TorqueTiming::kSample), t[i],
+                 0.0, &v, nullptr);
+  return v;
 }
 
 namespace {
@@ -234,13 +231,12 @@ SmoothedLog smoothLog(const MotionLog& log, const DifferentiatorOptions& o) {
 
   const std::vector<double>* th[2] = {&log.theta1, &log.theta2};
   const std::vector<double>* om[2] = {&log.omega1, &log.omega2};
-  const std::vector<double>* tq[2] = {&log.tau1, &log.tau2};
   for (int j = 0; j < 2; ++j) {
     out.theta[j].resize(n);
     out.omega[j].resize(n);
     out.alpha[j].resize(n);
-    out.tau[j].resize(n);
   }
+  out.kernel.resize(n);
   out.complete.resize(n);
   const double tol = 1e-9 * o.half_window_s;
   for (size_t i = 0; i < n; ++i) {
@@ -254,8 +250,8 @@ SmoothedLog smoothLog(const MotionLog& log, const DifferentiatorOptions& o) {
         out.omega[j][i] = apply(lw.w[1], *th[j], lw.lo);
         out.alpha[j][i] = apply(lw.w[2], *th[j], lw.lo);
       }
-      out.tau[j][i] = kernelTorque(t, *tq[j], log.timing, i, lw, out.rates_used ? 1 : 2);
     }
+    out.kernel[i] = kernelPieces(t, i, lw, out.rates_used ? 1 : 2);
     out.complete[i] = t[i] - t.front() >= o.half_window_s - tol &&
                       t.back() - t[i] >= o.half_window_s - tol;
   }

@@ -16,21 +16,22 @@ namespace {
 constexpr int kMaxParams = 12;
 using Jet = ceres::Jet<double, kMaxParams>;
 
-// Model torques minus measured (kernel-filtered) torques at one row, for scalar T.
+// Model torques at one row minus the measured ones `tau` (kernel-filtered), for scalar T.
 template <typename T>
 void rawResidual(const BipedModel& model, const ParameterSet& ps, const PreparedLog& L, size_t i,
-                 const T* par, T e[2]) {
+                 const T* par, const T tau[2], T e[2]) {
   const ModelT<T> mt = modelWith<T>(model, ps, par, L.trunk_mass[i]);
   const SmoothedLog& s = L.smooth;
   T tq[2];
   dynamics::motorTorques(mt.in, mt.ankle, mt.knee, T(s.theta[0][i]), T(s.theta[1][i]),
                          T(s.omega[0][i]), T(s.omega[1][i]), T(s.alpha[0][i]), T(s.alpha[1][i]), tq);
-  for (int j = 0; j < 2; ++j) e[j] = T(s.tau[j][i]) - tq[j];
+  for (int j = 0; j < 2; ++j) e[j] = tau[j] - tq[j];
 }
 
 // The per-row residuals of one log and their derivatives (Ceres Jets through
 // motorTorques), recomputed only when the parameters change: every filtered residual
-// block of the log reads them.
+// block of the log reads them. A fitted delay moves the measured side: the kernel
+// torques are recomputed for it, with their derivative in the delay.
 class RawResiduals {
  public:
   RawResiduals(const BipedModel& m, const ParameterSet& ps, const PreparedLog& L)
@@ -38,20 +39,39 @@ class RawResiduals {
     const size_t n = L.log.size();
     e_.assign(2 * n, 0.0);
     J_.assign(2 * n * p_, 0.0);
+    delay_index_[0] = ps.indexOf(Target::kAnkleDelay);
+    delay_index_[1] = ps.indexOf(Target::kKneeDelay);
+    for (int j = 0; j < 2; ++j) {
+      tau_[j] = L.tau[j];
+      delay_[j] = L.kernel_delay[j];
+      dtau_[j].assign(n, 0.0);
+    }
   }
   void update(const double* par, bool jac) {
     if (!last_.empty() && std::memcmp(last_.data(), par, p_ * sizeof(double)) == 0 && (have_jac_ || !jac))
       return;
     last_.assign(par, par + p_);
     have_jac_ = jac;
+    for (int j = 0; j < 2; ++j) {
+      const int q = delay_index_[j];
+      if (q >= 0 && (par[q] != delay_[j] || !have_dtau_[j])) {
+        delay_[j] = par[q];
+        kernelTorques(L_, j, delay_[j], tau_[j], &dtau_[j]);
+        have_dtau_[j] = true;
+      }
+    }
     const size_t n = L_.log.size();
     if (jac) {
       Jet pj[kMaxParams];
       for (size_t q = 0; q < p_; ++q) pj[q] = Jet(par[q], static_cast<int>(q));
       for (size_t i = 0; i < n; ++i) {
         if (!L_.usable[i]) continue;
-        Jet e[2];
-        rawResidual(model_, ps_, L_, i, pj, e);
+        Jet tau[2], e[2];
+        for (int j = 0; j < 2; ++j) {
+          tau[j] = Jet(tau_[j][i]);
+          if (delay_index_[j] >= 0) tau[j].v[delay_index_[j]] = dtau_[j][i];
+        }
+        rawResidual(model_, ps_, L_, i, pj, tau, e);
         for (int j = 0; j < 2; ++j) {
           e_[2 * i + j] = e[j].a;
           for (size_t q = 0; q < p_; ++q) J_[(2 * i + j) * p_ + q] = e[j].v[static_cast<int>(q)];
@@ -60,8 +80,9 @@ class RawResiduals {
     } else {
       for (size_t i = 0; i < n; ++i) {
         if (!L_.usable[i]) continue;
+        const double tau[2] = {tau_[0][i], tau_[1][i]};
         double e[2];
-        rawResidual(model_, ps_, L_, i, par, e);
+        rawResidual(model_, ps_, L_, i, par, tau, e);
         e_[2 * i] = e[0];
         e_[2 * i + 1] = e[1];
       }
@@ -78,6 +99,10 @@ class RawResiduals {
   std::vector<double> last_;
   bool have_jac_ = false;
   std::vector<double> e_, J_;
+  int delay_index_[2] = {-1, -1};
+  double delay_[2] = {0, 0};
+  bool have_dtau_[2] = {false, false};
+  std::vector<double> tau_[2], dtau_[2];
 };
 
 // One output row: the filtered residual of each equation with a known torque, scaled
@@ -141,7 +166,7 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
   const size_t p = ps.size();
   if (p > static_cast<size_t>(kMaxParams)) throw InputError("--fit: at most 12 parameters");
   std::vector<double> x = initial;
-  for (size_t i = 0; i < p; ++i) x[i] = std::max(x[i], ps.params()[i].lower);
+  x = ps.clamp(x);
 
   // Which equations carry data, and a first scale per equation (the torque's RMS).
   bool use[2] = {false, false};
@@ -153,7 +178,7 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
       for (int j = 0; j < 2; ++j)
         if (known[j]) {
           use[j] = true;
-          scale[j] += L.smooth.tau[j][o.row] * L.smooth.tau[j][o.row];
+          scale[j] += L.tau[j][o.row] * L.tau[j][o.row];
           ++count[j];
         }
   }
@@ -170,8 +195,7 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
     nres = 0;
     res.samples = 0;
     problem.AddParameterBlock(x.data(), static_cast<int>(p));
-    for (size_t i = 0; i < p; ++i)
-      problem.SetParameterLowerBound(x.data(), static_cast<int>(i), ps.params()[i].lower);
+    ps.setBounds(problem, x.data());
     const double inv[2] = {1.0 / sigma[0], 1.0 / sigma[1]};
     for (const auto& L : logs) {
       ordered.emplace_back();
@@ -234,6 +258,7 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
   build(true, problem, ordered, nres);
   const ceres::Solver::Summary summary = solve(true, problem);
   res.converged = summary.termination_type == ceres::CONVERGENCE;
+  res.cost = summary.final_cost;
   res.values = x;
   res.residuals = nres;
 
@@ -249,12 +274,13 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
     uo.hac_lag = dt > 0 ? static_cast<int>(std::ceil(2.0 * H / dt)) : 0;
   }
   std::vector<std::string> paths;
-  std::vector<double> lower;
+  std::vector<double> lower, upper;
   for (const auto& q : ps.params()) {
     paths.push_back(q.path);
     lower.push_back(q.lower);
+    upper.push_back(q.upper);
   }
-  res.uncertainty = computeUncertainty(problem, x.data(), paths, lower, summary.final_cost, nres, p, uo);
+  res.uncertainty = computeUncertainty(problem, x.data(), paths, lower, upper, summary.final_cost, nres, p, uo);
 
   BipedModel fitted = model;
   ps.apply(fitted, x);
@@ -280,6 +306,15 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
 TorquePrediction predictTorques(const BipedModel& model, const PreparedLog& L) {
   TorquePrediction tp;
   const size_t n = L.log.size();
+  // The measured side for the model's delays (the prepared one where they agree).
+  std::vector<double> shifted[2];
+  const std::vector<double>* tau[2] = {&L.tau[0], &L.tau[1]};
+  const double delay[2] = {model.ankle.delay, model.knee.delay};
+  for (int j = 0; j < 2; ++j)
+    if (delay[j] != L.kernel_delay[j]) {
+      kernelTorques(L, j, delay[j], shifted[j]);
+      tau[j] = &shifted[j];
+    }
   std::vector<double> pred(2 * n, 0.0);
   const auto ankle = dynamics::jointOf<double>(model.ankle);
   const auto knee = dynamics::jointOf<double>(model.knee);
@@ -295,7 +330,7 @@ TorquePrediction predictTorques(const BipedModel& model, const PreparedLog& L) {
     for (int j = 0; j < 2; ++j) {
       double m = 0, p = 0;
       for (const auto& [row, w] : o.weights) {
-        m += w * s.tau[j][row];
+        m += w * (*tau[j])[row];
         p += w * pred[2 * row + j];
       }
       tp.measured[j].push_back(m);

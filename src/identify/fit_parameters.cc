@@ -11,28 +11,31 @@ namespace {
 struct Entry {
   const char* path;
   Target target;
-  double lower;
+  double lower, upper;  // upper 0: none
   const char* unit;
 };
 
 // Lower bounds: a passive joint cannot have negative stiffness, damping, friction or
-// rotor inertia; links need positive mass and a centre of mass on the link's side.
+// rotor inertia; links need positive mass and a centre of mass on the link's side. A
+// delay is bounded on both sides (±kMaxDelay): it may come out negative.
 const std::vector<Entry>& table() {
   static const std::vector<Entry> t = {
-      {"ankle.stiffness", Target::kAnkleStiffness, 0.0, "N m/rad"},
-      {"ankle.damping", Target::kAnkleDamping, 0.0, "N m s/rad"},
-      {"ankle.coulomb", Target::kAnkleCoulomb, 0.0, "N m"},
-      {"ankle.armature", Target::kAnkleArmature, 0.0, "kg m^2"},
-      {"knee.stiffness", Target::kKneeStiffness, 0.0, "N m/rad"},
-      {"knee.damping", Target::kKneeDamping, 0.0, "N m s/rad"},
-      {"knee.coulomb", Target::kKneeCoulomb, 0.0, "N m"},
-      {"knee.armature", Target::kKneeArmature, 0.0, "kg m^2"},
-      {"shank.mass", Target::kShankMass, 1e-6, "kg"},
-      {"shank.com", Target::kShankCom, 0.0, "m"},
-      {"shank.inertia", Target::kShankInertia, 0.0, "kg m^2"},
-      {"trunk.mass", Target::kTrunkMass, 1e-6, "kg"},
-      {"trunk.com", Target::kTrunkCom, 0.0, "m"},
-      {"trunk.inertia", Target::kTrunkInertia, 0.0, "kg m^2"},
+      {"ankle.stiffness", Target::kAnkleStiffness, 0.0, 0.0, "N m/rad"},
+      {"ankle.damping", Target::kAnkleDamping, 0.0, 0.0, "N m s/rad"},
+      {"ankle.coulomb", Target::kAnkleCoulomb, 0.0, 0.0, "N m"},
+      {"ankle.armature", Target::kAnkleArmature, 0.0, 0.0, "kg m^2"},
+      {"ankle.delay", Target::kAnkleDelay, -kMaxDelay, kMaxDelay, "s"},
+      {"knee.stiffness", Target::kKneeStiffness, 0.0, 0.0, "N m/rad"},
+      {"knee.damping", Target::kKneeDamping, 0.0, 0.0, "N m s/rad"},
+      {"knee.coulomb", Target::kKneeCoulomb, 0.0, 0.0, "N m"},
+      {"knee.armature", Target::kKneeArmature, 0.0, 0.0, "kg m^2"},
+      {"knee.delay", Target::kKneeDelay, -kMaxDelay, kMaxDelay, "s"},
+      {"shank.mass", Target::kShankMass, 1e-6, 0.0, "kg"},
+      {"shank.com", Target::kShankCom, 0.0, 0.0, "m"},
+      {"shank.inertia", Target::kShankInertia, 0.0, 0.0, "kg m^2"},
+      {"trunk.mass", Target::kTrunkMass, 1e-6, 0.0, "kg"},
+      {"trunk.com", Target::kTrunkCom, 0.0, 0.0, "m"},
+      {"trunk.inertia", Target::kTrunkInertia, 0.0, 0.0, "kg m^2"},
   };
   return t;
 }
@@ -65,7 +68,7 @@ ParameterSet ParameterSet::parse(const std::string& list) {
     }
     for (const auto& p : ps.params_)
       if (p.path == item) throw InputError("--fit '" + item + "': listed twice");
-    ps.params_.push_back({it->path, it->target, it->lower, it->unit});
+    ps.params_.push_back({it->path, it->target, it->lower, it->upper, it->unit});
   }
   if (ps.params_.empty()) throw InputError("--fit: no parameters given");
   if (ps.params_.size() > 12) throw InputError("--fit: at most 12 parameters at once");
@@ -76,6 +79,20 @@ bool ParameterSet::fitsTrunkMass() const { return has(Target::kTrunkMass); }
 
 bool ParameterSet::has(Target t) const {
   return std::any_of(params_.begin(), params_.end(), [&](const FitParameter& p) { return p.target == t; });
+}
+
+int ParameterSet::indexOf(Target t) const {
+  for (size_t i = 0; i < params_.size(); ++i)
+    if (params_[i].target == t) return static_cast<int>(i);
+  return -1;
+}
+
+std::vector<double> ParameterSet::clamp(std::vector<double> v) const {
+  for (size_t i = 0; i < params_.size() && i < v.size(); ++i) {
+    v[i] = std::max(v[i], params_[i].lower);
+    if (params_[i].upper > params_[i].lower) v[i] = std::min(v[i], params_[i].upper);
+  }
+  return v;
 }
 
 std::vector<double> ParameterSet::values(const BipedModel& m) const {

@@ -119,7 +119,9 @@ std::string channelYaml(const std::string& key, const Channel& c) {
 
 }  // namespace
 
-const char* timingName(TorqueTiming t) { return t == TorqueTiming::kZoh ? "zoh" : "sample"; }
+const char* timingName(TorqueTiming t) {
+  return t == TorqueTiming::kZoh ? "zoh" : t == TorqueTiming::kSample ? "sample" : "held_sampled";
+}
 
 ColumnMap specColumnMap() {
   ColumnMap m;
@@ -140,9 +142,18 @@ ColumnMap parseColumnMap(const std::string& text, const std::string& source) {
   ColumnMap m;
   m.source = source;
   m.optional_spec_columns = false;
-  m.timing = r.choice("torque_timing", {"zoh", "sample"}, std::string("zoh")) == "zoh"
-                 ? TorqueTiming::kZoh
-                 : TorqueTiming::kSample;
+  const std::string timing = r.choice("torque_timing", {"zoh", "sample", "held_sampled"}, std::string("zoh"));
+  m.timing = timing == "zoh" ? TorqueTiming::kZoh
+             : timing == "sample" ? TorqueTiming::kSample
+                                  : TorqueTiming::kHeldSampled;
+  if (m.timing == TorqueTiming::kHeldSampled) {
+    if (!r.has("controller_rate"))
+      r.fail("controller_rate", "missing: torque_timing held_sampled needs the controller's rate in Hz");
+    m.controller_rate_hz = r.number("controller_rate", 0.0);
+    if (!(m.controller_rate_hz > 0)) r.fail("controller_rate", "must be > 0 Hz");
+  } else if (r.has("controller_rate")) {
+    r.fail("controller_rate", "only with torque_timing: held_sampled");
+  }
   if (!readChannel(r, "time", Kind::kTime, false, m.time)) r.fail("time", "missing (the time column)");
   if (!readChannel(r, "theta1", Kind::kAngle, false, m.theta1))
     r.fail("theta1", "missing (the link-1 angle column)");
@@ -170,6 +181,8 @@ ColumnMap readColumnMap(const std::string& path) {
 
 std::string columnMapToYaml(const ColumnMap& m) {
   std::string s = std::string("torque_timing: ") + timingName(m.timing) + "\n";
+  if (m.timing == TorqueTiming::kHeldSampled)
+    s += "controller_rate: " + io::formatDouble(m.controller_rate_hz) + "\n";
   s += channelYaml("time", m.time) + channelYaml("theta1", m.theta1) +
        channelYaml("theta2", m.theta2) + channelYaml("omega1", m.omega1) +
        channelYaml("omega2", m.omega2);
@@ -235,6 +248,7 @@ MotionLog parseMotionLog(const std::string& text, const std::string& source,
   MotionLog log;
   log.source = source;
   log.timing = map.timing;
+  log.controller_rate_hz = map.controller_rate_hz;
   for (size_t i = 0; i < n; ++i) log.line.push_back(table.line(i));
   const bool opt = map.optional_spec_columns;
   read("time", map.time, true, log.t);

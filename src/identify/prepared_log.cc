@@ -43,6 +43,16 @@ PreparedLog prepareLog(MotionLog log, const BipedModel& model, const Differentia
     }
   }
   p.smooth = smoothLog(log, d);
+  const std::vector<double>* cols[2] = {&log.tau1, &log.tau2};
+  if (log.timing == TorqueTiming::kHeldSampled) {
+    std::vector<const std::vector<double>*> known;
+    if (log.tau1_known) known.push_back(&log.tau1);
+    if (log.tau2_known) known.push_back(&log.tau2);
+    p.clock = findHeldCommandClock(log.t, known, log.controller_rate_hz);
+    for (int j = 0; j < 2; ++j) p.torque[j] = heldSampledSignal(log.t, *cols[j], p.clock);
+  } else {
+    for (int j = 0; j < 2; ++j) p.torque[j] = rowSignal(log.t, *cols[j], log.timing == TorqueTiming::kSample);
+  }
   p.smooth_window_s = d.half_window_s;
   p.filter_s = d.filter_s;
   const size_t n = log.size();
@@ -76,7 +86,22 @@ PreparedLog prepareLog(MotionLog log, const BipedModel& model, const Differentia
       p.trunk_mass[i] = sched.massAt(log.t[i], p.smooth.theta[0][i], p.smooth.theta[1][i]);
   }
   p.log = std::move(log);
+  p.kernel_delay[0] = model.ankle.delay;
+  p.kernel_delay[1] = model.knee.delay;
+  for (int j = 0; j < 2; ++j) kernelTorques(p, j, p.kernel_delay[j], p.tau[j]);
   return p;
+}
+
+void kernelTorques(const PreparedLog& L, int joint, double delay, std::vector<double>& value,
+                   std::vector<double>* derivative) {
+  const size_t n = L.log.size();
+  value.assign(n, 0.0);
+  if (derivative) derivative->assign(n, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    if (!L.smooth.complete[i]) continue;
+    kernelIntegral(L.smooth.kernel[i], L.torque[joint], L.log.t[i], delay, &value[i],
+                   derivative ? &(*derivative)[i] : nullptr);
+  }
 }
 
 }  // namespace biped::identify

@@ -3,13 +3,22 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <random>
 
 #include "biped/control/lqr.h"
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
+#include "biped/io/rng.h"
 
 namespace biped::identify {
+namespace {
+
+// Rounds an angle to the encoder's resolution q (q = 0: unchanged).
+double quantize(double x, double q) { return q > 0 ? q * std::round(x / q) : x; }
+
+// Random streams of the recorder (fixed numbers: they fix the bytes of a log).
+enum : uint64_t { kSensorStream = 1, kLoggerClock = 2, kGlitches = 3 };
+
+}  // namespace
 
 Excitation::Excitation(const ExcitationOptions& o, double duration, int channel)
     : o_(o), duration_(std::max(duration, 1e-9)), channel_(channel) {
@@ -52,74 +61,147 @@ double Excitation::raw(double t) const {
 
 double Excitation::at(double t) const { return gain_ * raw(t); }
 
+void RecordOptions::validate() const {
+  if (!(duration_s > 0)) throw InputError("--duration must be > 0 s");
+  if (!(rate_hz > 0)) throw InputError("--rate must be > 0 Hz");
+  if (!(log_rate_hz >= 0)) throw InputError("--log-rate must be >= 0 Hz (0: the control rate)");
+  const double step = 1.0 / (log_rate_hz > 0 ? log_rate_hz : rate_hz);
+  if (!(log_jitter_s >= 0 && log_jitter_s < 0.5 * step))
+    throw InputError("--log-jitter must be in [0, half the logger step " + io::formatDouble(0.5 * step) + " s)");
+  if (!(noise >= 0)) throw InputError("--noise must be >= 0 rad");
+  if (!(quantization >= 0)) throw InputError("--quantization must be >= 0 rad");
+  if (!(outlier_fraction >= 0 && outlier_fraction < 0.5)) throw InputError("--outliers must be in [0, 0.5)");
+  if (!(lqr_mass > 0)) throw InputError("record: the LQR design mass must be > 0 kg");
+}
+
 RecordResult record(const BipedModel& model, const RecordOptions& o) {
-  if (!(o.duration_s > 0)) throw InputError("--duration must be > 0 s");
-  if (!(o.rate_hz > 0)) throw InputError("--rate must be > 0 Hz");
-  if (!(o.noise >= 0)) throw InputError("--noise must be >= 0 rad");
-  if (!(o.outlier_fraction >= 0 && o.outlier_fraction < 0.5))
-    throw InputError("--outliers must be in [0, 0.5)");
-  if (!(o.lqr_mass > 0)) throw InputError("record: the LQR design mass must be > 0 kg");
-  const double dt = 1.0 / o.rate_hz;
-  const long steps = std::lround(o.duration_s * o.rate_hz);
+  o.validate();
   RecordResult out;
   out.velocity_noise = o.velocity_noise >= 0 ? o.velocity_noise : 10.0 * o.noise;
-
-  auto plant = makePlant(o.plant, model, o.plant_options);
+  const double dt = 1.0 / o.rate_hz;
+  const double delay[2] = {model.ankle.delay, model.knee.delay};
+  for (int j = 0; j < 2; ++j)
+    if (!(delay[j] >= 0))
+      throw InputError(std::string(j == 0 ? "ankle" : "knee") + ".delay: a plant cannot act before the "
+                       "command (got " + io::formatDouble(delay[j]) + " s)");
+  // The plant gets the delayed command from here (exact, at any instant), so it is
+  // built without the model's delays.
+  BipedModel plant_model = model;
+  plant_model.ankle.delay = plant_model.knee.delay = 0.0;
+  auto plant = makePlant(o.plant, plant_model, o.plant_options);
   LqrController lqr = LqrController::design(model, o.lqr_mass, dt);
   const bool actuated[2] = {model.ankle.torque_limit > 0, model.knee.torque_limit > 0};
   const Excitation ex[2] = {Excitation(o.excitation, o.duration_s, 0),
                             Excitation(o.excitation, o.duration_s, actuated[0] ? 1 : 0)};
+  Rng sensor = Rng::stream(o.seed, kSensorStream, 0);
+  Rng clock = Rng::stream(o.seed, kLoggerClock, 0);
+  Rng glitch = Rng::stream(o.seed, kGlitches, 0);
 
-  std::mt19937_64 rng(o.seed);
-  std::normal_distribution<double> unit(0.0, 1.0);
-  plant->reset(0.0, o.initial);
-  size_t saturated = 0;
-  for (long k = 0; k <= steps; ++k) {
-    Sample truth;
-    truth.t = plant->time();
-    truth.x = plant->state();
-    truth.trunk_mass = plant->schedule().massAt(truth.t, truth.x[0], truth.x[1]);
+  // The logger's rows and the controller's instants.
+  std::vector<double> rows, ticks;
+  const double end = o.duration_s + 1e-9;
+  const bool own_clock = o.log_rate_hz > 0 || o.log_jitter_s > 0;
+  if (!own_clock) {
+    const long steps = std::lround(o.duration_s * o.rate_hz);
+    for (long k = 0; k <= steps; ++k) rows.push_back(k * dt);
+  } else {
+    const double step = 1.0 / (o.log_rate_hz > 0 ? o.log_rate_hz : o.rate_hz);
+    for (double t = 0.0; t <= end; t += step + o.log_jitter_s * (2.0 * clock.uniform() - 1.0))
+      rows.push_back(t);
+  }
+  if (o.control_at_rows || !own_clock) {
+    ticks = rows;
+  } else {
+    const long steps = std::lround(o.duration_s * o.rate_hz);
+    for (long k = 0; k <= steps; ++k) ticks.push_back(k * dt);
+  }
+  out.commands = ticks.size();
+
+  auto measure = [&](const State4& x) {
+    State4 m = x;
+    for (int j = 0; j < 2; ++j) m[j] = quantize(m[j] + o.noise * sensor.normal(), o.quantization);
+    for (int j = 2; j < 4; ++j) m[j] += out.velocity_noise * sensor.normal();
+    return m;
+  };
+  // Commands issued so far, (time, clamped command), for the delayed actuation.
+  std::vector<std::pair<double, Torque2>> issued;
+  auto acting = [&](double t) {  // the torque the joints apply at t
+    Torque2 a = Torque2::Zero();
     for (int j = 0; j < 2; ++j) {
-      out.max_theta[j] = std::max(out.max_theta[j], std::fabs(truth.x[j]));
-      if (std::fabs(truth.x[j]) > o.fall_angle)
-        throw SimulationError("the robot fell at t = " + io::formatDouble(truth.t) + " s (|theta" +
-                              std::to_string(j + 1) + "| = " + io::formatDouble(std::fabs(truth.x[j])) +
+      const double tj = t - delay[j] + 1e-12;
+      auto it = std::upper_bound(issued.begin(), issued.end(), tj,
+                                 [](double v, const std::pair<double, Torque2>& c) { return v < c.first; });
+      if (it != issued.begin()) a[j] = std::prev(it)->second[j];
+    }
+    return a;
+  };
+  plant->reset(0.0, o.initial);
+  size_t next_row = 0, next_tick = 0;
+  Torque2 held = Torque2::Zero();
+  size_t saturated = 0;
+  while (next_row < rows.size()) {
+    const double t = plant->time();
+    const State4 x = plant->state();
+    for (int j = 0; j < 2; ++j) {
+      out.max_theta[j] = std::max(out.max_theta[j], std::fabs(x[j]));
+      if (std::fabs(x[j]) > o.fall_angle)
+        throw SimulationError("the robot fell at t = " + io::formatDouble(t) + " s (|theta" +
+                              std::to_string(j + 1) + "| = " + io::formatDouble(std::fabs(x[j])) +
                               " rad > " + io::formatDouble(o.fall_angle) +
                               " rad): lower --amplitude or narrow the band");
     }
-    Sample meas = truth;
-    for (int j = 0; j < 2; ++j) meas.x[j] += o.noise * unit(rng);
-    for (int j = 2; j < 4; ++j) meas.x[j] += out.velocity_noise * unit(rng);
-    Torque2 cmd = lqr.act({meas.t, meas.x, meas.trunk_mass});
-    for (int j = 0; j < 2; ++j)
-      if (actuated[j]) cmd[j] += ex[j].at(meas.t);
-    const Torque2 applied = plant->step(cmd, dt);
-    truth.tau = meas.tau = applied;
-    for (int j = 0; j < 2; ++j) {
-      out.max_tau[j] = std::max(out.max_tau[j], std::fabs(applied[j]));
-      const double lim = j == 0 ? model.ankle.torque_limit : model.knee.torque_limit;
-      if (actuated[j] && std::fabs(applied[j]) >= lim - 1e-12) ++saturated;
+    const double mass = plant->schedule().massAt(t, x[0], x[1]);
+    const bool is_tick = next_tick < ticks.size() && ticks[next_tick] <= t + 1e-12;
+    const bool is_row = rows[next_row] <= t + 1e-12;
+    State4 seen;
+    if (is_tick || is_row) seen = measure(x);
+    if (is_tick) {
+      Torque2 cmd = lqr.act({t, seen, mass});
+      for (int j = 0; j < 2; ++j)
+        if (actuated[j]) cmd[j] += ex[j].at(t);
+      held = plant->clampTorque(cmd);
+      issued.emplace_back(t, held);
+      ++next_tick;
     }
-    out.truth.samples.push_back(truth);
-    out.measured.samples.push_back(meas);
+    if (is_row) {
+      // Where logger and controller share the instant they share the reading; at a
+      // row of its own the logger reads the sensors anew.
+      const Sample truth{t, x, held, mass}, meas{t, seen, held, mass};
+      out.truth.samples.push_back(truth);
+      out.measured.samples.push_back(meas);
+      bool sat = false;
+      for (int j = 0; j < 2; ++j) {
+        out.max_tau[j] = std::max(out.max_tau[j], std::fabs(held[j]));
+        const double lim = j == 0 ? model.ankle.torque_limit : model.knee.torque_limit;
+        sat = sat || (actuated[j] && std::fabs(held[j]) >= lim - 1e-12);
+      }
+      saturated += sat;
+      ++next_row;
+      if (next_row == rows.size()) break;
+    }
+    // Step to the next event: a row, a tick, or a delayed command taking effect.
+    double t_next = rows[next_row];
+    if (next_tick < ticks.size()) t_next = std::min(t_next, ticks[next_tick]);
+    for (int j = 0; j < 2; ++j)
+      for (auto it = issued.rbegin(); it != issued.rend() && it->first + delay[j] > t + 1e-12; ++it)
+        if (it->first + delay[j] < t_next) t_next = it->first + delay[j];
+    if (t_next > t) plant->step(acting(t), t_next - t);
   }
-  out.saturated = static_cast<double>(saturated) / out.measured.samples.size();
+  out.saturated = static_cast<double>(saturated) / static_cast<double>(out.measured.samples.size());
 
   // Logging glitches on a fixed number of rows (the controller saw the clean values).
   const size_t n = out.measured.samples.size();
   const size_t count = static_cast<size_t>(std::lround(o.outlier_fraction * n));
   if (count > 0) {
-    std::vector<size_t> rows(n);
-    std::iota(rows.begin(), rows.end(), 0);
-    for (size_t i = 0; i < count; ++i) {
-      std::uniform_int_distribution<size_t> pick(i, n - 1);
-      std::swap(rows[i], rows[pick(rng)]);
-    }
+    std::vector<size_t> idx(n);
+    std::iota(idx.begin(), idx.end(), 0);
+    for (size_t i = 0; i < count; ++i)
+      std::swap(idx[i], idx[i + glitch.below(static_cast<uint32_t>(n - i))]);
     const double rate_scale = o.noise > 0 ? out.velocity_noise / o.noise : 10.0;
     for (size_t i = 0; i < count; ++i) {
-      State4& x = out.measured.samples[rows[i]].x;
-      for (int j = 0; j < 2; ++j) x[j] += o.outlier_size * unit(rng);
-      for (int j = 2; j < 4; ++j) x[j] += rate_scale * o.outlier_size * unit(rng);
+      State4& x = out.measured.samples[idx[i]].x;
+      for (int j = 0; j < 2; ++j) x[j] += o.outlier_size * glitch.normal();
+      for (int j = 2; j < 4; ++j) x[j] += rate_scale * o.outlier_size * glitch.normal();
     }
     out.outliers = count;
   }

@@ -34,8 +34,8 @@ std::string fmt(double v) {
 }  // namespace
 
 Uncertainty computeUncertainty(ceres::Problem& problem, double* block,
-                               const std::vector<std::string>& paths,
-                               const std::vector<double>& lower, double cost, size_t residuals,
+                               const std::vector<std::string>& paths, const std::vector<double>& lower,
+                               const std::vector<double>& upper, double cost, size_t residuals,
                                size_t total_parameters, const UncertaintyOptions& options) {
   const int p = static_cast<int>(paths.size());
   Uncertainty u;
@@ -162,25 +162,32 @@ Uncertainty computeUncertainty(ceres::Problem& problem, double* block,
                            fmt(u.reciprocal_condition) + ")";
       }
   }
+  u.covariance.assign(p, std::vector<double>(p));
+  for (int i = 0; i < p; ++i)
+    for (int j = 0; j < p; ++j) u.covariance[i][j] = C(i, j);
   for (int i = 0; i < p; ++i) {
     auto& e = u.params[i];
     e.std_error = sd[i];
     e.lo = e.value - 1.959964 * sd[i];
     e.hi = e.value + 1.959964 * sd[i];
     if (!e.identifiable) continue;
-    const bool at_bound = e.value - lower[i] <= 1e-9 * (1.0 + std::fabs(lower[i]));
-    if (at_bound) {
-      e.identifiable = false;
+    const double tol = 1e-9 * (1.0 + std::fabs(lower[i]));
+    const bool has_upper = upper[i] > lower[i];
+    if (e.value - lower[i] <= tol) {
+      e.at_bound = true;
       e.note = "ended on its lower bound " + fmt(lower[i]) + " (95 % upper limit about " +
-               fmt(lower[i] + 1.959964 * sd[i]) + ")";
+               fmt(lower[i] + 1.959964 * sd[i]) + "; the interval holds on one side only)";
+    } else if (has_upper && upper[i] - e.value <= 1e-9 * (1.0 + std::fabs(upper[i]))) {
+      e.at_bound = true;
+      e.note = "ended on its upper bound " + fmt(upper[i]) + " (the interval holds on one side only)";
     } else if (!(0.5 * std::fabs(e.value) >= 1.959964 * sd[i])) {
-      e.identifiable = false;
-      e.note = "not resolved by these logs: " + fmt(e.value) + " +- " + fmt(1.959964 * sd[i]) +
+      e.weakly_determined = true;
+      e.note = "weakly determined by these logs: " + fmt(e.value) + " +- " + fmt(1.959964 * sd[i]) +
                " (95 %), wider than +-50 % of the value";
     }
   }
   for (const auto& e : u.params)
-    if (!e.identifiable) u.warnings.push_back(e.path + " " + e.note);
+    if (!e.note.empty()) u.warnings.push_back(e.path + " " + e.note);
   return u;
 }
 

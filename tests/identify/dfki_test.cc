@@ -99,7 +99,7 @@ TEST(DfkiHeldOut, FrictionFittedOnOneLogPredictsTheOthersNoWorseThanModel2) {
                                    prepareLog(readMotionLog(kLogs[2], map), prior, o.differentiator)};
   EXPECT_EQ(train[0].log.timing, TorqueTiming::kSample);
   const IdentifyResult r = identify(prior, train, o);
-  const auto rows = validate({{"calibrated", r.calibrated}, {"model_2.0", theirs2}}, held);
+  const auto rows = holdout({{"calibrated", r.calibrated}, {"model_2.0", theirs2}}, held);
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].samples, rows[1].samples);  // the same samples for both
   EXPECT_LE(rows[0].rmse_both, rows[1].rmse_both);

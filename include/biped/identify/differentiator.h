@@ -8,9 +8,9 @@
 // Each estimate is a linear combination Σ w_j x_j of the samples. The acceleration
 // estimate therefore equals ∫ K(s) α(s) ds for a kernel K (piecewise linear for
 // α̂ from angles, piecewise constant for α̂ from rates) that integrates to 1. Torques
-// are passed through the same kernel, ∫ K(s) τ(s) ds, exactly for a zero-order-hold
-// torque (or a linearly interpolated one for `torque_timing: sample`), so that the
-// equation M α̂ + h ≈ τ̃ compares like with like even when the torque jumps every row.
+// are passed through the same kernel, ∫ K(s) τ(s) ds, exactly for the torque signal of
+// the log's timing convention (torque_signal.h), so that the equation M α̂ + h ≈ τ̃
+// compares like with like even when the torque jumps every row or between rows.
 //
 // Outliers: samples whose standardized residual against the fit exceeds a threshold
 // (robust scale from the median absolute deviation) get zero weight, and the fit is
@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "biped/identify/motion_log.h"
+#include "biped/identify/torque_signal.h"
 
 namespace biped::identify {
 
@@ -43,7 +44,9 @@ struct DifferentiatorOptions {
 // Estimates for one log, at every row.
 struct SmoothedLog {
   std::vector<double> theta[2], omega[2], alpha[2];  // rad, rad/s, rad/s^2
-  std::vector<double> tau[2];     // torque through the acceleration kernel, N m
+  // The acceleration estimate's kernel at every row (local time from the row): the
+  // torque through it, ∫ K(s) τ(t_i + s) ds, is what M α̂ + h must match.
+  std::vector<KernelPieces> kernel;
   std::vector<uint8_t> complete;  // 1 where the window reaches H on both sides
   std::vector<uint8_t> outlier;   // 1 where any measured column of the row was rejected
   double angle_noise[2] = {0, 0}; // σ of the measured angle columns, rad
@@ -64,8 +67,12 @@ struct LocalWeights {
 LocalWeights localPolynomialWeights(const std::vector<double>& t, size_t i, double half_window_s,
                                     int degree, const std::vector<uint8_t>* rejected = nullptr);
 
-// ∫ K(s) τ(s) ds for the kernel of the estimator α̂ = Σ w_j x_j, where x is an angle
-// (order 2) or a rate (order 1), and τ is held (kZoh) or interpolated (kSample).
+// The kernel K of the estimator α̂ = Σ w_j x_j at row i, where x is an angle (order 2:
+// K piecewise linear) or a rate (order 1: piecewise constant), on the row intervals of
+// the window.
+KernelPieces kernelPieces(const std::vector<double>& t, size_t i, const LocalWeights& lw, int order);
+
+// ∫ K(s) τ(s) ds for that kernel, τ held from each row (kZoh) or interpolated (kSample).
 double kernelTorque(const std::vector<double>& t, const std::vector<double>& tau, TorqueTiming timing,
                     size_t i, const LocalWeights& lw, int order);
 

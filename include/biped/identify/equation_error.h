@@ -35,10 +35,15 @@ struct FitResult {
   double rms_residual = 0.0;      // in `rms_units`
   std::string rms_units;
   double seconds = 0.0;           // wall time of the solves
+  double cost = 0.0;              // Ceres' final cost (½ Σ r²)
   // Output error: the fitted initial state of every segment, logs in order.
   std::vector<std::vector<double>> segment_states;
   // Output error: per log, the noise level of each channel (θ1, θ2[, ω1, ω2]) used.
   std::vector<std::vector<double>> noise;
+  // Output error on held_sampled logs: the commands no row saw, fitted as nuisance
+  // parameters, and per log both joints' torque signals with them in place.
+  size_t free_commands = 0;
+  std::vector<std::vector<TorqueSignal>> signals;
 };
 
 FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,

@@ -10,10 +10,11 @@
 
 namespace biped::identify {
 
-// The fields that can be fitted: joint terms of either joint, and link inertial terms.
+// The fields that can be fitted: joint terms of either joint (the actuation delay
+// included), and link inertial terms.
 enum class Target {
-  kAnkleStiffness, kAnkleDamping, kAnkleCoulomb, kAnkleArmature,
-  kKneeStiffness, kKneeDamping, kKneeCoulomb, kKneeArmature,
+  kAnkleStiffness, kAnkleDamping, kAnkleCoulomb, kAnkleArmature, kAnkleDelay,
+  kKneeStiffness, kKneeDamping, kKneeCoulomb, kKneeArmature, kKneeDelay,
   kShankMass, kShankCom, kShankInertia, kTrunkMass, kTrunkCom, kTrunkInertia,
 };
 
@@ -21,8 +22,13 @@ struct FitParameter {
   std::string path;  // dotted model path, e.g. "ankle.damping"
   Target target;
   double lower = 0.0;  // physical lower bound
+  double upper = 0.0;  // upper bound, or 0 for none
   std::string unit;    // for the table
 };
+
+// The delay bounds, s: identification may report a negative delay (a log whose torque
+// column lags the motion), which a plant refuses.
+constexpr double kMaxDelay = 0.1;
 
 class ParameterSet {
  public:
@@ -34,6 +40,17 @@ class ParameterSet {
   size_t size() const { return params_.size(); }
   bool fitsTrunkMass() const;
   bool has(Target t) const;
+  int indexOf(Target t) const;  // position in the set, or −1
+  std::vector<double> clamp(std::vector<double> v) const;  // into the bounds
+  // Sets the bounds on the parameter block `x` of a ceres::Problem.
+  template <class Problem>
+  void setBounds(Problem& problem, double* x) const {
+    for (size_t i = 0; i < params_.size(); ++i) {
+      problem.SetParameterLowerBound(x, static_cast<int>(i), params_[i].lower);
+      if (params_[i].upper > params_[i].lower)
+        problem.SetParameterUpperBound(x, static_cast<int>(i), params_[i].upper);
+    }
+  }
   std::vector<double> values(const BipedModel& m) const;  // current model values
   void apply(BipedModel& m, const std::vector<double>& v) const;
 
@@ -47,6 +64,7 @@ template <typename T>
 struct ModelT {
   dynamics::Inertial<T> in;
   dynamics::Joint<T> ankle, knee;
+  T delay[2];  // s, actuation delay of each joint: the torque acting at t is the command at t − delay
 };
 
 template <typename T>
@@ -55,6 +73,8 @@ ModelT<T> modelWith(const BipedModel& m, const ParameterSet& ps, const T* p, dou
   out.in = dynamics::inertialOf<T>(m, T(m2));
   out.ankle = dynamics::jointOf<T>(m.ankle);
   out.knee = dynamics::jointOf<T>(m.knee);
+  out.delay[0] = T(m.ankle.delay);
+  out.delay[1] = T(m.knee.delay);
   for (size_t i = 0; i < ps.size(); ++i) {
     const T& v = p[i];
     switch (ps.params()[i].target) {
@@ -62,6 +82,8 @@ ModelT<T> modelWith(const BipedModel& m, const ParameterSet& ps, const T* p, dou
       case Target::kAnkleDamping: out.ankle.c = v; break;
       case Target::kAnkleCoulomb: out.ankle.f = v; break;
       case Target::kAnkleArmature: out.in.a1 = v; break;
+      case Target::kAnkleDelay: out.delay[0] = v; break;
+      case Target::kKneeDelay: out.delay[1] = v; break;
       case Target::kKneeStiffness: out.knee.k = v; break;
       case Target::kKneeDamping: out.knee.c = v; break;
       case Target::kKneeCoulomb: out.knee.f = v; break;

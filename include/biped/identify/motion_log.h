@@ -13,11 +13,13 @@
 
 namespace biped::identify {
 
-// How a row's torque relates to time. kZoh: the torque applied from the row's time
-// until the next row's (the command of a digital controller; what `biped record` and
-// `biped simulate` write). kSample: an instantaneous measurement at the row's time
-// (e.g. a motor current), linearly interpolated between rows.
-enum class TorqueTiming { kZoh, kSample };
+// How a row's torque relates to time (torque_signal.h). kZoh: the torque applied from
+// the row's time until the next row's (the command of a digital controller running at
+// the rows; what `biped record` and `biped simulate` write by default). kSample: an
+// instantaneous measurement at the row's time (e.g. a motor current), linearly
+// interpolated between rows. kHeldSampled: the command of a controller with its own
+// clock (`controller_rate`), as a logger with another clock saw it at each row.
+enum class TorqueTiming { kZoh, kSample, kHeldSampled };
 const char* timingName(TorqueTiming t);
 
 // One quantity of the log: SI value = sign · scale · raw + offset (then + θ1 / ω1 when
@@ -37,6 +39,7 @@ enum class TorqueSource { kColumn, kZero, kUnknown };
 struct ColumnMap {
   std::string source = "(SPEC columns)";  // the map file, for messages
   TorqueTiming timing = TorqueTiming::kZoh;
+  double controller_rate_hz = 0.0;  // held_sampled: the controller's rate, Hz
   Channel time, theta1, theta2, omega1, omega2, tau1, tau2, trunk_mass;
   // Torques not given as a column: kZero = known to be zero (passive joint),
   // kUnknown = not measured (that joint's equation is left out of the fit).
@@ -48,7 +51,7 @@ struct ColumnMap {
 
 // The SPEC.md columns, read as they are.
 ColumnMap specColumnMap();
-// Reads a column map YAML (schema in README.md, "Identifying joint parameters"); InputError names the
+// Reads a column map YAML (schema in docs/identify.md, "Column maps"); InputError names the
 // map file, line and key on anything wrong (unknown key or unit, bad sign, ...).
 ColumnMap readColumnMap(const std::string& path);
 ColumnMap parseColumnMap(const std::string& text, const std::string& source);
@@ -58,6 +61,7 @@ std::string columnMapToYaml(const ColumnMap& m);
 struct MotionLog {
   std::string source;
   TorqueTiming timing = TorqueTiming::kZoh;
+  double controller_rate_hz = 0.0;     // held_sampled: the controller's rate, Hz
   std::vector<double> t, theta1, theta2;
   std::vector<double> omega1, omega2;  // empty when the log has no velocity columns
   std::vector<double> tau1, tau2;      // unknown torques are all zero, see *_known

@@ -11,7 +11,10 @@
 //
 // Segments must be short where the plant is unstable (the biped's fastest pole is
 // about 42 1/s: an error grows e^(42 L) over a segment of L seconds).
+#include <functional>
+
 #include "biped/identify/equation_error.h"
+#include "biped/identify/validation.h"
 
 namespace biped::identify {
 
@@ -27,19 +30,34 @@ struct OutputErrorOptions {
   int max_iterations = 100;
   int reweight_passes = 1;       // re-solves with noise levels from the residuals
   bool verbose = false;
+  // Hold the model parameters at `initial` and fit only the segment states (a model
+  // check: validation of a fit made by another method).
+  bool fix_parameters = false;
+  // Called after every Ceres iteration (iteration, cost); e.g. progress on a terminal.
+  std::function<void(int, double)> progress;
 };
 
 FitResult fitOutputError(const BipedModel& model, const ParameterSet& ps,
                          const std::vector<PreparedLog>& logs, const std::vector<double>& initial,
                          const OutputErrorOptions& options = {});
 
+// Measured minus simulated motion at every row of every log (scaled by each channel's
+// noise level; NaN at outlier rows), from the segment states and noise levels of
+// `fit` (an output-error fit of these logs with these options), and the logged torques
+// as inputs: the series validation.h tests.
+std::vector<ResidualSeries> simulationResiduals(const BipedModel& model, const ParameterSet& ps,
+                                                const std::vector<PreparedLog>& logs, const FitResult& fit,
+                                                const OutputErrorOptions& options = {});
+
 // Measured and predicted angles of one log along its segments (for plots), with the
-// segment state from the smoothed log and the given model; NaN between segments.
+// segment state from the smoothed log (or `segment_states`), the given model and the
+// log's torque (or `signals`, e.g. a fit's with its unseen commands); NaN between segments.
 struct AnglePrediction {
   std::vector<double> t, measured[2], predicted[2];
 };
 AnglePrediction predictAngles(const BipedModel& model, const PreparedLog& log,
                               const OutputErrorOptions& options = {},
-                              const std::vector<std::vector<double>>* segment_states = nullptr);
+                              const std::vector<std::vector<double>>* segment_states = nullptr,
+                              const std::vector<TorqueSignal>* signals = nullptr);
 
 }  // namespace biped::identify

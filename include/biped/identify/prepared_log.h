@@ -13,6 +13,13 @@ namespace biped::identify {
 struct PreparedLog {
   MotionLog log;
   SmoothedLog smooth;
+  // Each joint's torque over time by the log's timing convention (torque_signal.h).
+  TorqueSignal torque[2];
+  HeldCommandClock clock;          // held_sampled: the controller clock found in the log
+  // The torque through each row's acceleration kernel, ∫ K(s) τ(t_i + s − d) ds, for
+  // the joints' delays d = kernel_delay (the model's when prepared), N m.
+  std::vector<double> tau[2];
+  double kernel_delay[2] = {0, 0};
   std::vector<double> trunk_mass;  // kg, per row
   double smooth_window_s = 0.0;    // the differentiator's half window H, s
   double filter_s = 0.0;           // the residual filter's half window, s
@@ -31,5 +38,10 @@ struct PreparedLog {
 // (a factor 57 means degrees read as radians; a negative factor, a flipped sign): an
 // InputError names the file, the header line and the column.
 PreparedLog prepareLog(MotionLog log, const BipedModel& model, const DifferentiatorOptions& d);
+
+// The kernel-filtered torque of `joint` at every row for delay `delay` (s), and its
+// derivative in the delay where `derivative` is given (rows without a complete window: 0).
+void kernelTorques(const PreparedLog& L, int joint, double delay, std::vector<double>& value,
+                   std::vector<double>* derivative = nullptr);
 
 }  // namespace biped::identify

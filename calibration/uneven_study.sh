@@ -1,0 +1,66 @@
+#!/bin/bash
+# The uneven-step study of docs/identify.md: logs as a robot's logger writes them
+# (rows every 4-6 ms from a logger clock of its own, positions only, 20 s, sprung and
+# damped passive knee, LQR + a 1.5 N m multisine, 0.002 rad angle noise), N seeds for
+# each torque convention, optionally with an actuation delay; prints every fit and the
+# summary against the targets of issue 12.
+# Usage: calibration/uneven_study.sh [SEEDS=20] [DELAY=0] [OUT=/tmp/uneven_study]
+# (from anywhere; needs build/biped and python3). With DELAY > 0 the ankle acts DELAY s
+# after the logged command and ankle.delay is fitted too.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+B=${BIPED:-$PWD/build/biped}
+SEEDS=${1:-20}
+DELAY=${2:-0}
+OUT=${3:-/tmp/uneven_study}
+mkdir -p "$OUT"
+M=models/paper_biped.yaml
+TRUTH="--set ankle.stiffness=2.5 --set ankle.damping=0.15 --set knee.stiffness=1.0 --set knee.damping=0.03"
+FIT=ankle.stiffness,ankle.damping,knee.stiffness,knee.damping
+if [ "$DELAY" != "0" ]; then TRUTH="$TRUTH --set ankle.delay=$DELAY"; FIT=$FIT,ankle.delay; fi
+REC="$B record --model $M $TRUTH --duration 20 --rate 200 --log-rate 200 --log-jitter 0.001 \
+     --excitation multisine --amplitude 1.5 --noise 0.002"
+for seed in $(seq 1 "$SEEDS"); do
+  # (a) a 200 Hz controller, its held command read by the logger at its own rows;
+  # (b) the controller itself running at the logger's uneven rows.
+  $REC --seed "$seed" --out "$OUT/a$seed.full.csv" > /dev/null
+  $REC --seed "$seed" --control-at-rows --out "$OUT/b$seed.full.csv" > /dev/null
+  for c in a b; do
+    cut -d, -f1-3,6-8 "$OUT/$c$seed.full.csv" > "$OUT/$c$seed.csv"  # positions only
+    timing=zoh; [ $c = a ] && timing=held_sampled
+    $B identify --model $M --log "$OUT/$c$seed.csv" --fit $FIT --torque-timing $timing --controller-rate 200 \
+      --out "$OUT/$c$seed.cal.yaml" --report "$OUT/$c$seed.report" > "$OUT/$c$seed.txt" 2>&1
+  done
+done
+python3 - "$OUT" "$SEEDS" "$DELAY" <<'PY'
+import json, sys
+out, seeds, delay = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
+truth = {"ankle.stiffness": 2.5, "ankle.damping": 0.15, "knee.stiffness": 1.0, "knee.damping": 0.03}
+tol = {"ankle.stiffness": 0.03, "ankle.damping": 0.10, "knee.stiffness": 0.15, "knee.damping": 0.15}
+if delay > 0: truth["ankle.delay"] = delay
+names = {"a": "200 Hz controller, held command sampled at the rows (held_sampled)",
+         "b": "controller at the uneven rows (zoh)"}
+for c in "ab":
+    print(f"== {names[c]}, {seeds} seeds" + (f", ankle delay {delay*1e3:g} ms" if delay else ""))
+    within = {p: 0 for p in truth}; cover = dict(within); errs = {p: [] for p in truth}; valid = 0
+    for s in range(1, seeds + 1):
+        j = json.load(open(f"{out}/{c}{s}.report/identify.json"))
+        valid += j["validation"]["passed"]
+        row = []
+        for p, t in truth.items():
+            e = j["parameters"][p]
+            v = e["value"]; ci = e["ci95"]
+            ok = abs(v - t) <= 1e-3 if p.endswith("delay") else abs(v - t) <= tol[p] * t
+            within[p] += ok
+            cover[p] += ci is not None and ci[0] <= t <= ci[1]
+            errs[p].append((v - t) * 1e3 if p.endswith("delay") else 100 * (v - t) / t)
+            row.append(f"{p} {errs[p][-1]:+6.2f}{' ms' if p.endswith('delay') else ' %'}")
+        print(f"seed {s:2d}: " + ", ".join(row) + f", validation {'passed' if j['validation']['passed'] else 'FAILED'}")
+    for p in truth:
+        e = errs[p]; mean = sum(e) / len(e); sd = (sum((x - mean) ** 2 for x in e) / max(1, len(e) - 1)) ** 0.5
+        unit = "ms" if p.endswith("delay") else "%"
+        target = "1 ms" if p.endswith("delay") else f"{100*tol[p]:g} %"
+        print(f"  {p:16s} within {target}: {within[p]:2d}/{seeds}, 95 % interval covers the truth: {cover[p]:2d}/{seeds}, "
+              f"error mean {mean:+.2f} {unit}, spread {sd:.2f} {unit}")
+    print(f"  validation passed: {valid}/{seeds}")
+PY
