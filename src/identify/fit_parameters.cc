@@ -1,6 +1,7 @@
 #include "biped/identify/fit_parameters.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "biped/io/error.h"
@@ -89,6 +90,10 @@ int ParameterSet::indexOf(Target t) const {
 
 std::vector<double> ParameterSet::clamp(std::vector<double> v) const {
   for (size_t i = 0; i < params_.size() && i < v.size(); ++i) {
+    // A delay of exactly 0 puts every switch of a held torque on a row, where the
+    // fits' derivatives in the delay vanish: start a hair (0.1 ms) off it.
+    const bool delay = params_[i].target == Target::kAnkleDelay || params_[i].target == Target::kKneeDelay;
+    if (delay && std::fabs(v[i]) < 1e-9) v[i] = 1e-4;
     v[i] = std::max(v[i], params_[i].lower);
     if (params_[i].upper > params_[i].lower) v[i] = std::min(v[i], params_[i].upper);
   }

@@ -129,7 +129,24 @@ TEST_F(MustShow, OnePercentOutliers) {
   EXPECT_EQ(glitchy_->outliers, 60u);
   const IdentifyResult r = fit(glitchy_->measured, true);
   expectWithin3PercentAndCovered(r, "1 % outliers");
-  // Without rejecting them, the equation-error start is visibly worse.
+  // Without rejecting them, the equation-error start is visibly worse: its largest
+  // relative error at least doubles.
+  IdentifyOptions io;
+  io.fit = "ankle.stiffness,ankle.damping,knee.damping";
+  io.method = "equation";
+  io.validate_model = false;
+  const BipedModel prior = paper();
+  DifferentiatorOptions keep_all;
+  keep_all.outlier_z = 0;
+  const IdentifyResult with = identify(prior, {asLog(glitchy_->measured, prior, true)}, io);
+  const IdentifyResult without = identify(prior, {asLog(glitchy_->measured, prior, true, keep_all)}, io);
+  const double truth[3] = {2.5, 0.15, 0.03};
+  double worst_with = 0, worst_without = 0;
+  for (int i = 0; i < 3; ++i) {
+    worst_with = std::max(worst_with, std::fabs(with.final().values[i] / truth[i] - 1));
+    worst_without = std::max(worst_without, std::fabs(without.final().values[i] / truth[i] - 1));
+  }
+  EXPECT_GT(worst_without, 2 * worst_with) << worst_with << " vs " << worst_without;
 }
 
 TEST_F(MustShow, OutlierRowsAreFoundByTheDifferentiator) {
@@ -138,9 +155,9 @@ TEST_F(MustShow, OutlierRowsAreFoundByTheDifferentiator) {
   EXPECT_LE(p.smooth.outliers, 66u);
 }
 
-TEST(IdentifyFlags, PaperStiffnessIsNotResolved) {
+TEST(IdentifyFlags, PaperStiffnessIsWeaklyDeterminedAndKeepsItsInterval) {
   // The paper's k = 0.01 N m/rad beside 17.7 N m/rad of gravity stiffness: the fit
-  // must warn instead of printing a number with an error bar.
+  // must flag it, and still give its standard error and interval (SPEC).
   const BipedModel m = paper();
   RecordOptions o = mustShowRecording(2);
   o.duration_s = 15;
@@ -149,13 +166,14 @@ TEST(IdentifyFlags, PaperStiffnessIsNotResolved) {
   io.fit = "ankle.stiffness,ankle.damping";
   const IdentifyResult r = identify(m, {asLog(rec.measured, m, true)}, io);
   ASSERT_EQ(r.estimates.size(), 2u);
-  EXPECT_FALSE(r.estimates[0].identifiable) << r.estimates[0].note;
+  const ParameterEstimate& k = r.estimates[0];
+  EXPECT_TRUE(k.weakly_determined) << k.note;
+  EXPECT_TRUE(k.identifiable);
+  EXPECT_GT(k.std_error, 0.0);
+  EXPECT_LT(k.lo, k.value);
+  EXPECT_GT(k.hi, k.value);
   EXPECT_FALSE(r.warnings.empty());
-  const io::Json j = r.toJson();
-  EXPECT_TRUE(j["parameters"]["ankle.stiffness"]["std_error"].isNull());
-  EXPECT_TRUE(j["parameters"]["ankle.stiffness"]["ci95"].isNull());
-  EXPECT_FALSE(j["parameters"]["ankle.stiffness"]["identifiable"].boolean());
-  EXPECT_NE(r.table().find("UNRESOLVED"), std::string::npos);
+  ASSERT_EQ(r.covariance_paths.size(), 2u);  // both have an interval, so both are in the block
 }
 
 TEST(IdentifyFlags, InseparableParametersKeepThePriorAndTheRestIsRefitted) {
