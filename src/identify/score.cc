@@ -60,19 +60,32 @@ std::vector<double> gradient(const std::vector<double>& f, const std::vector<dou
   return g;
 }
 
-TorqueScore dfkiScore(const BipedModel& model, const MotionLog& log, const DfkiScoreOptions& o) {
+DfkiSignals dfkiSignals(const MotionLog& log, const DfkiScoreOptions& o) {
+  DfkiSignals d;
   const size_t n = log.size();
   const double fs = static_cast<double>(n - 1) / (log.t.back() - log.t.front());
   const std::vector<double>* th[2] = {&log.theta1, &log.theta2};
   const std::vector<double>* tq[2] = {&log.tau1, &log.tau2};
-  const bool known[2] = {log.tau1_known, log.tau2_known};
-  std::vector<double> q[2], w[2], a[2], tau[2];
   for (int j = 0; j < 2; ++j) {
-    q[j] = butterworthFiltfilt(*th[j], o.cutoff_hz, fs);
-    w[j] = gradient(q[j], log.t);
-    a[j] = gradient(w[j], log.t);
-    tau[j] = butterworthFiltfilt(*tq[j], o.cutoff_hz, fs);
+    d.theta[j] = butterworthFiltfilt(*th[j], o.cutoff_hz, fs);
+    d.omega[j] = gradient(d.theta[j], log.t);
+    d.alpha[j] = gradient(d.omega[j], log.t);
+    d.tau[j] = butterworthFiltfilt(*tq[j], o.cutoff_hz, fs);
   }
+  d.scored.resize(n);
+  for (size_t i = 0; i < n; ++i)
+    d.scored[i] = log.t[i] >= log.t.front() + o.trim_s && log.t[i] <= log.t.back() - o.trim_s;
+  return d;
+}
+
+TorqueScore dfkiScore(const BipedModel& model, const MotionLog& log, const DfkiScoreOptions& o) {
+  const size_t n = log.size();
+  const bool known[2] = {log.tau1_known, log.tau2_known};
+  const DfkiSignals sg = dfkiSignals(log, o);
+  const std::vector<double>* const q = sg.theta;
+  const std::vector<double>* const w = sg.omega;
+  const std::vector<double>* const a = sg.alpha;
+  const std::vector<double>* const tau = sg.tau;
   const TorqueSignal measured[2] = {rowSignal(log.t, tau[0], true), rowSignal(log.t, tau[1], true)};
   const double delay[2] = {model.ankle.delay, model.knee.delay};
   const auto ankle = dynamics::jointOf<double>(model.ankle);
@@ -80,7 +93,7 @@ TorqueScore dfkiScore(const BipedModel& model, const MotionLog& log, const DfkiS
   double ss[2] = {0, 0};
   TorqueScore s;
   for (size_t i = 0; i < n; ++i) {
-    if (log.t[i] < log.t.front() + o.trim_s || log.t[i] > log.t.back() - o.trim_s) continue;
+    if (!sg.scored[i]) continue;
     const double m2 = log.trunk_mass.empty() ? model.trunk.mass : log.trunk_mass[i];
     const auto in = dynamics::inertialOf<double>(model, m2);
     double pred[2];

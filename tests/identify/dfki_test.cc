@@ -5,17 +5,22 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <random>
 
 #include "biped/identify/identify.h"
+#include "biped/identify/score.h"
 #include "biped/model/model_yaml.h"
 #include "biped/plant/biped_dynamics.h"
 
 namespace biped::identify {
 namespace {
 
-const std::string kData = std::string(BIPED_SOURCE_DIR) + "/../shared/data/dfki-double-pendulum/";
+// The logs beside the repository (../shared/data), or where BIPED_DFKI_DATA says.
+const std::string kData = std::getenv("BIPED_DFKI_DATA")
+                              ? std::string(std::getenv("BIPED_DFKI_DATA")) + "/"
+                              : std::string(BIPED_SOURCE_DIR) + "/../shared/data/dfki-double-pendulum/";
 const std::string kLogs[3] = {kData + "c1_sysid_20230629-143339.csv", kData + "c1_sysid_20230629-143524.csv",
                               kData + "c1_sysid_20230629-143704.csv"};
 
@@ -105,6 +110,62 @@ TEST(DfkiHeldOut, FrictionFittedOnOneLogPredictsTheOthersNoWorseThanModel2) {
   EXPECT_LE(rows[0].rmse_both, rows[1].rmse_both);
   EXPECT_LE(rows[0].raw_rmse_both, rows[1].raw_rmse_both);
   EXPECT_GT(rows[0].rmse_both, 0.0);
+}
+
+TEST(DfkiScore, TheirModelsScoreAsTheirScriptsDo) {
+  // NOTES §5: model_1.0 0.170 / 0.129 / 0.211 N m, model_2.0 0.179 / 0.136 / 0.210 N m
+  // on 143339 / 143524 / 143704 (their Butterworth-filtered, twice-differentiated
+  // positions, pooled over both joints).
+  if (!std::ifstream(kLogs[0]).good()) GTEST_SKIP() << "no DFKI logs at " << kData;
+  const std::string src = BIPED_SOURCE_DIR;
+  const ColumnMap map = readColumnMap(src + "/calibration/dfki_c1_columns.yaml");
+  const BipedModel m1 = loadModel(src + "/models/dfki_c1.yaml"), m2 = loadModel(src + "/models/dfki_c1_model2.yaml");
+  const double want1[3] = {0.170, 0.129, 0.211}, want2[3] = {0.179, 0.136, 0.210};
+  for (int i = 0; i < 3; ++i) {
+    const MotionLog log = readMotionLog(kLogs[i], map);
+    // Their equations (atan friction) on our preprocessing: their numbers.
+    const DfkiSignals sg = dfkiSignals(log);
+    for (int which = 0; which < 2; ++which) {
+      const Theirs& th = which == 0 ? kModel1 : kModel2;
+      double ss = 0;
+      size_t n = 0;
+      for (size_t r = 0; r < log.size(); ++r) {
+        if (!sg.scored[r]) continue;
+        // Back to theirs: q1 from hanging, q2 relative.
+        const double q[2] = {sg.theta[0][r] - M_PI, sg.theta[1][r] - sg.theta[0][r]};
+        const double qd[2] = {sg.omega[0][r], sg.omega[1][r] - sg.omega[0][r]};
+        const double qdd[2] = {sg.alpha[0][r], sg.alpha[1][r] - sg.alpha[0][r]};
+        double tau[2];
+        th.torque(q, qd, qdd, true, tau);
+        ss += std::pow(sg.tau[0][r] - tau[0], 2) + std::pow(sg.tau[1][r] - tau[1], 2);
+        n += 2;
+      }
+      const double want = which == 0 ? want1[i] : want2[i];
+      EXPECT_NEAR(std::sqrt(ss / n), want, 0.005 * want) << kLogs[i] << " model_" << which + 1 << ".0";
+    }
+    // Our files of their models (tanh friction): within 3 %.
+    EXPECT_NEAR(dfkiScore(m1, log).pooled, want1[i], 0.03 * want1[i]) << kLogs[i];
+    EXPECT_NEAR(dfkiScore(m2, log).pooled, want2[i], 0.03 * want2[i]) << kLogs[i];
+  }
+}
+
+TEST(DfkiScore, FiltfiltAndGradientMatchTheirDefinitions) {
+  // numpy.gradient is exact for a quadratic on uneven steps; the zero-phase
+  // Butterworth passes a constant and a slow sine unchanged and has no lag.
+  std::vector<double> t, f, c, s;
+  for (double x = 0; x < 2; x += 0.002 + 0.001 * std::fabs(std::sin(37 * x))) {
+    t.push_back(x);
+    f.push_back(3 * x * x - x);
+    c.push_back(1.5);
+    s.push_back(std::sin(2 * M_PI * 0.5 * x));
+  }
+  const std::vector<double> g = gradient(f, t);
+  for (size_t i = 1; i + 1 < t.size(); ++i) EXPECT_NEAR(g[i], 6 * t[i] - 1, 1e-9);
+  for (double v : butterworthFiltfilt(c, 8, 500)) EXPECT_NEAR(v, 1.5, 1e-9);
+  s.clear();
+  for (int i = 0; i < 1000; ++i) s.push_back(std::sin(2 * M_PI * 0.5 * i / 500.0));  // 0.5 Hz at 500 Hz
+  const std::vector<double> y = butterworthFiltfilt(s, 8, 500);
+  for (size_t i = 100; i < 900; ++i) EXPECT_NEAR(y[i], s[i], 1e-3) << i;  // the ends: filtfilt transients
 }
 
 }  // namespace
