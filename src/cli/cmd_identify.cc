@@ -7,6 +7,7 @@
 
 #include "biped/identify/identify.h"
 #include "biped/identify/score.h"
+#include "biped/identify/settings.h"
 #include "biped/io/error.h"
 #include "biped/model/model_yaml.h"
 #include "cli/command.h"
@@ -26,6 +27,8 @@ struct Args {
   std::string out;
   std::string report;
   std::string score = "both";
+  std::string settings = "given";
+  std::vector<std::string> fit_candidates;
   identify::IdentifyOptions opt;
 };
 
@@ -42,14 +45,55 @@ identify::ColumnMap columnMap(const Args& a) {
   return map;
 }
 
+// --settings auto: the window, filter and fitted set by cross-validation inside the
+// fit logs (settings.h); prints the trials and returns them for identify.json.
+io::Json chooseSettings(const Args& a, const BipedModel& model, const identify::ColumnMap& map,
+                        identify::IdentifyOptions& opt) {
+  std::vector<identify::MotionLog> raw;
+  for (const auto& path : a.logs) raw.push_back(identify::readMotionLog(path, map));
+  std::vector<std::string> fits = a.fit_candidates;
+  if (fits.empty()) fits.push_back(opt.fit);
+  for (const auto& f : fits) identify::ParameterSet::parse(f);
+  const auto choice =
+      identify::chooseSettings(model, raw, opt, identify::defaultCandidates(fits), a.score);
+  std::printf("settings by cross-validation inside the %zu fit logs (each left out in turn), score %s "
+              "(held-out RMSE relative to the prior's):\n", raw.size(), a.score.c_str());
+  io::Json trials = io::Json::array();
+  for (const auto& t : choice.trials) {
+    std::printf("  window %.3g s, filter %.3g s, fit %s: %.4f\n", t.candidate.window_s, t.candidate.filter_s,
+                t.candidate.fit.c_str(), t.score);
+    io::Json x = io::Json::object();
+    x.set("window", t.candidate.window_s);
+    x.set("filter", t.candidate.filter_s);
+    x.set("fit", t.candidate.fit);
+    x.set("score", t.score);
+    trials.push(x);
+  }
+  opt.fit = choice.best.fit;
+  opt.differentiator.half_window_s = choice.best.window_s;
+  opt.differentiator.filter_s = choice.best.filter_s;
+  std::printf("chosen: window %.3g s, filter %.3g s, fit %s\n", choice.best.window_s, choice.best.filter_s,
+              choice.best.fit.c_str());
+  io::Json j = io::Json::object();
+  j.set("mode", "auto");
+  j.set("score", a.score);
+  j.set("window", choice.best.window_s);
+  j.set("filter", choice.best.filter_s);
+  j.set("fit", choice.best.fit);
+  j.set("trials", trials);
+  return j;
+}
+
 void run(const Args& a) {
   a.opt.validate();  // a bad --fit fails before any log is read
   const BipedModel model = a.model.load();
   const identify::ColumnMap map = columnMap(a);
+  identify::IdentifyOptions opt = a.opt;
+  io::Json settings = io::Json::object();
+  if (a.settings == "auto") settings = chooseSettings(a, model, map, opt);
   std::vector<identify::PreparedLog> logs;
   for (const auto& path : a.logs)
-    logs.push_back(identify::prepareLog(identify::readMotionLog(path, map), model, a.opt.differentiator));
-  identify::IdentifyOptions opt = a.opt;
+    logs.push_back(identify::prepareLog(identify::readMotionLog(path, map), model, opt.differentiator));
   const bool tty = ::isatty(STDERR_FILENO);
   if (tty && opt.method != "equation")
     opt.output.progress = [](int it, double cost) {
@@ -58,7 +102,7 @@ void run(const Args& a) {
     };
   const identify::IdentifyResult r = identify::identify(model, logs, opt);
   if (tty && opt.method != "equation") std::fprintf(stderr, "\r%60s\r", "");
-  std::string header = "calibrated by biped identify (method " + a.opt.method + ") from";
+  std::string header = "calibrated by biped identify (method " + opt.method + ", fit " + opt.fit + ") from";
   for (const auto& l : a.logs) header += " " + l;
   header += "; prior " + a.model.path;
   writeModel(a.out, r.calibrated, header);
@@ -83,6 +127,7 @@ void run(const Args& a) {
   for (const auto& w : r.warnings) std::fprintf(stderr, "WARNING: %s\n", w.c_str());
   std::printf("wrote %s\n", a.out.c_str());
   io::Json extra = io::Json::object();
+  if (settings.has("mode")) extra.set("settings", settings);
   if (!a.holdout.empty()) {
     std::vector<identify::MotionLog> held;
     for (const auto& path : a.holdout) held.push_back(identify::readMotionLog(path, map));
@@ -124,6 +169,19 @@ void setup(CLI::App& root) {
       ->check(CLI::IsMember({"zoh", "sample", "held_sampled"}));
   cmd->add_option("--controller-rate", args->controller_rate,
                   "held_sampled: the rate of the controller whose held command the torque column samples, Hz");
+  cmd->add_option("--settings", args->settings,
+                  "given (the options as set) or auto (window, filter and --fit-candidates chosen by "
+                  "cross-validation inside the --log files: each left out in turn)")
+      ->check(CLI::IsMember({"given", "auto"}))
+      ->capture_default_str();
+  cmd->add_option("--score", args->score,
+                  "Scorer of --settings auto: biped (the project's), dfki (theirs: 8 Hz Butterworth, central "
+                  "differences, 0.2 s trimmed) or both")
+      ->check(CLI::IsMember({"biped", "dfki", "both"}))
+      ->capture_default_str();
+  cmd->add_option("--fit-candidates", args->fit_candidates,
+                  "--settings auto: alternative parameter sets to choose among (repeatable; default: --fit)")
+      ->take_all();
   cmd->add_option("--fit", o.fit,
                   "Comma-separated model fields to fit: {ankle,knee}.{stiffness,damping,coulomb,"
                   "armature,delay}, {shank,trunk}.{mass,com,inertia}")

@@ -163,9 +163,18 @@ SmoothedLog smoothLog(const MotionLog& log, const DifferentiatorOptions& o) {
   SmoothedLog out;
   std::vector<uint8_t> rejected(n, 0);
   std::vector<LocalWeights> W(n);
+  // The local fits; after a rejection pass only those whose window saw a change.
+  std::vector<uint8_t> before;
   auto weights = [&] {
-    for (size_t i = 0; i < n; ++i)
+    for (size_t i = 0; i < n; ++i) {
+      if (!before.empty()) {
+        bool changed = false;
+        for (size_t j = W[i].lo; j <= W[i].hi && !changed; ++j) changed = before[j] != rejected[j];
+        if (!changed) continue;
+      }
       W[i] = localPolynomialWeights(t, i, o.half_window_s, o.degree, &rejected);
+    }
+    before = rejected;
   };
   weights();
   std::vector<double> sigma(channels.size(), 0.0);
@@ -235,6 +244,7 @@ SmoothedLog smoothLog(const MotionLog& log, const DifferentiatorOptions& o) {
     out.theta[j].resize(n);
     out.omega[j].resize(n);
     out.alpha[j].resize(n);
+    out.omega_from_angles[j].resize(n);
   }
   out.kernel.resize(n);
   out.complete.resize(n);
@@ -243,6 +253,7 @@ SmoothedLog smoothLog(const MotionLog& log, const DifferentiatorOptions& o) {
     const LocalWeights& lw = W[i];
     for (int j = 0; j < 2; ++j) {
       out.theta[j][i] = apply(lw.w[0], *th[j], lw.lo);
+      out.omega_from_angles[j][i] = apply(lw.w[1], *th[j], lw.lo);
       if (out.rates_used) {
         out.omega[j][i] = apply(lw.w[0], *om[j], lw.lo);
         out.alpha[j][i] = apply(lw.w[1], *om[j], lw.lo);

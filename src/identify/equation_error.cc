@@ -14,13 +14,12 @@ namespace biped::identify {
 namespace {
 
 constexpr int kMaxParams = 12;
-using Jet = ceres::Jet<double, kMaxParams>;
 
-// Model torques at one row minus the measured ones `tau` (kernel-filtered), for scalar T.
+// Model torques at one row minus the measured ones `tau` (kernel-filtered), for scalar
+// T, with the model's parameters `mt` (the row's trunk mass set here unless fitted).
 template <typename T>
-void rawResidual(const BipedModel& model, const ParameterSet& ps, const PreparedLog& L, size_t i,
-                 const T* par, const T tau[2], T e[2]) {
-  const ModelT<T> mt = modelWith<T>(model, ps, par, L.trunk_mass[i]);
+void rawResidual(ModelT<T>& mt, bool fit_m2, const PreparedLog& L, size_t i, const T tau[2], T e[2]) {
+  if (!fit_m2) mt.in.m2 = T(L.trunk_mass[i]);
   const SmoothedLog& s = L.smooth;
   T tq[2];
   dynamics::motorTorques(mt.in, mt.ankle, mt.knee, T(s.theta[0][i]), T(s.theta[1][i]),
@@ -60,31 +59,49 @@ class RawResiduals {
         have_dtau_[j] = true;
       }
     }
-    const size_t n = L_.log.size();
-    if (jac) {
-      Jet pj[kMaxParams];
-      for (size_t q = 0; q < p_; ++q) pj[q] = Jet(par[q], static_cast<int>(q));
-      for (size_t i = 0; i < n; ++i) {
-        if (!L_.usable[i]) continue;
-        Jet tau[2], e[2];
-        for (int j = 0; j < 2; ++j) {
-          tau[j] = Jet(tau_[j][i]);
-          if (delay_index_[j] >= 0) tau[j].v[delay_index_[j]] = dtau_[j][i];
-        }
-        rawResidual(model_, ps_, L_, i, pj, tau, e);
-        for (int j = 0; j < 2; ++j) {
-          e_[2 * i + j] = e[j].a;
-          for (size_t q = 0; q < p_; ++q) J_[(2 * i + j) * p_ + q] = e[j].v[static_cast<int>(q)];
-        }
-      }
-    } else {
-      for (size_t i = 0; i < n; ++i) {
+    if (!jac) {
+      ModelT<double> mt = modelWith<double>(model_, ps_, par, L_.trunk_mass.front());
+      const bool fit_m2 = ps_.fitsTrunkMass();
+      for (size_t i = 0; i < L_.log.size(); ++i) {
         if (!L_.usable[i]) continue;
         const double tau[2] = {tau_[0][i], tau_[1][i]};
-        double e[2];
-        rawResidual(model_, ps_, L_, i, par, tau, e);
-        e_[2 * i] = e[0];
-        e_[2 * i + 1] = e[1];
+        rawResidual(mt, fit_m2, L_, i, tau, &e_[2 * i]);
+      }
+      return;
+    }
+    switch (p_) {  // Jets of exactly the parameters' dimension
+      case 1: return jacobian<1>(par);
+      case 2: return jacobian<2>(par);
+      case 3: return jacobian<3>(par);
+      case 4: return jacobian<4>(par);
+      case 5: return jacobian<5>(par);
+      case 6: return jacobian<6>(par);
+      case 7: return jacobian<7>(par);
+      case 8: return jacobian<8>(par);
+      case 9: return jacobian<9>(par);
+      case 10: return jacobian<10>(par);
+      case 11: return jacobian<11>(par);
+      default: return jacobian<12>(par);
+    }
+  }
+  template <int N>
+  void jacobian(const double* par) {
+    using J = ceres::Jet<double, N>;
+    J pj[N];
+    for (size_t q = 0; q < p_; ++q) pj[q] = J(par[q], static_cast<int>(q));
+    ModelT<J> mt = modelWith<J>(model_, ps_, pj, L_.trunk_mass.front());
+    const bool fit_m2 = ps_.fitsTrunkMass();
+    for (size_t i = 0; i < L_.log.size(); ++i) {
+      if (!L_.usable[i]) continue;
+      J tau[2], e[2];
+      for (int j = 0; j < 2; ++j) {
+        tau[j] = J(tau_[j][i]);
+        if (delay_index_[j] >= 0) tau[j].v[delay_index_[j]] = dtau_[j][i];
+      }
+      rawResidual(mt, fit_m2, L_, i, tau, e);
+      for (int j = 0; j < 2; ++j) {
+        e_[2 * i + j] = e[j].a;
+        for (size_t q = 0; q < p_; ++q) J_[(2 * i + j) * p_ + q] = e[j].v[static_cast<int>(q)];
       }
     }
   }
@@ -105,36 +122,56 @@ class RawResiduals {
   std::vector<double> tau_[2], dtau_[2];
 };
 
-// One output row: the filtered residual of each equation with a known torque, scaled
-// by that equation's residual spread.
+// A run of consecutive output rows in one residual block (thousands of one-row blocks
+// cost more in Ceres' bookkeeping than in arithmetic): the filtered residual of each
+// equation with a known torque, scaled by that equation's residual spread, and for the
+// robust stage passed through the square-root Huber transform per residual (its square
+// is Huber's cost, so the minimum is the same as with a per-row HuberLoss).
 class FilteredCost final : public ceres::CostFunction {
  public:
-  FilteredCost(RawResiduals* raw, const PreparedLog::Output* out, const bool use[2],
-               const double inv_sigma[2], size_t p)
-      : raw_(raw), out_(out), p_(p) {
+  FilteredCost(RawResiduals* raw, std::vector<const PreparedLog::Output*> outs, const bool use[2],
+               const double inv_sigma[2], size_t p, double huber)
+      : raw_(raw), outs_(std::move(outs)), p_(p), huber_(huber) {
     for (int j = 0; j < 2; ++j)
       if (use[j]) {
         eq_.push_back(j);
         inv_sigma_.push_back(inv_sigma[j]);
       }
-    set_num_residuals(static_cast<int>(eq_.size()));
+    set_num_residuals(static_cast<int>(eq_.size() * outs_.size()));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(p));
   }
   bool Evaluate(double const* const* par, double* r, double** jac) const override {
     const bool want = jac && jac[0];
     raw_->update(par[0], want);
-    for (size_t k = 0; k < eq_.size(); ++k) {
-      double acc = 0.0;
-      for (const auto& [row, w] : out_->weights) acc += w * raw_->e(row, eq_[k]);
-      r[k] = acc * inv_sigma_[k];
-      if (want) {
-        double* g = jac[0] + k * p_;
-        std::fill(g, g + p_, 0.0);
-        for (const auto& [row, w] : out_->weights) {
-          const double* Jr = raw_->J(row, eq_[k]);
-          for (size_t q = 0; q < p_; ++q) g[q] += w * Jr[q];
+    size_t k = 0;
+    double g[2][kMaxParams];
+    for (const auto* out : outs_) {
+      // Both equations in one pass over the filter's weights.
+      double acc[2] = {0, 0};
+      if (want) std::fill(&g[0][0], &g[0][0] + 2 * kMaxParams, 0.0);
+      for (const auto& [row, w] : out->weights) {
+        acc[0] += w * raw_->e(row, 0);
+        acc[1] += w * raw_->e(row, 1);
+        if (want) {
+          const double* J0 = raw_->J(row, 0);
+          const double* J1 = raw_->J(row, 1);
+          for (size_t q = 0; q < p_; ++q) {
+            g[0][q] += w * J0[q];
+            g[1][q] += w * J1[q];
+          }
         }
-        for (size_t q = 0; q < p_; ++q) g[q] *= inv_sigma_[k];
+      }
+      for (size_t e = 0; e < eq_.size(); ++e, ++k) {
+        const double v = acc[eq_[e]] * inv_sigma_[e];
+        double scale = 1.0;  // d r / d v
+        if (huber_ > 0 && std::fabs(v) > huber_) {
+          r[k] = (v < 0 ? -1.0 : 1.0) * std::sqrt(2 * huber_ * std::fabs(v) - huber_ * huber_);
+          scale = huber_ / std::fabs(r[k]);
+        } else {
+          r[k] = v;
+        }
+        if (want)
+          for (size_t q = 0; q < p_; ++q) jac[0][k * p_ + q] = g[eq_[e]][q] * inv_sigma_[e] * scale;
       }
     }
     return true;
@@ -142,11 +179,14 @@ class FilteredCost final : public ceres::CostFunction {
 
  private:
   RawResiduals* raw_;
-  const PreparedLog::Output* out_;
+  std::vector<const PreparedLog::Output*> outs_;
   size_t p_;
+  double huber_;  // 0: plain least squares
   std::vector<int> eq_;
   std::vector<double> inv_sigma_;
 };
+
+constexpr size_t kRowsPerBlock = 32;
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -202,12 +242,13 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
       raws.push_back(std::make_unique<RawResiduals>(model, ps, L));
       const bool known[2] = {L.log.tau1_known && use[0], L.log.tau2_known && use[1]};
       if (!known[0] && !known[1]) continue;
-      for (const auto& o : L.outputs) {
-        auto* cost = new FilteredCost(raws.back().get(), &o, known, inv, p);
-        ceres::LossFunction* loss = robust ? new ceres::HuberLoss(options.huber) : nullptr;
-        ordered.back().push_back(problem.AddResidualBlock(cost, loss, x.data()));
+      for (size_t b = 0; b < L.outputs.size(); b += kRowsPerBlock) {
+        std::vector<const PreparedLog::Output*> outs;
+        for (size_t k = b; k < std::min(L.outputs.size(), b + kRowsPerBlock); ++k) outs.push_back(&L.outputs[k]);
+        auto* cost = new FilteredCost(raws.back().get(), outs, known, inv, p, robust ? options.huber : 0.0);
+        ordered.back().push_back(problem.AddResidualBlock(cost, nullptr, x.data()));
         nres += static_cast<size_t>(cost->num_residuals());
-        ++res.samples;
+        res.samples += outs.size();
       }
     }
     if (nres <= p)
@@ -271,7 +312,8 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
       for (size_t i = 1; i < L.log.size(); ++i) dts.push_back(L.log.t[i] - L.log.t[i - 1]);
     const double dt = median(dts);
     const double H = logs.empty() ? 0.0 : logs.front().smooth_window_s + logs.front().filter_s;
-    uo.hac_lag = dt > 0 ? static_cast<int>(std::ceil(2.0 * H / dt)) : 0;
+    // The lag in residual blocks of kRowsPerBlock rows.
+    uo.hac_lag = dt > 0 ? static_cast<int>(std::ceil(2.0 * H / dt / kRowsPerBlock)) : 0;
   }
   std::vector<std::string> paths;
   std::vector<double> lower, upper;

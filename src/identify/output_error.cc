@@ -309,13 +309,15 @@ std::array<double, 4> initialState(const PreparedLog& P, size_t row) {
 }
 
 // The unseen commands of held_sampled logs (joints whose command moves), one free
-// parameter each, attached to every segment whose time they act in (at the model's
-// delays); `start` gets their interpolated values, `prior` their prior widths.
-void attachFreeCommands(std::vector<Segment>& segs, const BipedModel& model, std::vector<double>& start,
+// parameter each, attached to every segment whose time they act in (at the starting
+// delays); `start` gets their interpolated values, `sigma` their prior widths.
+void attachFreeCommands(std::vector<Segment>& segs, const double delay[2], std::vector<double>& start,
                         std::vector<double>& sigma) {
-  const double delay[2] = {model.ankle.delay, model.knee.delay};
+  // A fitted delay moves the commands: attach them within a margin of where they act now
+  // (one acting elsewhere is harmless: it has no effect on that segment).
+  constexpr double kMargin = 0.02;
   for (auto& g : segs) {
-    const double a = g.log->log.t[g.first], b = g.log->log.t[g.last];
+    const double a = g.log->log.t[g.first] - kMargin, b = g.log->log.t[g.last] + kMargin;
     for (int j = 0; j < 2; ++j) {
       const TorqueSignal& sig = *g.torque[j];
       if (sig.linear || sig.unseen.empty() || !(sig.unseen_sigma > 0)) continue;
@@ -379,7 +381,10 @@ FitResult fitOutputError(const BipedModel& model, const ParameterSet& ps,
   for (size_t k = 0; k < segs.size(); ++k) states[k] = initialState(*segs[k].log, segs[k].first);
   // Commands no row of a held_sampled log saw: free, each with its prior.
   std::vector<double> u, u_sigma;
-  attachFreeCommands(segs, model, u, u_sigma);
+  {
+    const ModelT<double> start = modelWith<double>(model, ps, x.data(), model.trunk.mass);
+    attachFreeCommands(segs, start.delay, u, u_sigma);
+  }
   const std::vector<double> u_prior = u;
   ceres::Problem problem;
   ceres::ParameterBlockOrdering* ordering = new ceres::ParameterBlockOrdering;

@@ -10,11 +10,10 @@ namespace biped::identify {
 
 PreparedLog prepareLog(MotionLog log, const BipedModel& model, const DifferentiatorOptions& d) {
   PreparedLog p;
-  // The consistency check needs angle-based rates, so smooth once with angles only.
+  p.smooth = smoothLog(log, d);
+  // Check the velocity columns against the angles' own derivative.
   if (log.hasVelocities()) {
-    DifferentiatorOptions angles_only = d;
-    angles_only.use_rates = "angles";
-    const SmoothedLog a = smoothLog(log, angles_only);
+    const SmoothedLog& a = p.smooth;
     const std::vector<double>* om[2] = {&log.omega1, &log.omega2};
     const std::string names[2] = {log.omega1_column, log.omega2_column};
     const std::string thn[2] = {log.theta1_column, log.theta2_column};
@@ -23,8 +22,8 @@ PreparedLog prepareLog(MotionLog log, const BipedModel& model, const Differentia
       double sxy = 0, sxx = 0, syy = 0;
       for (size_t i = 0; i < log.size(); ++i) {
         if (!a.complete[i] || a.outlier[i]) continue;
-        sxy += (*om[j])[i] * a.omega[j][i];
-        sxx += a.omega[j][i] * a.omega[j][i];
+        sxy += (*om[j])[i] * a.omega_from_angles[j][i];
+        sxx += a.omega_from_angles[j][i] * a.omega_from_angles[j][i];
         syy += (*om[j])[i] * (*om[j])[i];
       }
       if (!(sxx > 0) || !(syy > 0)) continue;
@@ -42,7 +41,6 @@ PreparedLog prepareLog(MotionLog log, const BipedModel& model, const Differentia
       }
     }
   }
-  p.smooth = smoothLog(log, d);
   const std::vector<double>* cols[2] = {&log.tau1, &log.tau2};
   if (log.timing == TorqueTiming::kHeldSampled) {
     std::vector<const std::vector<double>*> known;

@@ -1,7 +1,8 @@
 // Identification cost on the log: 30 s at 200 Hz from models/paper_biped.yaml
 // with k = 2.5, c = 0.15, c_knee = 0.03, noise 0.002 rad (the default chirp
-// excitation), fitting those three parameters. The equation-error target is < 0.5 s
-// for the whole fit from the CSV text: parse, differentiate, fit, covariance.
+// excitation), fitting those three parameters. The equation-error target is ≤ 100 ms
+// for the whole fit from the CSV text: parse, differentiate, fit, covariance (the
+// residual tests after it, a state-only output-error run, are measured apart).
 #include <benchmark/benchmark.h>
 
 #include "biped/identify/identify.h"
@@ -36,11 +37,12 @@ const std::string& logText() {
   return text;
 }
 
-void fit(benchmark::State& st, const std::string& method) {
+void fit(benchmark::State& st, const std::string& method, bool validate = true) {
   const BipedModel m = prior();
   IdentifyOptions o;
   o.fit = "ankle.stiffness,ankle.damping,knee.damping";
   o.method = method;
+  o.validate_model = validate;
   const std::string& text = logText();
   IdentifyResult last;
   for (auto _ : st) {
@@ -55,11 +57,16 @@ void fit(benchmark::State& st, const std::string& method) {
   st.counters["rows"] = 6001;
 }
 
-void BM_EquationErrorFit30s200Hz(benchmark::State& st) { fit(st, "equation"); }
+void BM_EquationErrorFit30s200Hz(benchmark::State& st) { fit(st, "equation", false); }
 BENCHMARK(BM_EquationErrorFit30s200Hz)->Unit(benchmark::kMillisecond);
 
+// The same with the residual tests after it (segment states fitted for the fixed model).
+void BM_EquationErrorFitAndValidation30s200Hz(benchmark::State& st) { fit(st, "equation", true); }
+BENCHMARK(BM_EquationErrorFitAndValidation30s200Hz)->Unit(benchmark::kMillisecond)->Iterations(3);
+
 // Multiple shooting (0.1 s segments, continuity, one re-weighting), started at the
-// prior: the default --method both adds the equation-error fit above in front.
+// prior, and the residual tests: the default --method both adds the equation-error fit
+// above in front and a second output-error start from it.
 void BM_OutputErrorFit30s200Hz(benchmark::State& st) { fit(st, "output"); }
 BENCHMARK(BM_OutputErrorFit30s200Hz)->Unit(benchmark::kMillisecond)->Iterations(3);
 

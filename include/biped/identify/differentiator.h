@@ -44,6 +44,7 @@ struct DifferentiatorOptions {
 // Estimates for one log, at every row.
 struct SmoothedLog {
   std::vector<double> theta[2], omega[2], alpha[2];  // rad, rad/s, rad/s^2
+  std::vector<double> omega_from_angles[2];           // rad/s, always from the angles (for checks)
   // The acceleration estimate's kernel at every row (local time from the row): the
   // torque through it, ∫ K(s) τ(t_i + s) ds, is what M α̂ + h must match.
   std::vector<KernelPieces> kernel;

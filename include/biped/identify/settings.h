@@ -1,0 +1,43 @@
+#pragma once
+// Settings chosen by cross-validation inside the fit logs (`biped identify --settings
+// auto`): every candidate (differentiator window, residual filter, the fitted set) is
+// fitted on all fit logs but one and scored on the one left out, in turn; the candidate
+// with the best pooled held-out score wins and is then fitted on all of them. Nothing
+// outside the fit logs is looked at, so a log held out from the whole run stays held
+// out. Scores: the project's, DFKI's, or both (each relative to the prior's score on
+// the same fold, averaged, so the two scorers weigh alike).
+#include <string>
+#include <vector>
+
+#include "biped/identify/identify.h"
+#include "biped/identify/score.h"
+
+namespace biped::identify {
+
+struct SettingsCandidate {
+  double window_s = 0.05;  // differentiator half window
+  double filter_s = 0.1;   // equation-error residual filter half window
+  std::string fit;         // parameters fitted
+};
+
+struct SettingsTrial {
+  SettingsCandidate candidate;
+  double score = 0.0;                 // pooled over folds (lower is better)
+  std::vector<TorqueScore> biped, dfki;  // per fold (the log left out)
+};
+
+struct SettingsChoice {
+  SettingsCandidate best;
+  std::string scorer;                 // biped | dfki | both
+  std::vector<SettingsTrial> trials;  // in candidate order
+};
+
+// The default grid: windows {0.03, 0.05, 0.08} s × filters {0.05, 0.1, 0.15} s × `fits`.
+std::vector<SettingsCandidate> defaultCandidates(const std::vector<std::string>& fits);
+
+// Needs at least two logs. `base` gives everything but the candidate's fields.
+SettingsChoice chooseSettings(const BipedModel& model, const std::vector<MotionLog>& logs,
+                              const IdentifyOptions& base, const std::vector<SettingsCandidate>& candidates,
+                              const std::string& scorer);
+
+}  // namespace biped::identify
