@@ -45,19 +45,6 @@ State4 parseRange(const std::string& text) {
   return r;
 }
 
-// One controller per worker thread; policies share their table.
-learn::ControllerFactory factoryFor(const Controller& proto) {
-  if (auto* q = dynamic_cast<const learn::QPolicyController*>(&proto)) {
-    learn::QPolicyController copy = *q;
-    return [copy] { return std::make_unique<learn::QPolicyController>(copy); };
-  }
-  if (auto* l = dynamic_cast<const LqrController*>(&proto)) {
-    LqrController copy = *l;
-    return [copy] { return std::make_unique<LqrController>(copy); };
-  }
-  return {};
-}
-
 void run(const Args& a) {
   const BipedModel model = a.model.load();
   const double dt = a.dt > 0 ? a.dt : model.control_dt;
@@ -72,19 +59,8 @@ void run(const Args& a) {
   spec.initial = parseRange(a.initial);
   spec.plant = a.plant.kind;
   spec.plant_options = a.plant.options;
-  auto factory = factoryFor(*proto);
-  spec.threads = factory ? a.threads : 1;
-  if (!factory) {
-    std::shared_ptr<Controller> shared(std::move(proto));
-    struct Borrow final : Controller {
-      std::shared_ptr<Controller> c;
-      Torque2 act(const Observation& o) override { return c->act(o); }
-      void reset() override { c->reset(); }
-      std::string name() const override { return c->name(); }
-    };
-    factory = [shared] { auto b = std::make_unique<Borrow>(); b->c = shared; return b; };
-  }
-  const learn::EvalResult r = learn::evaluateController(model, factory, spec);
+  spec.threads = a.threads;
+  const learn::EvalResult r = learn::evaluateController(model, *proto, spec);
 
   const std::string ctl_name = a.controller.policy.empty() ? a.controller.spec : a.controller.policy;
   io::Json j = io::Json::object();
@@ -119,7 +95,7 @@ void run(const Args& a) {
   std::printf("wrote %s\n", a.json.c_str());
 
   if (!a.plots.empty()) {
-    auto ctl = factory();
+    auto ctl = proto->clone();
     const Trajectory tr = learn::evaluationEpisode(model, *ctl, spec, r.best_episode);
     io::ensureDirectory(a.plots);
     const std::string what = ctl_name + ", episode " + std::to_string(r.best_episode);

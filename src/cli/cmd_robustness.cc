@@ -58,10 +58,10 @@ void run(const Args& a) {
 
   std::vector<scenario::RobustnessResult> results;
   for (const auto& c : ctls) {
-    auto factory = [c, model, dt] { return makeController(c, model, dt); };
+    const auto proto = makeController(c, model, dt);
     const std::string name = c.spec == "lqr" ? "lqr" : "policy";
     const auto t0 = std::chrono::steady_clock::now();
-    results.push_back(scenario::runRobustness(base, model, factory, name, cfg, a.threads, opt));
+    results.push_back(scenario::runRobustness(base, model, *proto, name, cfg, a.threads, opt));
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(stderr, "robustness: %s, %zu runs in %.1f s\n", name.c_str(),

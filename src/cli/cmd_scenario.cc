@@ -59,18 +59,18 @@ void run(const Args& a) {
   opt.plant_kind = a.plant.kind;
   opt.plant_options = a.plant.options;
   const ControllerArgs cargs = a.controller;
-  auto factory = [cargs, model, dt] { return makeController(cargs, model, dt); };
-  const std::string ctl_name = factory()->name();
+  const auto proto = makeController(cargs, model, dt);
+  const std::string ctl_name = proto->name();
 
   io::ensureDirectory(a.out);
   std::vector<scenario::RunResult> results;
   io::Json metrics;
   const uint64_t seed = static_cast<uint64_t>(a.seed);
   if (a.runs >= 1) {
-    results = scenario::runBatch(spec, model, robot, factory, a.runs, seed, a.threads, opt);
+    results = scenario::runBatch(spec, model, robot, *proto, a.runs, seed, a.threads, opt);
     metrics = scenario::batchJson(results, seed);
   } else {
-    auto ctl = factory();
+    auto ctl = proto->clone();
     results.push_back(scenario::runScenario(spec, model, robot, *ctl, seed, false, opt));
     metrics = scenario::metricsJson(results.front().metrics);
   }

@@ -36,6 +36,7 @@ class TorqueSequence final : public Controller {
     return Torque2(tau1_[i - 1], tau2_[i - 1]);
   }
   std::string name() const override { return "torque-csv"; }
+  std::unique_ptr<Controller> clone() const override { return std::make_unique<TorqueSequence>(*this); }
 
  private:
   std::vector<double> t_, tau1_, tau2_;

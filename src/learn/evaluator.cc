@@ -62,7 +62,7 @@ EpisodeOutcome runEpisode(Plant& plant, Controller& ctl, const EvalSpec& spec, l
   return out;
 }
 
-std::unique_ptr<Plant> planFor(const BipedModel& model, const EvalSpec& spec) {
+std::unique_ptr<Plant> plantFor(const BipedModel& model, const EvalSpec& spec) {
   auto plant = makePlant(spec.plant, model, spec.plant_options);
   if (spec.trunk_mass > 0) plant->setSchedule(MassSchedule::constant(spec.trunk_mass));
   return plant;
@@ -72,13 +72,13 @@ std::unique_ptr<Plant> planFor(const BipedModel& model, const EvalSpec& spec) {
 
 Trajectory evaluationEpisode(const BipedModel& model, Controller& controller, const EvalSpec& spec,
                              long index) {
-  auto plant = planFor(model, spec);
+  auto plant = plantFor(model, spec);
   Trajectory tr;
   runEpisode(*plant, controller, spec, index, &tr);
   return tr;
 }
 
-EvalResult evaluateController(const BipedModel& model, const ControllerFactory& make,
+EvalResult evaluateController(const BipedModel& model, const Controller& prototype,
                               const EvalSpec& spec) {
   if (spec.episodes < 1) throw InputError("evaluation needs at least one episode");
   if (!(spec.dt > 0) || !(spec.duration >= spec.dt))
@@ -91,7 +91,7 @@ EvalResult evaluateController(const BipedModel& model, const ControllerFactory& 
     std::unique_ptr<Controller> ctl;
   };
   io::parallelFor(
-      spec.episodes, spec.threads, [&] { return Worker{planFor(model, spec), make()}; },
+      spec.episodes, spec.threads, [&] { return Worker{plantFor(model, spec), prototype.clone()}; },
       [&](long i, Worker& w) {
         r.outcomes[static_cast<size_t>(i)] = runEpisode(*w.plant, *w.ctl, spec, i, nullptr);
       });

@@ -197,7 +197,7 @@ std::vector<ReproduceRow> reproducePaper(const ReproduceOptions& o) {
   auto evaluateTables = [&](RowRuns& r) {
     for (const auto& t : r.tables)
       r.evals.push_back(evaluateController(
-          r.model, [t] { return std::make_unique<QPolicyController>(t); }, r.spec));
+          r.model, QPolicyController(t), r.spec));
     summarize(r);
   };
 
@@ -281,9 +281,7 @@ std::vector<ReproduceRow> reproducePaper(const ReproduceOptions& o) {
     r->spec = evalSpec(o, dt, mass);
     const double design = 0.5 * (o.model.phase.trunk_mass_double_support + o.model.phase.trunk_mass_single_support);
     auto lqr = std::make_unique<LqrController>(LqrController::design(o.model, design, dt));
-    const LqrController proto = *lqr;
-    r->evals.push_back(evaluateController(
-        r->model, [proto] { return std::make_unique<LqrController>(proto); }, r->spec));
+    r->evals.push_back(evaluateController(r->model, *lqr, r->spec));
     r->lqr = std::move(lqr);
     summarize(*r);
     r->row.longest_episode_steps = r->row.longest_eval_steps;

@@ -209,7 +209,7 @@ void Trainer::greedyCheck() {
   double success = 0, fraction = 0;
   for (double m : masses) {
     EvalResult r = evaluateController(
-        model_, [&] { return std::make_unique<QPolicyController>(view); }, checkSpec(m));
+        model_, QPolicyController(view), checkSpec(m));
     row.success.push_back(r.success_rate);
     success += r.success_rate;
     fraction += r.mean_balance_time / (config_.max_steps * dt_);

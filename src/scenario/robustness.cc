@@ -140,7 +140,7 @@ std::string robustnessConfigYaml(const RobustnessConfig& c) {
 }
 
 RobustnessResult runRobustness(const ScenarioSpec& base, const BipedModel& model,
-                               const ControllerFactory& factory, const std::string& controller_name,
+                               const Controller& prototype, const std::string& controller_name,
                                const RobustnessConfig& c, int threads, const RunOptions& options) {
   RobustnessResult res;
   res.controller = controller_name;
@@ -201,7 +201,7 @@ RobustnessResult runRobustness(const ScenarioSpec& base, const BipedModel& model
     add("perturbation", "body push", i, J, "N s", s, model);
   }
 
-  parallelRuns(static_cast<int>(jobs.size()), threads, factory, [&](int k, Controller& ctl) {
+  parallelRuns(static_cast<int>(jobs.size()), threads, prototype, [&](int k, Controller& ctl) {
     Job& j = jobs[k];
     RunResult r = runScenario(j.spec, model, j.plant, ctl, j.seed, false, options);
     j.trial.survived = r.metrics.survived;

@@ -224,18 +224,19 @@ RunResult runScenario(const ScenarioSpec& spec, const BipedModel& controller_mod
   return out;
 }
 
-void parallelRuns(int n, int threads, const ControllerFactory& factory,
+void parallelRuns(int n, int threads, const Controller& prototype,
                   const std::function<void(int, Controller&)>& job) {
-  io::parallelFor(n, threads, factory, [&](long i, std::unique_ptr<Controller>& ctl) {
+  io::parallelFor(n, threads, [&] { return prototype.clone(); },
+                  [&](long i, std::unique_ptr<Controller>& ctl) {
     job(static_cast<int>(i), *ctl);
   });
 }
 
 std::vector<RunResult> runBatch(const ScenarioSpec& spec, const BipedModel& controller_model,
-                                const BipedModel& plant_model, const ControllerFactory& factory,
+                                const BipedModel& plant_model, const Controller& prototype,
                                 int runs, uint64_t seed, int threads, const RunOptions& options) {
   std::vector<RunResult> results(static_cast<size_t>(runs));
-  parallelRuns(runs, threads, factory, [&](int i, Controller& c) {
+  parallelRuns(runs, threads, prototype, [&](int i, Controller& c) {
     results[i] = runScenario(spec, controller_model, plant_model, c, runSeed(seed, i), true, options);
     if (i != 0) results[i].trajectory.samples.clear();
   });

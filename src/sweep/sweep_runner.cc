@@ -53,7 +53,7 @@ io::Json runCell(const SweepSpec& spec, size_t index) {
     es.bounds = cfg.failure;
     es.threads = 1;
     const learn::EvalResult r = learn::evaluateController(
-        model, [&] { return std::make_unique<learn::QPolicyController>(table); }, es);
+        model, learn::QPolicyController(table), es);
     io::Json e = io::Json::object();
     e.set("trunk_mass", mass > 0 ? io::Json(mass) : io::Json());
     e.set("success_rate", r.success_rate);

@@ -48,9 +48,9 @@ BENCHMARK_CAPTURE(BM_ScenarioRun, simbody_push_delay_lag, std::string("simbody")
 void BM_ScenarioBatch100(benchmark::State& st) {
   const auto s = spec();
   const int threads = static_cast<int>(st.range(0));
-  auto factory = [] { return std::make_unique<LqrController>(LqrController::design(model(), 6.25, 0.02)); };
+  const LqrController lqr = LqrController::design(model(), 6.25, 0.02);
   for (auto _ : st) {
-    auto r = scenario::runBatch(s, model(), model(), factory, 100, 1, threads);
+    auto r = scenario::runBatch(s, model(), model(), lqr, 100, 1, threads);
     benchmark::DoNotOptimize(r);
   }
 }

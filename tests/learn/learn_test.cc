@@ -277,15 +277,14 @@ TEST(Evaluator, LqrBalancesZeroTorqueFallsAndThreadsAgree) {
   s.duration = 2.0;
   s.plant = "analytic";
   const LqrController lqr = LqrController::design(m, 6.25, 0.02);
-  auto make = [&] { return std::make_unique<LqrController>(lqr); };
-  const EvalResult r = evaluateController(m, make, s);
+  const EvalResult r = evaluateController(m, lqr, s);
   EXPECT_EQ(r.success_rate, 1.0);
   EXPECT_DOUBLE_EQ(r.mean_balance_time, 2.0);
   EXPECT_LT(r.amplitude_theta1, 0.01);
   s.threads = 2;
-  const EvalResult r2 = evaluateController(m, make, s);
+  const EvalResult r2 = evaluateController(m, lqr, s);
   for (size_t i = 0; i < r.outcomes.size(); ++i) EXPECT_EQ(r.outcomes[i].steps, r2.outcomes[i].steps);
-  const EvalResult z = evaluateController(m, [] { return std::make_unique<ZeroController>(); }, s);
+  const EvalResult z = evaluateController(m, ZeroController(), s);
   EXPECT_EQ(z.success_rate, 0.0);
   EXPECT_TRUE(std::isnan(z.amplitude_theta1));
   EXPECT_GT(z.mean_balance_time, 0.0);

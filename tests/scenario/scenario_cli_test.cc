@@ -90,8 +90,8 @@ TEST(Robustness, QuickBenchmarkScoresEveryCategory) {
   scenario::RunOptions twin;
   twin.plant_kind = "analytic";
   const double mass = 0.5 * (m.phase.trunk_mass_double_support + m.phase.trunk_mass_single_support);
-  auto factory = [&] { return std::make_unique<LqrController>(LqrController::design(m, mass, m.control_dt)); };
-  const auto r = scenario::runRobustness(base, m, factory, "lqr", c, 2, twin);
+  const LqrController lqr = LqrController::design(m, mass, m.control_dt);
+  const auto r = scenario::runRobustness(base, m, lqr, "lqr", c, 2, twin);
   ASSERT_EQ(r.scores.size(), 6u);
   for (auto& s : r.scores) EXPECT_GT(s.trials, 0) << s.category;
   // Level 0 of every disturbance is the undisturbed run, which LQR survives; the
@@ -106,7 +106,7 @@ TEST(Robustness, QuickBenchmarkScoresEveryCategory) {
   EXPECT_EQ(r.skipped_parameters.size(), 8u);  // the paper model's zero parameters
 
   // Deterministic: the same run again gives the same trials.
-  const auto again = scenario::runRobustness(base, m, factory, "lqr", c, 1, twin);
+  const auto again = scenario::runRobustness(base, m, lqr, "lqr", c, 1, twin);
   ASSERT_EQ(again.trials.size(), r.trials.size());
   for (size_t i = 0; i < r.trials.size(); ++i) {
     EXPECT_EQ(again.trials[i].survived, r.trials[i].survived);

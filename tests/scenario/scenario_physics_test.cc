@@ -46,6 +46,7 @@ class Scripted final : public Controller {
   }
   void reset() override { seen.clear(); }
   std::string name() const override { return "scripted"; }
+  std::unique_ptr<Controller> clone() const override { return std::make_unique<Scripted>(f_); }
   std::vector<Observation> seen;
 
  private:
@@ -197,6 +198,7 @@ mismatch:
     std::vector<double> told;
     Torque2 act(const Observation& o) override { told.push_back(o.trunk_mass); return inner->act(o); }
     std::string name() const override { return "spy"; }
+    std::unique_ptr<Controller> clone() const override { return std::make_unique<Spy>(*this); }
   } spy;
   spy.inner = &lqr;
   RunOptions opt;
@@ -224,10 +226,9 @@ TEST(ScenarioPhysics, LqrSurvivesDoubleToSingleSupport) {
   // Randomized starts, on the twin: all ten survive; a different batch seed moves the starts.
   RunOptions twin;
   twin.plant_kind = "analytic";
-  auto factory = [&] { return std::make_unique<LqrController>(lqr); };
-  const auto runs = runBatch(s, m, m, factory, 10, 3, 2, twin);
+  const auto runs = runBatch(s, m, m, lqr, 10, 3, 2, twin);
   for (auto& run : runs) EXPECT_TRUE(run.metrics.survived);
-  const auto other = runBatch(s, m, m, factory, 1, 4, 1, twin);
+  const auto other = runBatch(s, m, m, lqr, 1, 4, 1, twin);
   EXPECT_NE(other[0].metrics.initial[0], runs[0].metrics.initial[0]);
 }
 

@@ -31,6 +31,7 @@ class LqrController final : public Controller {
 
   Torque2 act(const Observation& obs) override { return -K_ * obs.x; }
   std::string name() const override { return "lqr"; }
+  std::unique_ptr<Controller> clone() const override { return std::make_unique<LqrController>(K_); }
   const Eigen::Matrix<double, 2, 4>& gain() const { return K_; }
 
  private:

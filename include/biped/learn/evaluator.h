@@ -50,9 +50,8 @@ struct EvalResult {
   std::vector<EpisodeOutcome> outcomes;
 };
 
-using ControllerFactory = std::function<std::unique_ptr<Controller>()>;
-
-EvalResult evaluateController(const BipedModel& model, const ControllerFactory& make,
+// Runs spec.episodes episodes, each worker thread on its own clone of `prototype`.
+EvalResult evaluateController(const BipedModel& model, const Controller& prototype,
                               const EvalSpec& spec);
 
 // Re-runs episode `index` of `spec` and returns its trajectory (up to and including

@@ -20,6 +20,9 @@ class QPolicyController final : public Controller {
     return table_->actions()[table_->greedy(table_->grid().cell(obs.x, obs.trunk_mass))];
   }
   std::string name() const override { return label_; }
+  std::unique_ptr<Controller> clone() const override {
+    return std::make_unique<QPolicyController>(table_, label_);
+  }
   const QTable& table() const { return *table_; }
 
  private:

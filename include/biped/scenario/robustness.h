@@ -68,7 +68,7 @@ const std::vector<std::string>& robustnessCategories();
 // Runs the benchmark for one controller. `model` is both the controller's and the
 // plant's nominal model.
 RobustnessResult runRobustness(const ScenarioSpec& base, const BipedModel& model,
-                               const ControllerFactory& factory, const std::string& controller_name,
+                               const Controller& prototype, const std::string& controller_name,
                                const RobustnessConfig& config, int threads,
                                const RunOptions& options = {});
 

@@ -54,17 +54,15 @@ RunResult runScenario(const ScenarioSpec& spec, const BipedModel& controller_mod
                       const BipedModel& plant_model, Controller& controller, uint64_t seed,
                       bool randomize, const RunOptions& options = {});
 
-using ControllerFactory = std::function<std::unique_ptr<Controller>()>;
-
 // Calls job(i, controller) for i in [0, n) on up to `threads` threads, each with its
-// own controller from `factory`; rethrows the first exception after all threads end.
-void parallelRuns(int n, int threads, const ControllerFactory& factory,
+// own clone of `prototype`; rethrows the first exception after all threads end.
+void parallelRuns(int n, int threads, const Controller& prototype,
                   const std::function<void(int, Controller&)>& job);
 
 // `runs` randomized runs; run i uses runSeed(seed, i). Keeps the trajectory of run 0
 // only (the others' are emptied to save memory).
 std::vector<RunResult> runBatch(const ScenarioSpec& spec, const BipedModel& controller_model,
-                                const BipedModel& plant_model, const ControllerFactory& factory,
+                                const BipedModel& plant_model, const Controller& prototype,
                                 int runs, uint64_t seed, int threads, const RunOptions& options = {});
 
 uint64_t runSeed(uint64_t seed, uint64_t index);
