@@ -37,6 +37,7 @@ void visit(M& m, F&& fn) {
     fn(name + ".coulomb_velocity", j.coulomb_velocity);
     fn(name + ".armature", j.armature);
     fn(name + ".torque_limit", j.torque_limit);
+    fn(name + ".delay", j.delay);
   };
   link("shank", m.shank);
   link("trunk", m.trunk);

@@ -34,6 +34,7 @@ JointParams readJoint(FieldReader r) {
   j.coulomb_velocity = r.positive("coulomb_velocity", 0.01);
   j.armature = r.number("armature", 0.0, 0.0);
   j.torque_limit = r.number("torque_limit", 0.0, 0.0);
+  j.delay = r.number("delay", 0.0, -1.0, 1.0);
   r.finish();
   return j;
 }
@@ -140,6 +141,9 @@ std::string modelToYaml(const BipedModel& m, const std::string& header_comment) 
     o << "  coulomb_velocity: " << f(j.coulomb_velocity) << "  # rad/s, tanh smoothing\n";
     o << "  armature: " << f(j.armature) << "    # kg m^2\n";
     o << "  torque_limit: " << f(j.torque_limit) << "  # N m, 0 = unactuated\n";
+    // Written only when set, so the text (and the hash) of a model without delay is
+    // what it was before delays existed: policies trained on it still match.
+    if (j.delay != 0) o << "  delay: " << f(j.delay) << "   # s, command to torque\n";
   };
   link("shank", "link 1, ankle to knee", m.shank);
   link("trunk", "link 2, knee to the body mass", m.trunk);

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "biped/io/error.h"
+#include "biped/plant/actuator.h"
 #include "biped/plant/analytic_plant.h"
 #include "biped/plant/simbody_plant.h"
 
@@ -16,9 +17,14 @@ Torque2 Plant::clampTorque(const Torque2& tau) const {
 
 std::unique_ptr<Plant> makePlant(const std::string& kind, const BipedModel& model,
                                  const PlantOptions& options) {
-  if (kind == "simbody") return std::make_unique<SimbodyPlant>(model, options);
-  if (kind == "analytic") return std::make_unique<AnalyticPlant>(model, options);
-  throw InputError("unknown plant '" + kind + "' (expected simbody or analytic)");
+  const ActuationParams act = modelActuation(model);
+  act.validate("model");
+  std::unique_ptr<Plant> p;
+  if (kind == "simbody") p = std::make_unique<SimbodyPlant>(model, options);
+  else if (kind == "analytic") p = std::make_unique<AnalyticPlant>(model, options);
+  else throw InputError("unknown plant '" + kind + "' (expected simbody or analytic)");
+  if (act.any()) return std::make_unique<ActuatedPlant>(std::move(p), act);
+  return p;
 }
 
 }  // namespace biped

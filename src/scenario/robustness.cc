@@ -4,12 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <random>
 #include <sstream>
 
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
+#include "biped/io/random.h"
 #include "io/yaml_fields.h"
 #include "biped/report/plots.h"
 #include "biped/report/svg_plot.h"
@@ -190,12 +190,11 @@ RobustnessResult runRobustness(const ScenarioSpec& base, const BipedModel& model
     ScenarioSpec s = base;
     const double J = level(c.push_impulse_max, i, L);
     // Time and direction of the push from the trial's own seed.
-    std::mt19937_64 rng(runSeed(c.seed ^ 0x5055534855ull, static_cast<uint64_t>(i)));
-    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Rng rng(runSeed(c.seed ^ 0x5055534855ull, static_cast<uint64_t>(i)));
     Push p;
-    p.time = c.push_window_start + u(rng) * (c.push_window_end - c.push_window_start);
+    p.time = c.push_window_start + rng.uniform() * (c.push_window_end - c.push_window_start);
     p.duration = c.push_duration;
-    p.force = (u(rng) < 0.5 ? -1.0 : 1.0) * J / c.push_duration;
+    p.force = (rng.uniform() < 0.5 ? -1.0 : 1.0) * J / c.push_duration;
     p.where = "robustness perturbation";
     if (p.time < s.duration) s.pushes.push_back(p);
     add("perturbation", "body push", i, J, "N s", s, model);

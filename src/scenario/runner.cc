@@ -3,14 +3,14 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <deque>
 #include <exception>
 #include <mutex>
-#include <random>
 #include <thread>
 
 #include "biped/control/metrics.h"
+#include "biped/plant/actuator.h"
 #include "biped/io/error.h"
+#include "biped/io/random.h"
 #include "io/parallel.h"
 
 namespace biped::scenario {
@@ -26,54 +26,11 @@ uint64_t splitmix(uint64_t x) {
 
 // Independent streams per purpose, so adding noise never shifts the initial states.
 enum Stream : uint64_t { kInitial = 1, kPushes = 2, kSensor = 3, kTorque = 4 };
-std::mt19937_64 stream(uint64_t seed, Stream s) { return std::mt19937_64(splitmix(seed ^ splitmix(s))); }
+Rng stream(uint64_t seed, Stream s) { return Rng::stream(seed, s, 0); }
 
 struct ActivePush {
   double start, end;
   const Push* push;
-};
-
-// The plant-side disturbances between the controller's command and the joint:
-// a pure delay of `delay` s on the zero-order-held command (history[j] = command of
-// j steps ago), then a first-order lag with time constant `lag`.
-class Actuator {
- public:
-  Actuator(double delay, double lag, double dt) : lag_(lag) {
-    whole_ = static_cast<long>(std::floor(delay / dt + 1e-9));
-    frac_ = delay - whole_ * dt;
-    if (frac_ < 1e-9) frac_ = 0.0;
-    history_.assign(static_cast<size_t>(whole_) + 2, Torque2::Zero());
-  }
-  void push(const Torque2& u) {
-    history_.push_front(u);
-    history_.pop_back();
-  }
-  // Offset into the step (s) at which the delayed command changes, or 0.
-  double switchOffset() const { return frac_; }
-  // The delayed command on [t_k + offset, ...).
-  Torque2 delayed(double offset) const {
-    return offset < frac_ - 1e-12 ? history_[whole_ + 1] : history_[whole_];
-  }
-  // Advances the lag over h s under constant input v; returns the mean output.
-  Torque2 lagged(const Torque2& v, double h) {
-    if (!(lag_ > 0)) return v;
-    const double e = std::exp(-h / lag_);
-    const Torque2 mean = v + (y_ - v) * (lag_ / h) * (1.0 - e);
-    y_ = v + (y_ - v) * e;
-    return mean;
-  }
-  // Sub-steps (count) a span of h s is cut into so the lag's shape is kept.
-  int pieces(double h) const {
-    if (!(lag_ > 0)) return 1;
-    return std::clamp(static_cast<int>(std::ceil(h / lag_ - 1e-9)), 1, 8);
-  }
-
- private:
-  double lag_;
-  long whole_ = 0;
-  double frac_ = 0.0;
-  std::deque<Torque2> history_;
-  Torque2 y_ = Torque2::Zero();
 };
 
 RunMetrics measure(const Trajectory& tr, const ScenarioSpec& spec) {
@@ -123,21 +80,23 @@ RunResult runScenario(const ScenarioSpec& spec, const BipedModel& controller_mod
   {
     auto rng_init = stream(seed, kInitial);
     auto rng_push = stream(seed, kPushes);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
     if (randomize)
-      for (int i = 0; i < 4; ++i) x0[i] += spec.randomize.initial[i] * u(rng_init);
+      for (int i = 0; i < 4; ++i) x0[i] += spec.randomize.initial[i] * rng_init.uniform(-1.0, 1.0);
     for (const auto& p : spec.pushes) {
       double start = p.time;
-      if (randomize) start = std::max(0.0, start + spec.randomize.push_time * u(rng_push));
+      if (randomize) start = std::max(0.0, start + spec.randomize.push_time * rng_push.uniform(-1.0, 1.0));
       pushes.push_back({start, start + p.duration, &p});
     }
   }
   auto rng_sensor = stream(seed, kSensor);
   auto rng_torque = stream(seed, kTorque);
-  std::normal_distribution<double> gauss(0.0, 1.0);
 
+  // The scenario's actuation (on top of any delay of the plant model itself).
+  ActuationParams ap;
   const double delay = spec.actuation.delay + spec.actuation.delay_steps * dt;
-  Actuator act(delay, spec.actuation.lag, dt);
+  ap.delay = {delay, delay};
+  ap.lag = spec.actuation.lag;
+  Actuator act(ap);
   const FailureBounds bounds{spec.fail_theta1, spec.fail_theta2};
 
   RunResult out;
@@ -146,7 +105,9 @@ RunResult runScenario(const ScenarioSpec& spec, const BipedModel& controller_mod
   const long steps = std::lround(spec.duration / dt);
   tr.samples.reserve(static_cast<size_t>(steps) + 1);
   plant->reset(0.0, x0);
+  act.reset();
   controller.reset();
+  std::vector<double> cuts;
   std::string failure;
   try {
     for (long k = 0;; ++k) {
@@ -165,43 +126,32 @@ RunResult runScenario(const ScenarioSpec& spec, const BipedModel& controller_mod
       }
       State4 meas = s.x;
       for (int i = 0; i < 4; ++i)
-        if (spec.sensor_noise.sigma[i] > 0) meas[i] += spec.sensor_noise.sigma[i] * gauss(rng_sensor);
+        if (spec.sensor_noise.sigma[i] > 0) meas[i] += spec.sensor_noise.sigma[i] * rng_sensor.normal();
       const double told_mass = belief.massAt(s.t, meas[0], meas[1]);
-      act.push(plant->clampTorque(controller.act({s.t, meas, told_mass})));
+      act.command(plant->time(), plant->clampTorque(controller.act({s.t, meas, told_mass})));
       Torque2 noise = Torque2::Zero();
       if (spec.actuation.torque_noise > 0)
-        for (int j = 0; j < 2; ++j) noise[j] = spec.actuation.torque_noise * gauss(rng_torque);
+        for (int j = 0; j < 2; ++j) noise[j] = spec.actuation.torque_noise * rng_torque.normal();
 
-      // Cut the step where the delayed command switches and where pushes start or end,
-      // so impulses and delays are exact and not rounded to the control grid.
-      std::vector<double> cuts{0.0, dt};
-      if (act.switchOffset() > 0) cuts.push_back(act.switchOffset());
+      // Cut the step where pushes start or end (the actuator cuts where a delayed
+      // command switches), so impulses and delays are exact, not rounded to the grid.
+      cuts.clear();
       for (const auto& p : pushes)
         for (double e : {p.start, p.end})
-          if (e > s.t && e < s.t + dt) cuts.push_back(e - s.t);
-      std::sort(cuts.begin(), cuts.end());
-      Torque2 impulse = Torque2::Zero();
-      for (size_t c = 0; c + 1 < cuts.size(); ++c) {
-        const double a = cuts[c], span = cuts[c + 1] - a;
-        if (span < 1e-9) continue;
+          if (e > s.t && e < s.t + dt) cuts.push_back(e);
+      const Torque2 applied = act.advance(*plant, dt, cuts, [&](double a, double b) {
         double force = 0.0;
         Torque2 pulse = Torque2::Zero();
-        const double mid = s.t + a + 0.5 * span;
+        const double mid = 0.5 * (a + b);
         for (const auto& p : pushes) {
           if (mid < p.start || mid >= p.end) continue;
           if (p.push->is_torque) pulse += Torque2(p.push->torque[0], p.push->torque[1]);
           else force += p.push->force;
         }
         plant->setBodyForce(force);
-        const Torque2 v = act.delayed(a);
-        const int n = act.pieces(span);
-        for (int q = 0; q < n; ++q) {
-          const double h = span / n;
-          const Torque2 applied = plant->step(act.lagged(v, h) + noise + pulse, h);
-          impulse += applied * h;
-        }
-      }
-      s.tau = impulse / dt;
+        return Torque2(noise + pulse);
+      });
+      s.tau = applied;
       tr.samples.push_back(s);
     }
   } catch (const SimulationError& e) {

@@ -28,6 +28,9 @@ struct JointParams {
   double coulomb_velocity = 0.01; // rad/s, tanh smoothing width of the Coulomb term
   double armature = 0.0;          // kg m^2
   double torque_limit = 0.0;      // N m; 0 = unactuated
+  // s, actuation delay: the torque acting at t is the command at t − delay. Plants
+  // simulate delay >= 0 (plant/actuator.h); identification may report a negative one.
+  double delay = 0.0;
 };
 
 // How the trunk mass carried by the stance leg changes (paper §III: 4 kg in double

@@ -58,7 +58,7 @@ class Plant {
   virtual void setBodyForce(double fx_N) = 0;
 
   // Replaces the trunk-mass schedule (default: the model's phase section).
-  void setSchedule(const MassSchedule& s) { schedule_ = s; }
+  virtual void setSchedule(const MassSchedule& s) { schedule_ = s; }
   const MassSchedule& schedule() const { return schedule_; }
 
   // The motor torque after the joints' limits (a limit of 0 means no motor).
@@ -68,7 +68,9 @@ class Plant {
   MassSchedule schedule_;
 };
 
-// "simbody" (the reference) or "analytic" (the closed-form twin).
+// "simbody" (the reference) or "analytic" (the closed-form twin); wrapped in an
+// ActuatedPlant (plant/actuator.h) when the model's joints have a delay. Throws
+// InputError on a negative delay (identification may report one; a plant cannot).
 std::unique_ptr<Plant> makePlant(const std::string& kind, const BipedModel& model,
                                  const PlantOptions& options = {});
 
