@@ -46,3 +46,9 @@ add_test(NAME FuzzSmoke COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh 3
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(FuzzSmoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
                      ENVIRONMENT "FUZZ_BUILD=${PROJECT_BINARY_DIR}/fuzz-build")
+
+# The installed package: cmake --install to a temporary prefix, examples/ configured
+# against it with find_package(biped), built and run (tests/install/install_examples.sh).
+add_test(NAME InstallExamples
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_examples.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(InstallExamples PROPERTIES TIMEOUT 600)
