@@ -1,5 +1,5 @@
 # Folders in dependency order: each may use only those above it.
-set(BIPED_AREAS io report model plant control learn sweep identify scenario)
+set(BIPED_AREAS io model plant control learn sweep identify scenario report)
 foreach(area ${BIPED_AREAS})
   add_subdirectory(${area})
 endforeach()

@@ -6,6 +6,7 @@
 #include "cli/command.h"
 #include "biped/io/atomic_file.h"
 #include "biped/io/error.h"
+#include "biped/report/robustness_output.h"
 #include "biped/scenario/robustness.h"
 #include "biped/scenario/scenario_spec.h"
 
@@ -69,14 +70,14 @@ void run(const Args& a) {
   }
   std::printf("Robustness benchmark: base scenario %s, plant %s, %d levels per category\n",
               a.scenario.c_str(), a.plant.kind.c_str(), cfg.levels);
-  std::printf("%s", scenario::robustnessMarkdown(results, cfg).c_str());
+  std::printf("%s", report::robustnessMarkdown(results, cfg).c_str());
   if (!results.front().skipped_parameters.empty()) {
     std::printf("(model parameters at 0, not varied:");
     for (auto& p : results.front().skipped_parameters) std::printf(" %s", p.c_str());
     std::printf(")\n");
   }
   if (!a.out.empty()) {
-    scenario::writeRobustness(a.out, results, cfg, a.scenario);
+    report::writeRobustness(a.out, results, cfg, a.scenario);
     io::writeFileAtomic(io::joinPath(a.out, "config.yaml"),
                         "# biped robustness configuration, fully resolved\n" +
                             scenario::robustnessConfigYaml(cfg));

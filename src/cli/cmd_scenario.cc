@@ -10,7 +10,7 @@
 #include "biped/io/error.h"
 #include "biped/model/model_yaml.h"
 #include "biped/scenario/runner.h"
-#include "biped/scenario/scenario_plots.h"
+#include "biped/report/scenario_output.h"
 #include "biped/scenario/scenario_spec.h"
 
 namespace biped::cli {
@@ -62,36 +62,27 @@ void run(const Args& a) {
   const auto proto = makeController(cargs, model, dt);
   const std::string ctl_name = proto->name();
 
-  io::ensureDirectory(a.out);
   std::vector<scenario::RunResult> results;
-  io::Json metrics;
   const uint64_t seed = static_cast<uint64_t>(a.seed);
   if (a.runs >= 1) {
     results = scenario::runBatch(spec, model, robot, *proto, a.runs, seed, a.threads, opt);
-    metrics = scenario::batchJson(results, seed);
   } else {
     auto ctl = proto->clone();
     results.push_back(scenario::runScenario(spec, model, robot, *ctl, seed, false, opt));
-    metrics = scenario::metricsJson(results.front().metrics);
   }
-  const std::string name = spec.name.empty() ? a.scenario : spec.name;
-  const std::string what = name + ", " + ctl_name + " on " + a.plant.kind;
-  metrics.set("scenario", name);
-  metrics.set("controller", ctl_name);
-  metrics.set("plant", a.plant.kind);
-  metrics.set("model_hash", modelHashHex(model));
-  metrics.set("plant_model_hash", modelHashHex(plant_model));
+  report::ScenarioRunInfo info;
+  info.scenario = spec.name.empty() ? a.scenario : spec.name;
+  info.controller = ctl_name;
+  info.plant = a.plant.kind;
+  info.model_hash = modelHashHex(model);
+  info.plant_model_hash = modelHashHex(plant_model);
+  info.scenario_yaml = scenario::resolvedScenarioYaml(a.scenario, scen_sets);
+  info.dt = dt;
+  info.runs = a.runs;
+  info.seed = seed;
+  const io::Json metrics = report::writeScenario(a.out, results, spec, plant_model, info);
+  const std::string& name = info.scenario;
   const auto& first = results.front();
-  first.trajectory.writeCsv(
-      io::joinPath(a.out, "trajectory.csv"),
-      "biped scenario " + name + ": controller " + ctl_name + ", plant " + a.plant.kind + ", dt " +
-          io::formatDouble(dt) + " s, seed " + std::to_string(first.metrics.seed) +
-          (a.runs >= 1 ? " (run 0 of " + std::to_string(a.runs) + ")" : ""));
-  scenario::writeRunPlots(first, spec, plant_model, a.out, what);
-  io::writeFileAtomic(io::joinPath(a.out, "scenario.yaml"),
-                      scenario::resolvedScenarioYaml(a.scenario, scen_sets));
-  io::writeFileAtomic(io::joinPath(a.out, "metrics.json"), metrics.dump(2) + "\n");
-
   const auto& m = first.metrics;
   std::printf("scenario %s, controller %s, plant %s: %s", name.c_str(), ctl_name.c_str(),
               a.plant.kind.c_str(), m.survived ? "survived" : "FELL");

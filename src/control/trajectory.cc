@@ -52,7 +52,7 @@ Trajectory rollout(Plant& plant, Controller& controller, const State4& x0, doubl
   Sample last;
   last.t = plant.time();
   last.x = plant.state();
-  last.trunk_mass = plant.trunkMass();
+  last.trunk_mass = plant.schedule().massAt(last.t, last.x[0], last.x[1]);  // as every row
   traj.samples.push_back(last);
   return traj;
 }

@@ -32,6 +32,7 @@ EpisodeOutcome runEpisode(Plant& plant, Controller& ctl, const EvalSpec& spec, l
   ctl.reset();
   bool failed = spec.bounds.violated(out.x0);
   long taken = 0;  // control steps taken, the failing one included
+  bool crashed = false;
   while (taken < steps && !failed) {
     Sample s;
     s.t = plant.time();
@@ -41,18 +42,21 @@ EpisodeOutcome runEpisode(Plant& plant, Controller& ctl, const EvalSpec& spec, l
     try {
       s.tau = plant.step(ctl.act(Observation{s.t, s.x, s.trunk_mass}), spec.dt);
     } catch (const SimulationError&) {
-      tr.samples.push_back(s);
+      tr.samples.push_back(s);  // the step that failed began here; no non-finite row
       failed = true;
+      crashed = true;
       break;
     }
     tr.samples.push_back(s);
     failed = spec.bounds.violated(plant.state());
   }
-  Sample last;
-  last.t = plant.time();
-  last.x = plant.state();
-  last.trunk_mass = plant.trunkMass();
-  tr.samples.push_back(last);
+  if (!crashed) {
+    Sample last;
+    last.t = plant.time();
+    last.x = plant.state();
+    last.trunk_mass = plant.schedule().massAt(last.t, last.x[0], last.x[1]);  // as every row
+    tr.samples.push_back(last);
+  }
   out.steps = taken;
   out.success = !failed;
   if (out.success) {

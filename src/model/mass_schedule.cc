@@ -55,13 +55,19 @@ MassSchedule MassSchedule::fromModel(const BipedModel& m) {
       return stateShare(p.trunk_mass_double_support, p.trunk_mass_single_support, p.step_length,
                         m.shank.length, m.trunk.com, p.profile);
     case ScheduleKind::kTime: {
+      // Each ramp starts from the mass the leg carries when it begins (so even a
+      // sequence that does not alternate, built in code, never makes the mass jump).
+      std::vector<PhaseTransition> ts = p.transitions;
+      std::sort(ts.begin(), ts.end(), [](auto& a, auto& b) { return a.start < b.start; });
       std::vector<MassRamp> rs;
-      for (auto& t : p.transitions) {
+      double held = m.initialTrunkMass();
+      for (auto& t : ts) {
         MassRamp r;
         r.start = t.start;
         r.duration = t.duration;
-        r.from = t.to_single ? p.trunk_mass_double_support : p.trunk_mass_single_support;
+        r.from = held;
         r.to = t.to_single ? p.trunk_mass_single_support : p.trunk_mass_double_support;
+        held = r.to;
         rs.push_back(r);
       }
       return ramps(m.initialTrunkMass(), rs, p.profile);

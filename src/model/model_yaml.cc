@@ -8,6 +8,7 @@
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
 #include "io/yaml_fields.h"
+#include "model/phase_yaml.h"
 
 namespace biped {
 
@@ -39,13 +40,34 @@ JointParams readJoint(FieldReader r) {
   return j;
 }
 
+}  // namespace
+
 RampProfile parseProfile(const std::string& s) {
   if (s == "linear") return RampProfile::kLinear;
   if (s == "minimum_jerk") return RampProfile::kMinimumJerk;
   return RampProfile::kSmoothstep;
 }
 
-}  // namespace
+std::vector<PhaseTransition> readTransitions(std::vector<io::FieldReader>& list, bool start_in_single) {
+  std::vector<PhaseTransition> out;
+  double last_end = -1e300;
+  bool in_single = start_in_single;
+  for (auto& t : list) {
+    PhaseTransition tr;
+    tr.start = t.number("start", std::nullopt, 0.0);
+    tr.duration = t.number("duration", 0.5, 0.0);
+    tr.to_single = t.choice("to", {"single", "double"}) == "single";
+    t.finish();
+    if (tr.start < last_end) t.fail("start", "transition starts before the previous one ends");
+    if (tr.to_single == in_single)
+      t.fail("to", std::string("the leg is already in ") + (in_single ? "single" : "double") +
+                       " support here (phases must alternate)");
+    in_single = tr.to_single;
+    last_end = tr.start + tr.duration;
+    out.push_back(tr);
+  }
+  return out;
+}
 
 const char* profileName(RampProfile p) {
   switch (p) {
@@ -87,18 +109,8 @@ static BipedModel modelFromYaml(const YAML::Node& root, const std::string& sourc
       parseProfile(p.choice("profile", {"linear", "smoothstep", "minimum_jerk"}, "smoothstep"));
   m.phase.start_in_single = p.choice("start", {"double", "single"}, "double") == "single";
   m.phase.step_length = p.positive("step_length", 0.3);
-  double last_end = -1e300;
-  for (auto& t : p.children("transitions", true)) {
-    PhaseTransition tr;
-    tr.start = t.number("start", std::nullopt, 0.0);
-    tr.duration = t.number("duration", 0.5, 0.0);
-    tr.to_single = t.choice("to", {"single", "double"}) == "single";
-    if (tr.start < last_end)
-      t.fail("start", "transition starts before the previous one ends");
-    last_end = tr.start + tr.duration;
-    t.finish();
-    m.phase.transitions.push_back(tr);
-  }
+  std::vector<FieldReader> list = p.children("transitions", true);
+  m.phase.transitions = readTransitions(list, m.phase.start_in_single);
   if (m.phase.schedule == ScheduleKind::kTime && m.phase.transitions.empty())
     p.fail("transitions", "a time schedule needs at least one transition");
   p.finish();

@@ -1,2 +1,2 @@
-biped_library(scenario SOURCES scenario_spec.cc runner.cc scenario_plots.cc robustness.cc
-              DEPS biped_control biped_report PRIVATE_DEPS yaml-cpp)
+biped_library(scenario SOURCES scenario_spec.cc runner.cc robustness.cc
+              DEPS biped_control PRIVATE_DEPS yaml-cpp)

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <map>
 #include <sstream>
 
 #include "biped/io/atomic_file.h"
@@ -11,19 +9,12 @@
 #include "biped/io/error.h"
 #include "biped/io/random.h"
 #include "io/yaml_fields.h"
-#include "biped/report/plots.h"
-#include "biped/report/svg_plot.h"
 
 namespace biped::scenario {
 
 namespace {
 
-struct CategoryInfo {
-  const char* name;
-  const char* title;
-  const char* unit;
-};
-const CategoryInfo kCategories[] = {
+const RobustnessCategory kCategories[] = {
     {"model", "model inaccuracy (parameter scale)", "x nominal"},
     {"velocity_noise", "velocity noise (sigma on omega1, omega2)", "rad/s"},
     {"torque_noise", "torque noise (sigma on the applied torque)", "N m"},
@@ -71,6 +62,28 @@ struct Job {
 };
 
 }  // namespace
+
+const std::vector<RobustnessCategory>& robustnessCategoryInfo() {
+  static const std::vector<RobustnessCategory> v(std::begin(kCategories), std::end(kCategories));
+  return v;
+}
+
+double RobustnessConfig::maxLevel(size_t category) const {
+  switch (category) {
+    case 1: return velocity_noise_max;
+    case 2: return torque_noise_max;
+    case 3: return lag_max;
+    case 4: return delay_max;
+    case 5: return push_impulse_max;
+  }
+  return model_range;
+}
+
+double RobustnessResult::mean() const {
+  double m = 0;
+  for (const auto& s : scores) m += s.score();
+  return scores.empty() ? 0.0 : m / static_cast<double>(scores.size());
+}
 
 const std::vector<std::string>& robustnessCategories() {
   static const std::vector<std::string> names = [] {
@@ -217,144 +230,6 @@ RobustnessResult runRobustness(const ScenarioSpec& base, const BipedModel& model
   }
   for (auto& j : jobs) res.trials.push_back(j.trial);
   return res;
-}
-
-std::string robustnessMarkdown(const std::vector<RobustnessResult>& results, const RobustnessConfig& c) {
-  std::ostringstream o;
-  o << "| category | levels |";
-  for (auto& r : results) o << " " << r.controller << " |";
-  o << "\n|---|---|";
-  for (size_t i = 0; i < results.size(); ++i) o << "---|";
-  o << "\n";
-  char b[64];
-  for (size_t k = 0; k < robustnessCategories().size(); ++k) {
-    const CategoryInfo& info = kCategories[k];
-    std::string range;
-    if (k == 0) std::snprintf(b, sizeof b, "x%.2f..%.2f", 1 - c.model_range, 1 + c.model_range);
-    else {
-      const double mx = k == 1 ? c.velocity_noise_max : k == 2 ? c.torque_noise_max : k == 3 ? c.lag_max
-                        : k == 4 ? c.delay_max : c.push_impulse_max;
-      std::snprintf(b, sizeof b, "0..%g %s", mx, info.unit);
-    }
-    range = b;
-    o << "| " << info.name << " | " << range << " |";
-    for (auto& r : results) {
-      const auto& s = r.scores[k];
-      std::snprintf(b, sizeof b, " %.3f (%d/%d) |", s.score(), s.successes, s.trials);
-      o << b;
-    }
-    o << "\n";
-  }
-  o << "| **mean** | |";
-  for (auto& r : results) {
-    double m = 0;
-    for (auto& s : r.scores) m += s.score();
-    std::snprintf(b, sizeof b, " **%.3f** |", m / std::max<size_t>(1, r.scores.size()));
-    o << b;
-  }
-  o << "\n";
-  return o.str();
-}
-
-void writeRobustness(const std::string& dir, const std::vector<RobustnessResult>& results,
-                     const RobustnessConfig& c, const std::string& base_scenario) {
-  io::ensureDirectory(dir);
-  // Scores, long format: one row per category and controller.
-  std::ostringstream csv;
-  csv << "category,controller,successes,trials,score\n";
-  for (auto& r : results)
-    for (auto& s : r.scores)
-      csv << s.category << "," << r.controller << "," << s.successes << "," << s.trials << ","
-          << io::formatDouble(s.score()) << "\n";
-  io::writeFileAtomic(io::joinPath(dir, "robustness.csv"), csv.str());
-
-  std::ostringstream lv;
-  lv << "controller,category,parameter,level,value,unit,survived,balance_time\n";
-  for (auto& r : results)
-    for (auto& t : r.trials)
-      lv << r.controller << "," << t.category << "," << t.parameter << "," << t.level << ","
-         << io::formatDouble(t.value) << "," << t.unit << "," << (t.survived ? 1 : 0) << ","
-         << io::formatDouble(t.balance_time) << "\n";
-  io::writeFileAtomic(io::joinPath(dir, "robustness_levels.csv"), lv.str());
-
-  std::string md = "# Robustness benchmark\n\nBase scenario " + base_scenario + "; " +
-                   std::to_string(c.levels) +
-                   " levels per category (model: per parameter); score = share of runs that stayed "
-                   "inside the failure bounds.\n\n" +
-                   robustnessMarkdown(results, c);
-  for (auto& r : results)
-    if (!r.skipped_parameters.empty()) {
-      md += "\n" + r.controller + ": model parameters that are 0 in the model and were not varied: ";
-      for (size_t i = 0; i < r.skipped_parameters.size(); ++i)
-        md += (i ? ", " : "") + r.skipped_parameters[i];
-      md += "\n";
-      break;
-    }
-  io::writeFileAtomic(io::joinPath(dir, "robustness.md"), md);
-
-  io::Json j = io::Json::object();
-  j.set("base_scenario", base_scenario);
-  j.set("levels", c.levels);
-  io::Json ctls = io::Json::object();
-  for (auto& r : results) {
-    io::Json s = io::Json::object();
-    double mean = 0;
-    for (auto& sc : r.scores) {
-      s.set(sc.category, sc.score());
-      mean += sc.score();
-    }
-    s.set("mean", mean / std::max<size_t>(1, r.scores.size()));
-    ctls.set(r.controller, s);
-  }
-  j.set("scores", ctls);
-  io::writeFileAtomic(io::joinPath(dir, "robustness.json"), j.dump(2) + "\n");
-
-  // Pictures: score bars, and survival share per level for each category.
-  std::vector<std::string> cats;
-  for (auto& k : kCategories) cats.push_back(k.name);
-  std::vector<report::BarSeries> bars;
-  for (auto& r : results) {
-    report::BarSeries b;
-    b.label = r.controller;
-    for (auto& s : r.scores) b.values.push_back(s.score());
-    bars.push_back(b);
-  }
-  io::writeFileAtomic(io::joinPath(dir, "robustness.svg"),
-                      report::barChartSvg("Robustness score per category (share of successful runs)", cats,
-                                          bars, "score [share of runs]", 1.0));
-  std::vector<report::SvgPlot> panels;
-  for (size_t k = 0; k < robustnessCategories().size(); ++k) {
-    const CategoryInfo& info = kCategories[k];
-    report::SvgPlot p(info.title, std::string("level [") + info.unit + "]", "share survived");
-    p.size(720, 230).yRange(-0.05, 1.05);
-    for (auto& r : results) {
-      std::map<int, std::pair<double, int>> by_level;  // level → (sum survived, count)
-      std::map<int, double> value;
-      for (auto& t : r.trials)
-        if (t.category == info.name) {
-          by_level[t.level].first += t.survived;
-          by_level[t.level].second += 1;
-          value[t.level] = t.value;
-        }
-      report::Series s;
-      s.label = r.controller;
-      for (auto& [lvl, sc] : by_level) {
-        s.x.push_back(value[lvl]);
-        s.y.push_back(sc.first / sc.second);
-      }
-      // Line and dots at the measured levels, in the controller's own colour.
-      static const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e"};
-      s.color = colors[(&r - results.data()) % 4];
-      report::Series dots = s;
-      dots.label.clear();
-      dots.markers = true;
-      dots.width = 2.0;
-      p.add(s).add(dots);
-    }
-    panels.push_back(p);
-  }
-  report::writeStack(io::joinPath(dir, "robustness_levels.svg"), panels,
-                     "Survival per disturbance level (model: share of parameters)");
 }
 
 }  // namespace biped::scenario

@@ -97,7 +97,7 @@ RunResult runScenario(const ScenarioSpec& spec, const BipedModel& controller_mod
   ap.delay = {delay, delay};
   ap.lag = spec.actuation.lag;
   Actuator act(ap);
-  const FailureBounds bounds{spec.fail_theta1, spec.fail_theta2};
+  const FailureBounds& bounds = spec.bounds;
 
   RunResult out;
   for (const auto& p : pushes) out.push_times.push_back(p.start);
@@ -109,9 +109,11 @@ RunResult runScenario(const ScenarioSpec& spec, const BipedModel& controller_mod
   controller.reset();
   std::vector<double> cuts;
   std::string failure;
+  bool sim_failed = false;
+  Sample s;  // the row being simulated; kept when its step fails
   try {
     for (long k = 0;; ++k) {
-      Sample s;
+      s = Sample();
       s.t = k * dt;
       s.x = plant->state();
       s.trunk_mass = plant->schedule().massAt(s.t, s.x[0], s.x[1]);
@@ -155,10 +157,11 @@ RunResult runScenario(const ScenarioSpec& spec, const BipedModel& controller_mod
       tr.samples.push_back(s);
     }
   } catch (const SimulationError& e) {
+    // The row where the failing step began ends the trajectory (its state is finite;
+    // no non-finite row is appended), as in evaluation.
     failure = std::string("simulation: ") + e.what();
-    Sample s;
-    s.t = tr.samples.empty() ? 0.0 : tr.samples.back().t + dt;
-    s.x = State4::Constant(NAN);
+    sim_failed = true;
+    s.tau = Torque2::Zero();  // nothing was applied
     tr.samples.push_back(s);
   }
   plant->setBodyForce(0.0);
@@ -169,8 +172,10 @@ RunResult runScenario(const ScenarioSpec& spec, const BipedModel& controller_mod
   m.initial = x0;
   m.survived = failure.empty();
   m.failure = failure;
-  m.balance_time = m.survived ? spec.duration : tr.samples.back().t;
-  if (!m.survived) m.time_to_failure = tr.samples.back().t;
+  const double last_t = tr.samples.empty() ? 0.0 : tr.samples.back().t;
+  m.balance_time = m.survived ? spec.duration : sim_failed ? last_t + dt : last_t;
+  if (!m.survived) m.limit_cycle_theta1 = m.limit_cycle_theta2 = NAN;  // as evaluate: successes only
+  if (!m.survived) m.time_to_failure = m.balance_time;
   return out;
 }
 
@@ -191,67 +196,6 @@ std::vector<RunResult> runBatch(const ScenarioSpec& spec, const BipedModel& cont
     if (i != 0) results[i].trajectory.samples.clear();
   });
   return results;
-}
-
-io::Json metricsJson(const RunMetrics& m) {
-  io::Json j = io::Json::object();
-  j.set("survived", m.survived);
-  j.set("time_to_failure", m.time_to_failure ? io::Json(*m.time_to_failure) : io::Json());
-  j.set("failure", m.failure);
-  j.set("balance_time", m.balance_time);
-  j.set("duration", m.duration);
-  j.set("peak_theta1", m.peak_theta1);
-  j.set("peak_theta2", m.peak_theta2);
-  j.set("rms_theta1", m.rms_theta1);
-  j.set("rms_theta2", m.rms_theta2);
-  j.set("limit_cycle_theta1", m.limit_cycle_theta1);
-  j.set("limit_cycle_theta2", m.limit_cycle_theta2);
-  j.set("control_effort_rms", m.control_effort_rms);
-  j.set("peak_torque", m.peak_torque);
-  io::Json x = io::Json::array();
-  for (int i = 0; i < 4; ++i) x.push(m.initial[i]);
-  j.set("initial", x);
-  j.set("seed", std::to_string(m.seed));
-  return j;
-}
-
-io::Json batchJson(const std::vector<RunResult>& runs, uint64_t seed) {
-  io::Json j = runs.empty() ? io::Json::object() : metricsJson(runs.front().metrics);
-  int alive = 0;
-  double bt = 0, p1 = 0, p2 = 0, lc1 = 0, lc2 = 0, eff = 0;
-  for (const auto& r : runs) {
-    alive += r.metrics.survived;
-    bt += r.metrics.balance_time;
-    p1 += r.metrics.peak_theta1;
-    p2 += r.metrics.peak_theta2;
-    lc1 += r.metrics.limit_cycle_theta1;
-    lc2 += r.metrics.limit_cycle_theta2;
-    eff += r.metrics.control_effort_rms;
-  }
-  const double n = std::max<size_t>(1, runs.size());
-  j.set("trajectory_run", 0);
-  j.set("runs", static_cast<long>(runs.size()));
-  j.set("batch_seed", std::to_string(seed));
-  j.set("survivors", alive);
-  j.set("survival_rate", alive / n);
-  j.set("mean_balance_time", bt / n);
-  j.set("mean_peak_theta1", p1 / n);
-  j.set("mean_peak_theta2", p2 / n);
-  j.set("mean_limit_cycle_theta1", lc1 / n);
-  j.set("mean_limit_cycle_theta2", lc2 / n);
-  j.set("mean_control_effort_rms", eff / n);
-  io::Json rows = io::Json::array();
-  for (const auto& r : runs) {
-    io::Json row = io::Json::object();
-    row.set("seed", std::to_string(r.metrics.seed));
-    row.set("survived", r.metrics.survived);
-    row.set("balance_time", r.metrics.balance_time);
-    row.set("peak_theta1", r.metrics.peak_theta1);
-    row.set("peak_theta2", r.metrics.peak_theta2);
-    rows.push(row);
-  }
-  j.set("per_run", rows);
-  return j;
 }
 
 }  // namespace biped::scenario

@@ -8,16 +8,11 @@
 #include "biped/io/error.h"
 #include "io/yaml_fields.h"
 #include "biped/model/model_yaml.h"
+#include "model/phase_yaml.h"
 
 namespace biped::scenario {
 
 namespace {
-
-RampProfile parseProfile(const std::string& s) {
-  if (s == "linear") return RampProfile::kLinear;
-  if (s == "minimum_jerk") return RampProfile::kMinimumJerk;
-  return RampProfile::kSmoothstep;
-}
 
 std::array<double, 4> four(io::FieldReader& r, const std::string& key, std::array<double, 4> fallback) {
   const std::vector<double> v = r.numbers(key, std::vector<double>(fallback.begin(), fallback.end()));
@@ -44,26 +39,11 @@ PhaseSpec readPhase(io::FieldReader p) {
   s.step_length = p.positive("step_length", 0.3);
   if (p.has("mass")) s.constant_mass = p.positive("mass", 1.0);
   else p.number("mass", 0.0);  // registers the key for suggestions
-  double last_end = -1e300;
-  bool in_single = s.start_in_single;
   std::vector<io::FieldReader> list = p.children("transitions", true);
   p.finish();
   if (s.kind != PhaseSpec::Kind::kConstant && s.constant_mass)
     p.fail("mass", "only a constant schedule takes a mass");
-  for (auto& t : list) {
-    PhaseTransition tr;
-    tr.start = t.number("start", std::nullopt, 0.0);
-    tr.duration = t.number("duration", 0.5, 0.0);
-    tr.to_single = t.choice("to", {"single", "double"}) == "single";
-    t.finish();
-    if (tr.start < last_end) t.fail("start", "transition starts before the previous one ends");
-    if (tr.to_single == in_single)
-      t.fail("to", std::string("the leg is already in ") + (in_single ? "single" : "double") +
-                       " support here (phases must alternate)");
-    in_single = tr.to_single;
-    last_end = tr.start + tr.duration;
-    s.transitions.push_back(tr);
-  }
+  s.transitions = readTransitions(list, s.start_in_single);
   if (s.kind == PhaseSpec::Kind::kTime && s.transitions.empty())
     p.fail("transitions", "a time schedule needs at least one transition");
   if (s.kind != PhaseSpec::Kind::kTime && !s.transitions.empty())
@@ -201,8 +181,8 @@ static ScenarioSpec scenarioFromYaml(const YAML::Node& root, const std::string& 
   z.finish();
 
   io::FieldReader f = r.child("failure", true);
-  s.fail_theta1 = f.positive("theta1", 0.209);
-  s.fail_theta2 = f.positive("theta2", 0.1046);
+  s.bounds.theta1 = f.positive("theta1", FailureBounds{}.theta1);
+  s.bounds.theta2 = f.positive("theta2", FailureBounds{}.theta2);
   f.finish();
   r.finish();
 

@@ -66,5 +66,19 @@ TEST(PlantReset, AnEpisodeDoesNotDependOnTheEpisodesBeforeIt) {
   }
 }
 
+TEST(Rollout, EveryRowCarriesTheScheduleMassTheLastIncluded) {
+  // A run that ends inside a 4 → 8.5 kg ramp: the last row's mass is the schedule's at
+  // its own time, not the one the plant held over the last step.
+  BipedModel m = paperModel({"phase.schedule=time",
+                             "phase.transitions=[{start: 0.2, duration: 0.5, to: single}]"});
+  const LqrController lqr = LqrController::design(m, 6.25, 0.02);
+  LqrController ctl = lqr;
+  AnalyticPlant a(m);
+  const Trajectory t = rollout(a, ctl, State4(0.01, 0.0, 0.0, 0.0), 0.5, 0.02);
+  for (const auto& row : t.samples)
+    EXPECT_DOUBLE_EQ(row.trunk_mass, a.schedule().massAt(row.t, row.x[0], row.x[1])) << row.t;
+  EXPECT_GT(t.samples.back().trunk_mass, t.samples[t.samples.size() - 2].trunk_mass);
+}
+
 }  // namespace
 }  // namespace biped

@@ -90,6 +90,37 @@ TEST(MassSchedule, TimeRampIsSmoothAndLandsOnTheMasses) {
   EXPECT_NEAR(s.massAt(1.0 + 1e-4, 0, 0) - 4.0, 0.0, 1e-6);
 }
 
+TEST(ModelYaml, PhaseTransitionsMustAlternateAsInScenarioFiles) {
+  const std::vector<std::string> base = {"phase.trunk_mass_double_support=4",
+                                         "phase.trunk_mass_single_support=8.5", "phase.schedule=time"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> v = base;
+    v.insert(v.end(), extra.begin(), extra.end());
+    return errorOf(kSmall, v);
+  };
+  const std::string e = with({"phase.start=single", "phase.transitions=[{start: 1, to: single}]"});
+  EXPECT_NE(e.find("already in single support"), std::string::npos) << e;
+  EXPECT_NE(e.find("m.yaml"), std::string::npos) << e;
+  EXPECT_NE(with({"phase.transitions=[{start: 1, to: single}, {start: 2, to: single}]"})
+                .find("phases must alternate"),
+            std::string::npos);
+  EXPECT_EQ(with({"phase.start=single", "phase.transitions=[{start: 1, to: double}]"}), "");
+}
+
+TEST(MassSchedule, ARampStartsFromTheMassCarriedSoItNeverJumps) {
+  // Built in code (files refuse it): single support, then a second "to single".
+  BipedModel m = parseModel(kSmall, "m.yaml",
+                            {"phase.trunk_mass_double_support=4", "phase.trunk_mass_single_support=8.5"});
+  m.phase.schedule = ScheduleKind::kTime;
+  m.phase.start_in_single = true;
+  m.phase.transitions = {{1.0, 0.5, true}};
+  const MassSchedule s = MassSchedule::fromModel(m);
+  double worst = 0;
+  for (double t = 0; t < 2.0; t += 0.001) worst = std::max(worst, std::fabs(s.massAt(t + 0.001, 0, 0) - s.massAt(t, 0, 0)));
+  EXPECT_LT(worst, 0.05);  // before the fix the ramp started from 4 kg: a 4.5 kg jump at t = 1
+  EXPECT_DOUBLE_EQ(s.massAt(1.25, 0, 0), 8.5);
+}
+
 TEST(MassSchedule, StateShareFollowsTheBodyPosition) {
   MassSchedule s = MassSchedule::stateShare(4.0, 8.5, 0.3, 0.2, 0.2, RampProfile::kLinear);
   EXPECT_DOUBLE_EQ(s.massAt(0, 0, 0), 8.5);  // body over the stance foot

@@ -221,7 +221,7 @@ TEST(ScenarioPhysics, LqrSurvivesDoubleToSingleSupport) {
   LqrController lqr = LqrController::design(m, 6.25, m.control_dt);
   const RunResult r = runScenario(s, m, m, lqr, 1, false, {});  // Simbody
   EXPECT_TRUE(r.metrics.survived) << r.metrics.failure;
-  EXPECT_LT(r.metrics.peak_theta2, s.fail_theta2);
+  EXPECT_LT(r.metrics.peak_theta2, s.bounds.theta2);
   EXPECT_DOUBLE_EQ(r.trajectory.samples.back().trunk_mass, 8.5);
   // Randomized starts, on the twin: all ten survive; a different batch seed moves the starts.
   RunOptions twin;
@@ -230,6 +230,36 @@ TEST(ScenarioPhysics, LqrSurvivesDoubleToSingleSupport) {
   for (auto& run : runs) EXPECT_TRUE(run.metrics.survived);
   const auto other = runBatch(s, m, m, lqr, 1, 4, 1, twin);
   EXPECT_NE(other[0].metrics.initial[0], runs[0].metrics.initial[0]);
+}
+
+// Commands a finite torque, then NaN from step `at` on (a broken controller).
+class BreaksAt final : public Controller {
+ public:
+  explicit BreaksAt(int at) : at_(at) {}
+  Torque2 act(const Observation&) override { return Torque2(k_++ < at_ ? 0.1 : NAN, 0.0); }
+  void reset() override { k_ = 0; }
+  std::string name() const override { return "breaks"; }
+  std::unique_ptr<Controller> clone() const override { return std::make_unique<BreaksAt>(at_); }
+
+ private:
+  int at_, k_ = 0;
+};
+
+TEST(ScenarioPhysics, ASimulationFailureEndsTheRunWithoutANonFiniteRow) {
+  const BipedModel m = paper();
+  const ScenarioSpec s = parseScenario("name: t\nduration: 1.0\nphase: {schedule: constant}\n", "t.yaml");
+  RunOptions twin;
+  twin.plant_kind = "analytic";
+  BreaksAt ctl(5);
+  const RunResult r = runScenario(s, m, m, ctl, 1, false, twin);
+  EXPECT_FALSE(r.metrics.survived);
+  EXPECT_EQ(r.metrics.failure.rfind("simulation", 0), 0u) << r.metrics.failure;
+  ASSERT_EQ(r.trajectory.samples.size(), 6u);  // the five good steps and the one that failed
+  for (const auto& row : r.trajectory.samples) EXPECT_TRUE(row.x.allFinite());
+  EXPECT_NEAR(r.metrics.balance_time, 6 * m.control_dt, 1e-12);  // failed during step 6
+  EXPECT_NEAR(*r.metrics.time_to_failure, r.metrics.balance_time, 1e-12);
+  EXPECT_TRUE(std::isfinite(r.metrics.peak_theta1) && std::isfinite(r.metrics.rms_theta1));
+  EXPECT_TRUE(std::isnan(r.metrics.limit_cycle_theta1));  // a fallen run has no limit cycle
 }
 
 TEST(ScenarioPhysics, WithoutControlTheLegFalls) {

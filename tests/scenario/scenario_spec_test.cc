@@ -72,7 +72,7 @@ failure: {theta1: 0.3, theta2: 0.2}
   ASSERT_EQ(s.mismatch.size(), 2u);
   EXPECT_TRUE(s.mismatch[0].is_scale);
   EXPECT_FALSE(s.mismatch[1].is_scale);
-  EXPECT_DOUBLE_EQ(s.fail_theta1, 0.3);
+  EXPECT_DOUBLE_EQ(s.bounds.theta1, 0.3);
 }
 
 TEST(ScenarioSpec, UnknownKeysAreRefusedWithASuggestionAndTheLine) {

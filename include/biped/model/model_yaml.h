@@ -20,6 +20,7 @@ void writeModel(const std::string& path, const BipedModel& m,
                 const std::string& header_comment = "");
 
 const char* profileName(RampProfile p);
+RampProfile parseProfile(const std::string& name);  // inverse of profileName
 const char* scheduleName(ScheduleKind k);
 
 }  // namespace biped

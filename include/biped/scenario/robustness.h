@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "biped/io/json.h"
 #include "biped/scenario/runner.h"
 
 namespace biped::scenario {
@@ -33,6 +32,8 @@ struct RobustnessConfig {
   double push_duration = 0.1;       // s
   double push_window_start = 1.5;   // s, pushes start uniformly in this window
   double push_window_end = 4.0;     // s
+  // The largest level of category k (robustnessCategories() order); model: the range.
+  double maxLevel(size_t category) const;
 };
 RobustnessConfig loadRobustnessConfig(const std::string& path, const std::vector<std::string>& sets);
 RobustnessConfig robustnessConfigFromYaml(const std::string& text, const std::string& source,
@@ -61,9 +62,17 @@ struct RobustnessResult {
   std::vector<Trial> trials;
   std::vector<CategoryScore> scores;  // in category order
   std::vector<std::string> skipped_parameters;
+  double mean() const;  // mean of the category scores
 };
 
-const std::vector<std::string>& robustnessCategories();
+// The six categories in order: name (as in tables and JSON), title, unit of the level.
+struct RobustnessCategory {
+  const char* name;
+  const char* title;
+  const char* unit;
+};
+const std::vector<RobustnessCategory>& robustnessCategoryInfo();
+const std::vector<std::string>& robustnessCategories();  // the names
 
 // Runs the benchmark for one controller. `model` is both the controller's and the
 // plant's nominal model.
@@ -71,11 +80,5 @@ RobustnessResult runRobustness(const ScenarioSpec& base, const BipedModel& model
                                const Controller& prototype, const std::string& controller_name,
                                const RobustnessConfig& config, int threads,
                                const RunOptions& options = {});
-
-// Outputs: a markdown table (categories × controllers), the long CSV of scores, the
-// per-level CSV, JSON, and SVGs (score bars; survival per level).
-std::string robustnessMarkdown(const std::vector<RobustnessResult>& results, const RobustnessConfig& c);
-void writeRobustness(const std::string& dir, const std::vector<RobustnessResult>& results,
-                     const RobustnessConfig& c, const std::string& base_scenario);
 
 }  // namespace biped::scenario

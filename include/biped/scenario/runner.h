@@ -13,7 +13,6 @@
 
 #include "biped/control/controller.h"
 #include "biped/control/trajectory.h"
-#include "biped/io/json.h"
 #include "biped/plant/plant.h"
 #include "biped/scenario/scenario_spec.h"
 
@@ -35,7 +34,7 @@ struct RunMetrics {
   std::string failure;                    // "" | "theta1" | "theta2" | "simulation: ..."
   double peak_theta1 = 0.0, peak_theta2 = 0.0;  // rad, max |θ|
   double rms_theta1 = 0.0, rms_theta2 = 0.0;    // rad
-  double limit_cycle_theta1 = 0.0, limit_cycle_theta2 = 0.0;  // rad, last half of the run
+  double limit_cycle_theta1 = 0.0, limit_cycle_theta2 = 0.0;  // rad, last half; NaN if it fell
   double control_effort_rms = 0.0;  // N m, RMS of the applied |τ| over the run
   double peak_torque = 0.0;         // N m, max applied |τ1|, |τ2|
 };
@@ -66,11 +65,5 @@ std::vector<RunResult> runBatch(const ScenarioSpec& spec, const BipedModel& cont
                                 int runs, uint64_t seed, int threads, const RunOptions& options = {});
 
 uint64_t runSeed(uint64_t seed, uint64_t index);
-
-// Metrics of one run as JSON (SPEC: "survived" first).
-io::Json metricsJson(const RunMetrics& m);
-// A batch: run 0's metrics at the top level (it is trajectory.csv), then "runs",
-// "survival_rate", means, and one compact row per run.
-io::Json batchJson(const std::vector<RunResult>& runs, uint64_t seed);
 
 }  // namespace biped::scenario

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "biped/control/metrics.h"
 #include "biped/model/biped_model.h"
 #include "biped/model/mass_schedule.h"
 
@@ -84,8 +85,7 @@ struct ScenarioSpec {
   Actuation actuation;
   std::vector<Mismatch> mismatch;
   Randomize randomize;
-  double fail_theta1 = 0.209;   // rad, failure bounds (the paper's)
-  double fail_theta2 = 0.1046;  // rad
+  FailureBounds bounds;  // failure bounds (default: the paper's)
 
   // The plant's model: `nominal` with the mismatch applied, re-validated. Throws
   // InputError naming the scenario file and line of an override that makes it invalid.
