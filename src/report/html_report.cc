@@ -1,3 +1,8 @@
+// The HTML report: a page builder (HtmlReport) and buildReport, which gathers an output
+// directory into one static page. The page is meant to be mailed, so nothing found in the
+// directory can bring a script into it: a Content-Security-Policy forbids scripts and
+// network loads, SVG the project did not draw is shown as an image, every text is
+// escaped, and symbolic links out of the directory are not followed.
 #include "biped/report/html_report.h"
 
 #include <algorithm>
@@ -6,15 +11,17 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <sstream>
 
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
 #include "biped/io/json.h"
+#include "biped/model/model_yaml.h"
 #include "biped/report/plots.h"
 #include "biped/report/svg_plot.h"
+#include "report/format.h"
+#include "report/svg_safety.h"
 
 namespace biped::report {
 
@@ -27,7 +34,16 @@ h1{border-bottom:2px solid #444;padding-bottom:.2em}h2{border-bottom:1px solid #
 table{border-collapse:collapse;margin:.6em 0}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left;font-size:13px}
 th{background:#f0f0f0}td.n{text-align:right;font-family:monospace}figure{margin:1em 0;display:inline-block;vertical-align:top}
 figcaption{font-size:12px;color:#555}pre{background:#f7f7f7;padding:.6em;overflow-x:auto;font-size:12px}
-figure.half svg{width:520px}.toc{font-size:14px}.note{color:#666;font-size:13px}svg{max-width:100%;height:auto})";
+figure.half svg,figure.half img{width:520px}.toc{font-size:14px}.note{color:#666;font-size:13px}
+svg,figure img{max-width:100%;height:auto})";
+
+// Scripts, frames, plugins, fonts, fetches and every network load are forbidden; the page
+// needs its own <style> and data: images (SVG files not drawn by biped), nothing else.
+const char* kCsp =
+    "default-src 'none'; style-src 'unsafe-inline'; img-src data:; base-uri 'none'; form-action 'none'";
+
+// Files larger than this are linked, not read into the page.
+constexpr uintmax_t kMaxInlineBytes = 8u << 20;
 
 std::string esc(const std::string& s) { return escapeXml(s); }
 
@@ -38,18 +54,12 @@ bool looksNumeric(const std::string& s) {
   return end == s.c_str() + s.size();
 }
 
-std::string fmt(double v) {
-  if (!std::isfinite(v)) return "n/a";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
+// A JSON value as one table cell; null and non-finite numbers are kMissing.
 std::string jsonText(const io::Json& j) {
   switch (j.type()) {
-    case io::Json::Type::kNull: return "null";
+    case io::Json::Type::kNull: return kMissing;
     case io::Json::Type::kBool: return j.boolean() ? "true" : "false";
-    case io::Json::Type::kNumber: return fmt(j.number());
+    case io::Json::Type::kNumber: return std::isfinite(j.number()) ? general(j.number(), 6) : kMissing;
     case io::Json::Type::kString: return j.string();
     case io::Json::Type::kArray: {
       bool scalars = true;
@@ -74,22 +84,6 @@ void flatten(const io::Json& j, const std::string& prefix,
   }
 }
 
-// Rows of a simple CSV file (no quoting), '#' lines skipped.
-std::vector<std::vector<std::string>> readSimpleCsv(const std::string& path) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(io::readFile(path));
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
-    rows.push_back(cells);
-  }
-  return rows;
-}
-
 // `code` spans of an already escaped line.
 std::string inlineCode(const std::string& escaped) {
   std::string o;
@@ -107,7 +101,7 @@ std::string inlineCode(const std::string& escaped) {
 }
 
 // Markdown subset: '#' headings, '|' tables, '- ' lists, `code`, paragraphs of
-// consecutive lines.
+// consecutive lines. Every piece of text is escaped; links and HTML stay text.
 std::string markdownHtml(const std::string& text) {
   std::ostringstream o;
   std::istringstream in(text);
@@ -180,14 +174,6 @@ std::string markdownHtml(const std::string& text) {
   return o.str();
 }
 
-std::string stripXmlHeader(std::string s) {
-  if (s.rfind("<?xml", 0) == 0) {
-    const size_t e = s.find("?>");
-    if (e != std::string::npos) s.erase(0, e + 2);
-  }
-  return s;
-}
-
 int svgOrder(const std::string& name) {
   static const std::vector<std::string> first = {"phase_theta1.svg", "phase_theta2.svg",
                                                  "time_series.svg", "learning_curve.svg"};
@@ -196,7 +182,7 @@ int svgOrder(const std::string& name) {
 }
 
 // A CSV in the SPEC log columns (a trajectory or a recorded log): its header has
-// time, theta1, theta2, omega1, omega2.
+// time, theta1, theta2, omega1, omega2. Reads only up to the header.
 bool isTrajectoryCsv(const fs::path& p) {
   if (p.extension() != ".csv") return false;
   std::ifstream in(p);
@@ -215,32 +201,348 @@ bool isTrajectoryCsv(const fs::path& p) {
   return true;
 }
 
+// Files whose own page could run scripts when opened: listed by name, never linked.
+bool activeType(const fs::path& p) {
+  std::string e = p.extension().string();
+  for (auto& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* a : {".html", ".htm", ".xhtml", ".xht", ".shtml", ".svg", ".svgz", ".xml", ".xsl",
+                        ".xslt", ".mht", ".mhtml", ".pdf"})
+    if (e == a) return true;
+  return false;
+}
+
+// A relative path as an href: every byte outside [A-Za-z0-9._~/-] percent-encoded, so no
+// file name can become a URL scheme (javascript:) or break out of the attribute.
+std::string hrefOf(const std::string& rel) {
+  static const char* hex = "0123456789ABCDEF";
+  std::string o;
+  for (unsigned char c : rel) {
+    if (std::isalnum(c) || c == '.' || c == '_' || c == '~' || c == '/' || c == '-') {
+      o += static_cast<char>(c);
+    } else {
+      o += '%';
+      o += hex[c >> 4];
+      o += hex[c & 15];
+    }
+  }
+  return o;
+}
+
+// ---- Scanning the directory -------------------------------------------------------
+
+// `p` lies inside `root` (both canonical).
+bool inside(const fs::path& p, const fs::path& root) {
+  auto [a, b] = std::mismatch(root.begin(), root.end(), p.begin(), p.end());
+  return a == root.end();
+}
+
+// One directory's files, what kind of output it holds (which sets the section order:
+// logs, identification, training, scenarios, robustness, then the rest), and the
+// symbolic links in it that were not followed.
 struct Section {
   fs::path dir;
+  std::vector<fs::path> files;         // regular files (or links to files inside the root)
+  std::vector<std::string> skipped;    // names of links not followed, with the reason
   int priority = 9;
-  std::string kind;
+  std::string kind = "outputs";
 };
 
-// What kind of output a directory holds, which sets the section order: identification,
-// training, scenarios, robustness, then the rest.
-Section classify(const fs::path& dir) {
-  Section s{dir, 9, "outputs"};
-  auto has = [&](const char* f) { return fs::exists(dir / f); };
-  if (has("identify.json")) s = {dir, 1, "identification"};
-  else if (has("progress.csv") || has("policy.qtable")) s = {dir, 2, "training"};
-  else if (has("metrics.json")) s = {dir, 3, "scenario"};
-  else if (has("robustness.csv")) s = {dir, 4, "robustness"};
-  else if (has("results.csv")) s = {dir, 5, "paper reproduction"};
-  else {
-    std::error_code ec;
-    for (auto& e : fs::directory_iterator(dir, ec))
-      if (e.is_regular_file() && isTrajectoryCsv(e.path())) {
-        s = {dir, 0, "recorded log / trajectory"};
-        break;
-      }
-  }
-  return s;
+struct Scan {
+  std::vector<Section> sections;  // the root first, then sorted by kind and path
+  std::vector<SkippedLink> skipped;
+};
+
+bool hasFile(const Section& s, const char* name) {
+  for (auto& f : s.files)
+    if (f.filename() == name) return true;
+  return false;
 }
+
+void classify(Section& s) {
+  auto set = [&](int p, const char* k) { s.priority = p; s.kind = k; };
+  if (hasFile(s, "identify.json")) set(1, "identification");
+  else if (hasFile(s, "progress.csv") || hasFile(s, "policy.qtable")) set(2, "training");
+  else if (hasFile(s, "metrics.json")) set(3, "scenario");
+  else if (hasFile(s, "robustness.csv")) set(4, "robustness");
+  else if (hasFile(s, "results.csv")) set(5, "paper reproduction");
+  else if (std::any_of(s.files.begin(), s.files.end(), isTrajectoryCsv)) set(0, "recorded log / trajectory");
+}
+
+// Walks `dir` (below canonical `root`) without following a symbolic link to a directory,
+// or to a file outside `root`; hidden names and the report itself are left out.
+void walk(const fs::path& dir, const fs::path& root, const fs::path& out_canon, Scan& scan) {
+  Section sec;
+  sec.dir = dir;
+  std::vector<fs::path> subdirs;
+  std::error_code ec;
+  std::vector<fs::directory_entry> entries;
+  for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec))
+    entries.push_back(*it);
+  std::sort(entries.begin(), entries.end(),
+            [](const fs::directory_entry& a, const fs::directory_entry& b) { return a.path() < b.path(); });
+  for (const auto& e : entries) {
+    const std::string name = e.path().filename().string();
+    if (name.empty() || name[0] == '.') continue;
+    const fs::file_status st = e.symlink_status(ec);
+    if (fs::is_symlink(st)) {
+      const fs::path target = fs::canonical(e.path(), ec);
+      std::string why;
+      if (ec) why = "dangling";
+      else if (!inside(target, root)) why = "points outside the directory";
+      else if (fs::is_directory(target)) why = "link to a directory (not followed; its files are reported where they are)";
+      else if (!fs::is_regular_file(target)) why = "not a regular file";
+      if (!why.empty()) {
+        scan.skipped.push_back({e.path().string(), ec ? std::string() : target.string(), why});
+        sec.skipped.push_back(name + " (symbolic link: " + why + ")");
+        continue;
+      }
+      if (target != out_canon) sec.files.push_back(e.path());
+    } else if (fs::is_directory(st)) {
+      subdirs.push_back(e.path());
+    } else if (fs::is_regular_file(st)) {
+      if (fs::weakly_canonical(e.path(), ec) != out_canon) sec.files.push_back(e.path());
+    }
+  }
+  classify(sec);
+  scan.sections.push_back(std::move(sec));
+  for (auto& d : subdirs) walk(d, root, out_canon, scan);
+}
+
+Scan scanDirectory(const fs::path& dir, const fs::path& out) {
+  Scan scan;
+  std::error_code ec;
+  const fs::path root = fs::canonical(dir, ec);
+  walk(root, root, fs::weakly_canonical(out, ec), scan);
+  // Section paths as the user named them.
+  for (auto& s : scan.sections) {
+    const fs::path rel = s.dir.lexically_relative(root);
+    s.dir = rel == "." ? dir : dir / rel;
+    for (auto& f : s.files) f = s.dir / f.filename();
+  }
+  for (auto& l : scan.skipped) l.path = (dir / fs::path(l.path).lexically_relative(root)).string();
+  std::stable_sort(scan.sections.begin() + 1, scan.sections.end(), [](const Section& a, const Section& b) {
+    return a.priority != b.priority ? a.priority < b.priority : a.dir < b.dir;
+  });
+  return scan;
+}
+
+// ---- One section of the page ------------------------------------------------------
+
+// Builds one directory's part of the page from its files.
+class SectionBuilder {
+ public:
+  SectionBuilder(const Section& sec, const fs::path& root, const fs::path& out_dir, ReportSummary& sum)
+      : sec_(sec), out_dir_(out_dir), sum_(sum), part_("") {
+    rel_ = sec.dir == root ? std::string(".") : fs::relative(sec.dir, root).string();
+  }
+
+  // Appends the section to `page` if it has anything to show.
+  void build(HtmlReport& page, const fs::path& root) {
+    if (sec_.files.empty() && sec_.skipped.empty()) return;
+    numbers();
+    texts();
+    figures();
+    fileList();
+    if (!content_) return;
+    const bool overview = sec_.dir == root && hasFile(sec_, "README.md");
+    page.heading(overview ? std::string("overview") : sec_.kind + ": " + rel_, 2);
+    page.rawHtml(part_.body());
+    ++sum_.sections;
+  }
+
+ private:
+  static std::string name(const fs::path& p) { return p.filename().string(); }
+
+  std::string link(const fs::path& p) const {
+    std::error_code ec;
+    return "<a href=\"" + hrefOf(fs::relative(p, out_dir_, ec).string()) + "\">" + esc(name(p)) + "</a>";
+  }
+
+  // The file's text, or "" with a note when it is too large or unreadable.
+  bool readSmall(const fs::path& f, std::string& text) {
+    std::error_code ec;
+    const auto bytes = fs::file_size(f, ec);
+    if (ec || bytes > kMaxInlineBytes) {
+      note(name(f) + ": not shown (" + (ec ? "unreadable" : std::to_string(bytes) + " bytes") + ")");
+      return false;
+    }
+    text = io::readFile(f.string());
+    return true;
+  }
+
+  void note(const std::string& text) { part_.rawHtml("<p class=\"note\">" + esc(text) + "</p>\n"); }
+
+  // Each file's handler runs alone: a malformed file is a note, not a failed report.
+  template <typename F>
+  void guarded(const fs::path& f, const char* what, F&& fn) {
+    try {
+      fn();
+    } catch (const InputError& e) {
+      note(std::string(what) + " " + name(f) + ": " + e.what());
+      content_ = true;
+    }
+  }
+
+  // identify.json as a parameter table; every other JSON flattened to key/value rows.
+  void numbers() {
+    for (auto& f : sec_.files) {
+      if (f.extension() != ".json") continue;
+      guarded(f, "could not read", [&] {
+        std::string text;
+        if (!readSmall(f, text)) return;
+        const io::Json j = io::Json::parse(text, f.string());
+        if (name(f) == "identify.json") identifyTable(f, j);
+        else jsonTable(f, j);
+        content_ = true;
+      });
+    }
+  }
+
+  void identifyTable(const fs::path& f, const io::Json& j) {
+    if (j.isObject() && j.has("parameters") && j["parameters"].isObject()) {
+      std::vector<std::vector<std::string>> rows;
+      for (auto& kv : j["parameters"].items()) {
+        // Not a structured binding: clang 14 (the fuzz build) cannot capture one.
+        const std::string& k = kv.first;
+        const io::Json& v = kv.second;
+        auto get = [&](const char* key) { return v.isObject() && v.has(key) ? jsonText(v[key]) : kMissing; };
+        rows.push_back({k, get("value"), get("std_error"), get("ci95")});
+      }
+      part_.rawHtml("<h4>Identified parameters (" + link(f) + ")</h4>\n");
+      part_.table({"parameter", "value", "std. error", "95 % interval"}, rows);
+      ++sum_.tables;
+    }
+    std::vector<std::pair<std::string, std::string>> rest;
+    if (j.isObject())
+      for (auto& [k, v] : j.items())
+        if (k != "parameters") rest.emplace_back(k, jsonText(v));
+    if (!rest.empty()) part_.keyValues(rest);
+  }
+
+  void jsonTable(const fs::path& f, const io::Json& j) {
+    std::vector<std::pair<std::string, std::string>> rows;
+    std::vector<std::pair<std::string, std::string>> all;
+    flatten(j, "", all);
+    for (auto& kv : all)
+      if (kv.first.rfind("per_run", 0) != 0) rows.push_back(kv);
+    part_.rawHtml("<h4>" + link(f) + "</h4>\n");
+    part_.keyValues(rows);
+    ++sum_.tables;
+  }
+
+  // Markdown files (summaries, the tables of robustness.md and results.md), escaped.
+  void texts() {
+    for (auto& f : sec_.files) {
+      if (f.extension() != ".md") continue;
+      guarded(f, "could not read", [&] {
+        std::string text;
+        if (!readSmall(f, text)) return;
+        part_.rawHtml("<h4>" + link(f) + "</h4>\n" + markdownHtml(text));
+        content_ = true;
+      });
+    }
+  }
+
+  // Pictures: the biped itself for every trajectory, curves drawn from data files where
+  // the directory has no picture of them, then the directory's SVGs, phase portraits first.
+  void figures() {
+    const bool has_phase = hasFile(sec_, "phase_theta1.svg");
+    std::vector<fs::path> trajectories;
+    for (auto& f : sec_.files)
+      if (isTrajectoryCsv(f)) trajectories.push_back(f);
+    for (auto& f : trajectories)
+      guarded(f, "could not plot", [&] {
+        const auto d = TrajectoryData::fromCsv(io::CsvTable::read(f.string()));
+        const BipedGeometry g = geometry();
+        figure(bipedFigureSvg(d, g, rel_ + "/" + name(f)),
+               "the biped through the run, from " + name(f) + " (" + g.source + ")");
+        if (has_phase) return;
+        figure(phasePortrait(d, 1, rel_ + "/" + name(f)).str(), "from " + name(f), true);
+        figure(phasePortrait(d, 2, rel_ + "/" + name(f)).str(), "from " + name(f), true);
+        figure(timeSeriesSvg(d, rel_ + "/" + name(f)), "from " + name(f));
+      });
+    for (auto& f : sec_.files)
+      if (name(f) == "progress.csv" && !hasFile(sec_, "learning_curve.svg"))
+        guarded(f, "could not plot", [&] {
+          figure(learningCurveSvg(io::CsvTable::read(f.string()), rel_), "learning curves from progress.csv");
+        });
+    std::vector<fs::path> svgs;
+    for (auto& f : sec_.files)
+      if (f.extension() == ".svg") svgs.push_back(f);
+    std::stable_sort(svgs.begin(), svgs.end(), [](const fs::path& a, const fs::path& b) {
+      return svgOrder(a.filename().string()) < svgOrder(b.filename().string());
+    });
+    for (auto& f : svgs)
+      guarded(f, "could not show", [&] {
+        std::string text;
+        if (readSmall(f, text)) figure(text, name(f), name(f).rfind("phase_", 0) == 0);
+      });
+  }
+
+  void figure(const std::string& svg, const std::string& caption, bool half = false) {
+    part_.svg(svg, caption, half);
+    ++sum_.figures;
+    content_ = true;
+  }
+
+  // Link lengths for the biped picture: from a model.yaml beside the trajectory, else
+  // the SPEC model's.
+  BipedGeometry geometry() const {
+    BipedGeometry g;
+    std::error_code ec;
+    for (auto& f : sec_.files)
+      if (name(f) == "model.yaml" && fs::file_size(f, ec) < 6000 && !ec) {
+        try {
+          const BipedModel m = loadModel(f.string());
+          g.shank = m.shank.length;
+          g.trunk = m.trunk.length;
+          g.source = "link lengths from model.yaml";
+        } catch (const InputError&) {
+        }
+      }
+    return g;
+  }
+
+  // Everything not shown above, linked (pages that could run scripts only named), small
+  // YAML files (models, configs) shown folded, and the links that were not followed.
+  void fileList() {
+    std::vector<std::string> others;
+    std::error_code ec;
+    for (auto& f : sec_.files) {
+      const std::string ext = f.extension().string();
+      if (ext == ".svg" || ext == ".json" || ext == ".md" || name(f) == "report.html") continue;
+      const auto bytes = fs::file_size(f, ec);
+      const std::string size = " <span class=\"note\">(" + std::to_string(ec ? 0 : bytes) + " bytes)</span>";
+      others.push_back((activeType(f) ? esc(name(f)) + " <span class=\"note\">(not linked)</span>" : link(f)) +
+                       size);
+    }
+    if (!others.empty()) {
+      std::string list = "<p class=\"note\">Files: ";
+      for (size_t i = 0; i < others.size(); ++i) list += (i ? ", " : "") + others[i];
+      part_.rawHtml(list + "</p>\n");
+      content_ = true;
+    }
+    for (auto& f : sec_.files)
+      if (f.extension() == ".yaml" && fs::file_size(f, ec) < 6000 && !ec)
+        guarded(f, "could not read", [&] {
+          part_.rawHtml("<details><summary>" + esc(name(f)) + "</summary><pre>" +
+                        esc(io::readFile(f.string())) + "</pre></details>\n");
+        });
+    if (!sec_.skipped.empty()) {
+      std::string list = "Not included: ";
+      for (size_t i = 0; i < sec_.skipped.size(); ++i) list += (i ? "; " : "") + sec_.skipped[i];
+      note(list);
+      content_ = true;
+    }
+  }
+
+  const Section& sec_;
+  fs::path out_dir_;
+  ReportSummary& sum_;
+  HtmlReport part_;  // this section's body, appended to the page only if non-empty
+  std::string rel_;
+  bool content_ = false;
+};
 
 }  // namespace
 
@@ -295,8 +597,13 @@ HtmlReport& HtmlReport::table(const std::vector<std::string>& header,
 }
 
 HtmlReport& HtmlReport::svg(const std::string& svg_text, const std::string& caption, bool half) {
-  body_ += std::string(half ? "<figure class=\"half\">\n" : "<figure>\n") + stripXmlHeader(svg_text);
-  if (!caption.empty()) body_ += "<figcaption>" + esc(caption) + "</figcaption>\n";
+  body_ += half ? "<figure class=\"half\">\n" : "<figure>\n";
+  const std::string why = whyNotInline(svg_text);
+  if (why.empty()) body_ += stripXmlDeclaration(svg_text);
+  else body_ += svgAsImage(svg_text, caption) + "\n";
+  std::string cap = caption;
+  if (!why.empty()) cap += (cap.empty() ? "" : " ") + std::string("(shown as an image: ") + why + ")";
+  if (!cap.empty()) body_ += "<figcaption>" + esc(cap) + "</figcaption>\n";
   body_ += "</figure>\n";
   return *this;
 }
@@ -308,7 +615,8 @@ HtmlReport& HtmlReport::preformatted(const std::string& text) {
 
 std::string HtmlReport::str() const {
   std::ostringstream o;
-  o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" << esc(title_)
+  o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+    << "<meta http-equiv=\"Content-Security-Policy\" content=\"" << kCsp << "\">\n<title>" << esc(title_)
     << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n<h1>" << esc(title_) << "</h1>\n";
   bool any = false;
   for (auto& a : toc_)
@@ -332,149 +640,16 @@ ReportSummary buildReport(const std::string& dir_text, const std::string& out_te
   if (!fs::is_directory(dir, ec)) throw InputError(dir_text + ": no such directory");
   const fs::path out = out_text.empty() ? dir / "report.html" : fs::path(out_text);
   const fs::path out_dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
-
-  std::vector<fs::path> dirs{dir};
-  for (auto it = fs::recursive_directory_iterator(dir, ec); it != fs::recursive_directory_iterator();
-       it.increment(ec)) {
-    if (ec) break;
-    if (it->is_directory() && it->path().filename().string()[0] != '.') dirs.push_back(it->path());
-  }
-  std::vector<Section> sections;
-  for (auto& d : dirs) sections.push_back(classify(d));
-  std::stable_sort(sections.begin() + 1, sections.end(), [](const Section& a, const Section& b) {
-    return a.priority != b.priority ? a.priority < b.priority : a.dir < b.dir;
-  });
+  const Scan scan = scanDirectory(dir, out);
 
   HtmlReport page(title);
   ReportSummary sum;
   sum.path = out.string();
+  sum.skipped = scan.skipped;
   page.rawHtml("<p class=\"note\">Generated by <code>biped report</code> from <code>" + esc(dir_text) +
-               "</code>. Static page: every figure is inline SVG, nothing is loaded from the network.</p>\n");
-  for (const auto& sec : sections) {
-    std::vector<fs::path> files;
-    for (auto& e : fs::directory_iterator(sec.dir, ec))
-      if (e.is_regular_file() && e.path().filename().string()[0] != '.' &&
-          fs::weakly_canonical(e.path()) != fs::weakly_canonical(out))
-        files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    if (files.empty()) continue;
-    const std::string rel = sec.dir == dir ? std::string(".") : fs::relative(sec.dir, dir).string();
-    HtmlReport part("");  // collects this section's body, appended only if non-empty
-    bool content = false;
-    auto name = [](const fs::path& p) { return p.filename().string(); };
-    auto link = [&](const fs::path& p) {
-      return "<a href=\"" + esc(fs::relative(p, out_dir).string()) + "\">" + esc(name(p)) + "</a>";
-    };
-
-    // Numbers first.
-    for (auto& f : files) {
-      const std::string n = name(f);
-      if (f.extension() != ".json") continue;
-      const std::string text = io::readFile(f.string());
-      if (n == "identify.json") {
-        const io::Json j = io::Json::parse(text, f.string());
-        if (j.has("parameters") && j["parameters"].isObject()) {
-          std::vector<std::vector<std::string>> rows;
-          for (auto& kv : j["parameters"].items()) {
-            // Not a structured binding: clang 14 (the fuzz build) cannot capture one.
-            const std::string& k = kv.first;
-            const io::Json& v = kv.second;
-            auto get = [&](const char* key) { return v.isObject() && v.has(key) ? jsonText(v[key]) : ""; };
-            rows.push_back({k, get("value"), get("std_error"), get("ci95")});
-          }
-          part.rawHtml("<h4>Identified parameters (" + link(f) + ")</h4>\n");
-          part.table({"parameter", "value", "std. error", "95 % interval"}, rows);
-          ++sum.tables;
-        }
-        std::vector<std::pair<std::string, std::string>> rest;
-        for (auto& [k, v] : j.items())
-          if (k != "parameters") rest.emplace_back(k, jsonText(v));
-        if (!rest.empty()) part.keyValues(rest);
-      } else {
-        std::vector<std::pair<std::string, std::string>> rows;
-        for (auto& kv : flattenJson(text, f.string()))
-          if (kv.first.rfind("per_run", 0) != 0) rows.push_back(kv);
-        part.rawHtml("<h4>" + link(f) + "</h4>\n");
-        part.keyValues(rows);
-        ++sum.tables;
-      }
-      content = true;
-    }
-    for (auto& f : files) {
-      const std::string n = name(f);
-      if (n == "robustness.csv" || n == "results.csv") {
-        const auto rows = readSimpleCsv(f.string());
-        if (rows.empty()) continue;
-        part.rawHtml("<h4>" + link(f) + "</h4>\n");
-        part.table(rows.front(), std::vector<std::vector<std::string>>(rows.begin() + 1, rows.end()));
-        ++sum.tables;
-        content = true;
-      } else if (f.extension() == ".md") {
-        part.rawHtml("<h4>" + link(f) + "</h4>\n" + markdownHtml(io::readFile(f.string())));
-        content = true;
-      }
-    }
-    // Pictures: the directory's SVGs, phase portraits first; curves drawn from data
-    // files where no picture of them exists.
-    std::vector<fs::path> svgs;
-    for (auto& f : files)
-      if (f.extension() == ".svg") svgs.push_back(f);
-    std::stable_sort(svgs.begin(), svgs.end(), [](const fs::path& a, const fs::path& b) {
-      return svgOrder(a.filename().string()) < svgOrder(b.filename().string());
-    });
-    const bool has_phase = fs::exists(sec.dir / "phase_theta1.svg");
-    for (auto& f : files) {
-      const std::string n = name(f);
-      try {
-        if (n == "progress.csv" && !fs::exists(sec.dir / "learning_curve.svg")) {
-          part.svg(learningCurveSvg(io::CsvTable::read(f.string()), rel), "learning curves from " + n);
-          ++sum.figures;
-          content = true;
-        } else if (!has_phase && isTrajectoryCsv(f)) {
-          const auto d = TrajectoryData::fromCsv(io::CsvTable::read(f.string()));
-          const std::string what = rel + "/" + n;
-          part.svg(phasePortrait(d, 1, what).str(), "from " + n, true);
-          part.svg(phasePortrait(d, 2, what).str(), "from " + n, true);
-          part.svg(timeSeriesSvg(d, what), "from " + n);
-          sum.figures += 3;
-          content = true;
-        }
-      } catch (const InputError& e) {
-        part.rawHtml("<p class=\"note\">" + esc(std::string("could not plot: ") + e.what()) + "</p>\n");
-      }
-    }
-    for (auto& f : svgs) {
-      part.svg(io::readFile(f.string()), name(f), name(f).rfind("phase_", 0) == 0);
-      ++sum.figures;
-      content = true;
-    }
-    // Everything else, linked.
-    std::vector<std::string> others;
-    for (auto& f : files) {
-      const std::string ext = f.extension().string();
-      if (ext == ".svg" || ext == ".json" || ext == ".md" || name(f) == "robustness.csv" ||
-          name(f) == "results.csv" || name(f) == "report.html")
-        continue;
-      const auto bytes = fs::file_size(f, ec);
-      others.push_back(link(f) + " <span class=\"note\">(" + std::to_string(ec ? 0 : bytes) + " bytes)</span>");
-    }
-    if (!others.empty()) {
-      std::string list = "<p class=\"note\">Files: ";
-      for (size_t i = 0; i < others.size(); ++i) list += (i ? ", " : "") + others[i];
-      part.rawHtml(list + "</p>\n");
-      // Small YAML files (models, configs) shown folded.
-      for (auto& f : files)
-        if (f.extension() == ".yaml" && fs::file_size(f, ec) < 6000)
-          part.rawHtml("<details><summary>" + esc(name(f)) + "</summary><pre>" +
-                       esc(io::readFile(f.string())) + "</pre></details>\n");
-    }
-    if (!content && others.empty()) continue;
-    page.heading(sec.dir == dir && fs::exists(dir / "README.md") ? std::string("overview")
-                                                                  : sec.kind + ": " + rel,
-                 2);
-    page.rawHtml(part.body());
-    ++sum.sections;
-  }
+               "</code>. Static page: no scripts, nothing loaded from the network; the figures biped "
+               "drew are inline SVG, other SVG files are shown as images.</p>\n");
+  for (const auto& sec : scan.sections) SectionBuilder(sec, dir, out_dir, sum).build(page, dir);
   if (sum.sections == 0) throw InputError(dir_text + ": nothing to report (no outputs found)");
   page.write(out.string());
   return sum;

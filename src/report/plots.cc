@@ -8,12 +8,12 @@
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
+#include "report/format.h"
+#include "report/svg_safety.h"
 
 namespace biped::report {
 
 namespace {
-const char* kBarPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"};
-
 std::vector<double> opt(const io::CsvTable& t, const std::string& name) {
   return t.has(name) ? t.column(name) : std::vector<double>{};
 }
@@ -49,11 +49,7 @@ double peakAbs(const std::vector<double>& v) {
   return m;
 }
 
-std::string fmt3(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string fmt3(double v) { return general(v, 4); }
 
 std::string withWhat(const std::string& title, const std::string& what) {
   return what.empty() ? title : title + " (" + what + ")";
@@ -119,8 +115,15 @@ std::string timeSeriesSvg(const TrajectoryData& d, const std::string& what, cons
   if (!d.tau1.empty()) {
     SvgPlot t("Applied joint torque", "time [s]", "torque [N m]");
     t.size(720, 230);
-    t.add(S("tau1 (ankle)", d.t, d.tau1));
-    if (anyNonZero(d.tau2)) t.add(S("tau2 (knee)", d.t, d.tau2));
+    // Held steps: a row's torque is applied until the next row's time (SPEC).
+    Series t1 = S("tau1 (ankle)", d.t, d.tau1);
+    t1.held = true;
+    t.add(t1);
+    if (anyNonZero(d.tau2)) {
+      Series t2 = S("tau2 (knee)", d.t, d.tau2);
+      t2.held = true;
+      t.add(t2);
+    }
     const double peak = std::max(peakAbs(d.tau1), peakAbs(d.tau2));
     if (b.torque_limit1 > 0 && peak >= kNear * b.torque_limit1)
       t.hline(b.torque_limit1, "ankle torque limit").hline(-b.torque_limit1);
@@ -145,6 +148,186 @@ void writeTrajectoryPlots(const TrajectoryData& d, const std::string& dir, const
   if (!d.omega1.empty()) phasePortrait(d, 1, what, b).write(io::joinPath(dir, "phase_theta1.svg"));
   if (!d.omega2.empty()) phasePortrait(d, 2, what, b).write(io::joinPath(dir, "phase_theta2.svg"));
   io::writeFileAtomic(io::joinPath(dir, "time_series.svg"), timeSeriesSvg(d, what, b));
+}
+
+BipedPose bipedPose(double theta1, double theta2, const BipedGeometry& g) {
+  BipedPose p;
+  p.knee_x = g.shank * std::sin(theta1);
+  p.knee_z = g.shank * std::cos(theta1);
+  p.mass_x = p.knee_x + g.trunk * std::sin(theta2);
+  p.mass_z = p.knee_z + g.trunk * std::cos(theta2);
+  return p;
+}
+
+namespace {
+
+// Radius (px) of the body-mass dot: its area grows with the carried mass.
+double massRadius(double mass) {
+  if (!std::isfinite(mass) || mass <= 0) return 7.0;
+  return std::clamp(3.0 + 5.0 * std::sqrt(mass / 8.5), 3.0, 14.0);
+}
+
+// One stick figure with the ankle at (0, 0) in a group placed at (x, y): shank and trunk as
+// lines, knee and body mass as dots; `px` pixels per metre.
+std::string stickFigure(const BipedPose& p, double px, double mass, double x, double y) {
+  std::ostringstream o;
+  const std::string kx = fixed(p.knee_x * px), kz = fixed(-p.knee_z * px);
+  const std::string mx = fixed(p.mass_x * px), mz = fixed(-p.mass_z * px);
+  o << "<g transform=\"translate(" << fixed(x) << "," << fixed(y) << ")\">\n"
+    << "<line x1=\"0\" y1=\"0\" x2=\"" << kx << "\" y2=\"" << kz << "\" stroke=\"" << kPalette[0]
+    << "\" stroke-width=\"4\" stroke-linecap=\"round\"/>\n"
+    << "<line x1=\"" << kx << "\" y1=\"" << kz << "\" x2=\"" << mx << "\" y2=\"" << mz << "\" stroke=\""
+    << kPalette[1] << "\" stroke-width=\"4\" stroke-linecap=\"round\"/>\n"
+    << "<circle cx=\"" << kx << "\" cy=\"" << kz << "\" r=\"3\" fill=\"white\" stroke=\"black\"/>\n"
+    << "<circle cx=\"" << mx << "\" cy=\"" << mz << "\" r=\"" << fixed(massRadius(mass)) << "\" fill=\"#333\"/>\n"
+    << "</g>\n";
+  return o.str();
+}
+
+// Ground, foot and the dashed upright through the ankle at (x, y), `height` px tall.
+std::string groundAndUpright(double x, double y, double height, double half_width) {
+  std::ostringstream o;
+  o << "<line x1=\"" << fixed(x - half_width) << "\" y1=\"" << fixed(y) << "\" x2=\"" << fixed(x + half_width)
+    << "\" y2=\"" << fixed(y) << "\" stroke=\"#888\" stroke-width=\"2\"/>\n"
+    << "<line x1=\"" << fixed(x) << "\" y1=\"" << fixed(y) << "\" x2=\"" << fixed(x) << "\" y2=\""
+    << fixed(y - height) << "\" stroke=\"#ccc\" stroke-dasharray=\"4,3\"/>\n"
+    << "<polygon points=\"" << fixed(x - 9) << "," << fixed(y) << " " << fixed(x + 9) << "," << fixed(y) << " "
+    << fixed(x) << "," << fixed(y - 6) << "\" fill=\"#555\"/>\n";
+  return o.str();
+}
+
+// Index of the first sample at or after time `t` (the last one if none).
+size_t sampleAt(const std::vector<double>& time, double t) {
+  const auto it = std::lower_bound(time.begin(), time.end(), t);
+  return it == time.end() ? time.size() - 1 : static_cast<size_t>(it - time.begin());
+}
+
+}  // namespace
+
+std::string bipedFigureSvg(const TrajectoryData& d, const BipedGeometry& g, const std::string& what) {
+  const size_t n = std::min({d.t.size(), d.theta1.size(), d.theta2.size()});
+  // The usable rows: finite, up to the first non-finite one (a failed run's end).
+  size_t used = 0;
+  while (used < n && std::isfinite(d.t[used]) && std::isfinite(d.theta1[used]) && std::isfinite(d.theta2[used]))
+    ++used;
+  const int w = 720, h = 310, ground = 250;
+  const double tall = 175;  // px for an upright biped
+  const int snaps = 6;
+  const double cell = (w - 220.0) / snaps;
+  auto massAt = [&](size_t i) { return i < d.trunk_mass.size() ? d.trunk_mass[i] : NAN; };
+  std::vector<size_t> shots;
+  if (used > 0) {
+    const double t0 = d.t[0], t1 = d.t[used - 1];
+    for (int k = 0; k < snaps; ++k) {
+      const size_t i = sampleAt(d.t, t0 + (t1 - t0) * k / (snaps - 1));
+      shots.push_back(std::min(i, used - 1));
+    }
+    shots.back() = used - 1;
+  }
+  // One scale for every figure, so the snapshots compare: upright fills `tall` unless the
+  // lean would leave a snapshot's cell.
+  double reach = 0;
+  for (size_t i : shots) {
+    const BipedPose p = bipedPose(d.theta1[i], d.theta2[i], g);
+    reach = std::max({reach, std::fabs(p.knee_x), std::fabs(p.mass_x)});
+  }
+  double px = tall / std::max(1e-9, g.shank + g.trunk);
+  if (reach * px > cell / 2 - 8) px = (cell / 2 - 8) / reach;
+  double reach_all = 0;
+  for (size_t i = 0; i < used; ++i) {
+    const BipedPose p = bipedPose(d.theta1[i], d.theta2[i], g);
+    reach_all = std::max({reach_all, std::fabs(p.knee_x), std::fabs(p.mass_x)});
+  }
+  if (reach_all * px > 92) px = 92 / reach_all;
+  const double height = (g.shank + g.trunk) * px;
+
+  std::ostringstream o;
+  o << svgRootOpen() << " width=\"" << w << "\" height=\"" << h << "\" viewBox=\"0 0 " << w << " " << h
+    << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  o << "<text x=\"" << w / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">"
+    << escapeXml(withWhat("The biped through the run", what)) << "</text>\n";
+  o << "<text x=\"" << w / 2 << "\" y=\"40\" text-anchor=\"middle\" font-size=\"11\" fill=\"#555\">"
+    << escapeXml("shank blue, trunk red, dot size: trunk mass; angles true to scale (link lengths " +
+                 general(g.shank, 3) + " m and " + general(g.trunk, 3) + " m)")
+    << "</text>\n";
+  if (used == 0) {
+    o << "<text x=\"" << w / 2 << "\" y=\"" << h / 2 << "\" text-anchor=\"middle\">no samples</text>\n</svg>\n";
+    return o.str();
+  }
+
+  // Left: the run replayed in real time (SMIL, no script), repeating; a bar shows the time.
+  const double ax = 100, t0 = d.t[0], span = d.t[used - 1] - t0;
+  o << "<text x=\"" << ax << "\" y=\"60\" text-anchor=\"middle\" font-size=\"11\">replay, real time</text>\n";
+  o << groundAndUpright(ax, ground, height, 80);
+  const size_t stride = std::max<size_t>(1, used / 200);
+  std::vector<size_t> keys;
+  for (size_t i = 0; i < used; i += stride) keys.push_back(i);
+  if (keys.back() != used - 1) keys.push_back(used - 1);
+  const bool animate = span > 0 && keys.size() > 1;
+  auto list = [&](auto value) {
+    std::string s;
+    for (size_t k = 0; k < keys.size(); ++k) s += (k ? ";" : "") + value(keys[k]);
+    return s;
+  };
+  const std::string key_times = list([&](size_t i) { return fixed((d.t[i] - t0) / span, 5); });
+  const std::string dur = fixed(span, 3) + "s";
+  // SMIL: rotations of a group, or one attribute's values, at the samples' times.
+  auto timing = [&] { return "\" keyTimes=\"" + key_times + "\" dur=\"" + dur + "\" repeatCount=\"indefinite\"/>\n"; };
+  auto rotation = [&](const std::string& values) {
+    return animate ? "<animateTransform attributeName=\"transform\" type=\"rotate\" values=\"" + values + timing()
+                   : std::string();
+  };
+  auto attribute = [&](const std::string& name, const std::string& values) {
+    return animate ? "<animate attributeName=\"" + name + "\" values=\"" + values + timing() : std::string();
+  };
+  const double deg = 180.0 / 3.14159265358979323846;  // degrees per radian
+  const double l1 = g.shank * px, l2 = g.trunk * px;
+  // Nested groups: the shank turns by theta1 about the ankle, the trunk by theta2 - theta1
+  // about the knee (SVG angles are clockwise with y down, like theta toward +x).
+  o << "<g transform=\"translate(" << fixed(ax) << "," << ground << ")\">\n<g transform=\"rotate("
+    << fixed(d.theta1[0] * deg, 3) << ")\">\n"
+    << rotation(list([&](size_t i) { return fixed(d.theta1[i] * deg, 3); }))
+    << "<line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"" << fixed(-l1) << "\" stroke=\"" << kPalette[0]
+    << "\" stroke-width=\"5\" stroke-linecap=\"round\"/>\n"
+    << "<g transform=\"translate(0," << fixed(-l1) << ")\">\n<g transform=\"rotate("
+    << fixed((d.theta2[0] - d.theta1[0]) * deg, 3) << ")\">\n"
+    << rotation(list([&](size_t i) { return fixed((d.theta2[i] - d.theta1[i]) * deg, 3); }))
+    << "<line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"" << fixed(-l2) << "\" stroke=\"" << kPalette[1]
+    << "\" stroke-width=\"5\" stroke-linecap=\"round\"/>\n"
+    << "<circle cx=\"0\" cy=\"0\" r=\"3.5\" fill=\"white\" stroke=\"black\"/>\n"
+    << "<circle cx=\"0\" cy=\"" << fixed(-l2) << "\" r=\"" << fixed(massRadius(massAt(0)) * 1.3) << "\" fill=\"#333\">\n"
+    << (d.trunk_mass.size() >= used
+            ? attribute("r", list([&](size_t i) { return fixed(massRadius(massAt(i)) * 1.3); }))
+            : std::string())
+    << "</circle>\n</g>\n</g>\n</g>\n</g>\n";
+  o << "<rect x=\"20\" y=\"" << ground + 16 << "\" width=\"160\" height=\"6\" fill=\"#eee\"/>\n"
+    << "<rect x=\"20\" y=\"" << ground + 16 << "\" width=\"" << (animate ? "0" : "160")
+    << "\" height=\"6\" fill=\"" << kPalette[0] << "\">\n"
+    << (animate ? "<animate attributeName=\"width\" values=\"0;160\" dur=\"" + dur +
+                      "\" repeatCount=\"indefinite\"/>\n"
+                : std::string())
+    << "</rect>\n"
+    << "<text x=\"20\" y=\"" << ground + 36 << "\" font-size=\"11\">" << fixed(t0, 1) << " s</text>\n"
+    << "<text x=\"180\" y=\"" << ground + 36 << "\" font-size=\"11\" text-anchor=\"end\">"
+    << fixed(d.t[used - 1], 1) << " s</text>\n";
+
+  // Right: snapshots at evenly spaced times, the last at the final sample.
+  o << "<text x=\"" << 220 + (w - 220) / 2 << "\" y=\"60\" text-anchor=\"middle\" font-size=\"11\">"
+    << "snapshots through the run</text>\n";
+  for (size_t k = 0; k < shots.size(); ++k) {
+    const size_t i = shots[k];
+    const double cx = 220 + cell * (k + 0.5);
+    o << groundAndUpright(cx, ground, height, cell / 2 - 4);
+    o << stickFigure(bipedPose(d.theta1[i], d.theta2[i], g), px, massAt(i), cx, ground);
+    o << "<text x=\"" << fixed(cx) << "\" y=\"" << ground + 18 << "\" text-anchor=\"middle\">t = "
+      << fixed(d.t[i], 2) << " s</text>\n";
+    if (std::isfinite(massAt(i)))
+      o << "<text x=\"" << fixed(cx) << "\" y=\"" << ground + 33 << "\" text-anchor=\"middle\" font-size=\"11\" "
+        << "fill=\"#555\">" << fixed(massAt(i), 1) << " kg</text>\n";
+  }
+  o << "</svg>\n";
+  return o.str();
 }
 
 std::vector<double> movingAverage(const std::vector<double>& v, size_t w) {
@@ -227,9 +410,9 @@ std::string barChartSvg(const std::string& title, const std::vector<std::string>
   const auto ticks = niceTicks(0, top, 5);
   top = std::max(top, ticks.back());
   auto Y = [&](double v) { return B - v / top * (B - T); };
-  auto f2 = [](double v) { char b[32]; std::snprintf(b, sizeof b, "%.2f", v); return std::string(b); };
+  auto f2 = [](double v) { return fixed(v, 2); };
   std::ostringstream o;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h
+  o << svgRootOpen() << " width=\"" << w << "\" height=\"" << h
     << "\" viewBox=\"0 0 " << w << " " << h << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   o << "<text x=\"" << w / 2 << "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">" << escapeXml(title)
@@ -249,7 +432,7 @@ std::string barChartSvg(const std::string& title, const std::vector<std::string>
     const double gx = L + c * gw + (gw - bw * series.size()) / 2;
     for (size_t s = 0; s < series.size(); ++s) {
       const double v = c < series[s].values.size() ? series[s].values[c] : NAN;
-      const std::string color = series[s].color.empty() ? kBarPalette[s % 6] : series[s].color;
+      const std::string color = series[s].color.empty() ? kPalette[s % 6] : series[s].color;
       const double x = gx + s * bw;
       if (std::isfinite(v)) {
         o << "<rect x=\"" << f2(x + 1) << "\" y=\"" << f2(Y(std::max(0.0, v))) << "\" width=\"" << f2(bw - 2)
@@ -260,7 +443,7 @@ std::string barChartSvg(const std::string& title, const std::vector<std::string>
           << "\" text-anchor=\"middle\" font-size=\"10\">" << b << "</text>\n";
       } else {
         o << "<text x=\"" << f2(x + bw / 2) << "\" y=\"" << f2(B - 4)
-          << "\" text-anchor=\"middle\" font-size=\"10\" fill=\"#999\">n/a</text>\n";
+          << "\" text-anchor=\"middle\" font-size=\"10\" fill=\"#999\">" << kMissing << "</text>\n";
       }
     }
     // Category names turned 30° so long names fit.
@@ -272,7 +455,7 @@ std::string barChartSvg(const std::string& title, const std::vector<std::string>
   o << "<line x1=\"" << L << "\" y1=\"" << T << "\" x2=\"" << L << "\" y2=\"" << B << "\" stroke=\"black\"/>\n";
   double lx = L + 10;
   for (size_t s = 0; s < series.size(); ++s) {
-    const std::string color = series[s].color.empty() ? kBarPalette[s % 6] : series[s].color;
+    const std::string color = series[s].color.empty() ? kPalette[s % 6] : series[s].color;
     o << "<rect x=\"" << f2(lx) << "\" y=\"" << h - 26 << "\" width=\"14\" height=\"12\" fill=\"" << color << "\"/>\n";
     o << "<text x=\"" << f2(lx + 20) << "\" y=\"" << h - 16 << "\">" << escapeXml(series[s].label) << "</text>\n";
     lx += 40 + 7.0 * series[s].label.size();

@@ -7,17 +7,13 @@
 #include <sstream>
 
 #include "biped/io/atomic_file.h"
+#include "report/format.h"
+#include "report/svg_safety.h"
 
 namespace biped::report {
 
 namespace {
-const char* kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"};
-
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.2f", v);
-  return b;
-}
+std::string num(double v) { return fixed(v, 2); }
 
 std::string tickLabel(double v, double step) {
   char b[32];
@@ -127,7 +123,7 @@ std::string SvgPlot::str() const {
                                   std::to_string(w_) + "x" + std::to_string(h_)) % 1000000007ull);
 
   std::ostringstream o;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w_ << "\" height=\"" << h_
+  o << svgRootOpen() << " width=\"" << w_ << "\" height=\"" << h_
     << "\" viewBox=\"0 0 " << w_ << " " << h_ << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   o << "<defs><clipPath id=\"" << clip << "\"><rect x=\"" << L << "\" y=\"" << T << "\" width=\""
     << R - L << "\" height=\"" << B - T << "\"/></clipPath></defs>\n";
@@ -192,17 +188,23 @@ std::string SvgPlot::str() const {
           o << "<circle cx=\"" << num(X(s.x[i])) << "\" cy=\"" << num(Y(s.y[i])) << "\" r=\""
             << num(s.width * 1.33) << "\" fill=\"" << s.color << "\"/>\n";
     } else {
-      // A non-finite sample breaks the line instead of joining across it.
+      // A non-finite sample breaks the line instead of joining across it. A held series
+      // keeps each value until the next drawn sample's x (a staircase).
       bool open = false;
       for (size_t i = 0; i < n; i += stride) {
         const bool ok = std::isfinite(s.x[i]) && std::isfinite(s.y[i]);
         if (ok && !open) {
           o << "<polyline fill=\"none\" stroke=\"" << s.color << "\" stroke-width=\"" << num(s.width)
-            << "\" stroke-linejoin=\"round\"" << (s.dashed ? " stroke-dasharray=\"6,4\"" : "")
-            << " points=\"";
+            << "\" stroke-linejoin=\"" << (s.held ? "miter" : "round") << "\""
+            << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << " points=\"";
           open = true;
         }
-        if (ok) o << num(X(s.x[i])) << "," << num(Y(s.y[i])) << " ";
+        if (ok) {
+          o << num(X(s.x[i])) << "," << num(Y(s.y[i])) << " ";
+          const size_t next = i + stride;
+          if (s.held && next < n && std::isfinite(s.x[next]) && std::isfinite(s.y[next]))
+            o << num(X(s.x[next])) << "," << num(Y(s.y[i])) << " ";
+        }
         if (!ok && open) { o << "\"/>\n"; open = false; }
       }
       if (open) o << "\"/>\n";
@@ -290,7 +292,7 @@ std::string stackSvg(const std::vector<SvgPlot>& plots, const std::string& title
   }
   h = y;
   std::ostringstream o;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h
+  o << svgRootOpen() << " width=\"" << w << "\" height=\"" << h
     << "\" viewBox=\"0 0 " << w << " " << h << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   if (!title.empty())

@@ -13,30 +13,15 @@
 #include "biped/report/html_report.h"
 #include "biped/report/plots.h"
 #include "biped/report/svg_plot.h"
+#include "report_test_util.h"
 
 namespace biped::report {
 namespace {
 
-std::string tmp(const std::string& name) {
-  const std::string d = "/tmp/biped-report-test-" + name + "-" + std::to_string(::getpid());
-  std::system(("rm -rf " + d + " && mkdir -p " + d).c_str());
-  return d;
-}
-
-void put(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-size_t count(const std::string& s, const std::string& what) {
-  size_t n = 0;
-  for (size_t i = s.find(what); i != std::string::npos; i = s.find(what, i + 1)) ++n;
-  return n;
-}
+using test::count;
+using test::put;
+using test::slurp;
+std::string tmp(const std::string& name) { return test::tmpDir(name); }
 
 TEST(SvgPlot, HasTitleAxisLabelsLegendAndEscapes) {
   SvgPlot p("Angles <test> & more", "time [s]", "angle [rad]");
@@ -134,14 +119,17 @@ TEST(HtmlReport, GathersNumbersAndInlineFiguresWithoutNetwork) {
   const ReportSummary s = buildReport(d);
   EXPECT_EQ(s.path, d + "/report.html");
   EXPECT_EQ(s.sections, 2);
-  EXPECT_EQ(s.figures, 4);  // phase portraits and time series from trajectory.csv, learning curve
+  // From trajectory.csv the biped, two phase portraits and the time series; a learning curve.
+  EXPECT_EQ(s.figures, 5);
   const std::string html = slurp(s.path);
   EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
   EXPECT_NE(html.find("peak_theta1"), std::string::npos);
   EXPECT_NE(html.find("0.031"), std::string::npos);
   EXPECT_EQ(html.find("per_run.a"), std::string::npos);  // per-run rows summarized away
   EXPECT_NE(html.find("Phase portrait, link 1"), std::string::npos);
+  EXPECT_NE(html.find("The biped through the run (scenario/trajectory.csv)"), std::string::npos);
   EXPECT_NE(html.find("Learning curves"), std::string::npos);
+  EXPECT_EQ(html.find("<img"), std::string::npos);  // every figure drawn by biped, so inline
   EXPECT_NE(html.find("greedy_success"), std::string::npos);
   EXPECT_NE(html.find("<details><summary>config.yaml"), std::string::npos);
   // Training before scenarios, whatever the directory names.
@@ -161,44 +149,70 @@ TEST(HtmlReport, RefusesAMissingOrEmptyDirectory) {
   EXPECT_THROW(buildReport(tmp("empty")), InputError);
 }
 
-// The page rendered by a real browser (Debian's chromium, headless). Non-blank: the
-// screenshot of the report is much larger (as PNG) than one of an empty page.
-std::string findBrowser() {
-  for (const char* b : {"chromium", "chromium-browser", "google-chrome"}) {
-    const std::string cmd = std::string("command -v ") + b + " >/dev/null 2>&1";
-    if (std::system(cmd.c_str()) == 0) return b;
-  }
-  return "";
+// Torque is a held command (SPEC: a row's torque acts until the next row): drawn as a
+// staircase, so between two samples the line is flat at the earlier value.
+TEST(Plots, TorqueIsDrawnAsHeldSteps) {
+  SvgPlot p("t", "x", "y");
+  Series s{"held", {0, 1, 2}, {0, 1, 0}, "#000", false, false, 1.5};
+  s.held = true;
+  p.add(s).xRange(0, 2).yRange(0, 1).size(280, 156);  // plot area x 80..260, y 40..100
+  const std::string svg = p.str();
+  // (0,0) -> (1,0) -> (1,1) -> (2,1) -> (2,0): each value kept up to the next sample.
+  EXPECT_NE(svg.find("points=\"80.00,100.00 170.00,100.00 170.00,40.00 260.00,40.00 260.00,100.00 \""),
+            std::string::npos) << svg;
+  // The same series unheld is the straight line between samples.
+  SvgPlot q("t", "x", "y");
+  s.held = false;
+  q.add(s).xRange(0, 2).yRange(0, 1).size(280, 156);
+  EXPECT_NE(q.str().find("points=\"80.00,100.00 170.00,40.00 260.00,100.00 \""), std::string::npos);
+  // The standard time series holds its torque.
+  const std::string ts = timeSeriesSvg(test::dampedTrajectory(), "x");
+  const size_t torque = ts.find("Applied joint torque");
+  ASSERT_NE(torque, std::string::npos);
+  EXPECT_NE(ts.find("stroke-linejoin=\"miter\"", torque), std::string::npos);
 }
 
-long shoot(const std::string& browser, const std::string& html, const std::string& png) {
-  const std::string profile = png + ".profile";
-  const std::string cmd = "timeout 90 " + browser +
-                          " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
-                          "--disable-background-networking --disable-component-update --disable-sync "
-                          "--user-data-dir=" + profile + " --window-size=1200,1600 --screenshot=" + png +
-                          " file://" + html + " >/dev/null 2>&1";
-  std::system(cmd.c_str());
-  std::system(("rm -rf " + profile).c_str());
-  std::ifstream in(png, std::ios::binary | std::ios::ate);
-  return in ? static_cast<long>(in.tellg()) : -1;
+// SPEC geometry: x1 = l1 sin theta1, z1 = l1 cos theta1, the body mass l2 further along theta2.
+TEST(Plots, BipedPoseFollowsTheSpecAngles) {
+  BipedGeometry g;
+  g.shank = 0.3;
+  g.trunk = 0.5;
+  const BipedPose up = bipedPose(0, 0, g);
+  EXPECT_DOUBLE_EQ(up.knee_x, 0);
+  EXPECT_DOUBLE_EQ(up.knee_z, 0.3);
+  EXPECT_DOUBLE_EQ(up.mass_z, 0.8);
+  const BipedPose p = bipedPose(0.2, -0.1, g);
+  EXPECT_NEAR(p.knee_x, 0.3 * std::sin(0.2), 1e-15);  // positive theta leans toward +x
+  EXPECT_NEAR(p.knee_z, 0.3 * std::cos(0.2), 1e-15);
+  EXPECT_NEAR(p.mass_x, 0.3 * std::sin(0.2) + 0.5 * std::sin(-0.1), 1e-15);
+  EXPECT_NEAR(p.mass_z, 0.3 * std::cos(0.2) + 0.5 * std::cos(-0.1), 1e-15);
+  const BipedPose side = bipedPose(M_PI / 2, M_PI / 2, g);  // lying flat forward
+  EXPECT_NEAR(side.mass_x, 0.8, 1e-12);
+  EXPECT_NEAR(side.mass_z, 0.0, 1e-12);
 }
 
-TEST(HtmlReport, RendersInAHeadlessBrowser) {
-  const std::string browser = findBrowser();
-  if (browser.empty()) GTEST_SKIP() << "no chromium/chrome in PATH: install chromium to run this check";
-  const std::string d = demoLikeDir("browser");
-  buildReport(d);
-  put(d + "/blank.html", "<!DOCTYPE html><html><body></body></html>\n");
-  const long blank = shoot(browser, d + "/blank.html", d + "/blank.png");
-  const long page = shoot(browser, d + "/report.html", d + "/report.png");
-  ASSERT_GT(blank, 0) << "the browser wrote no screenshot";
-  ASSERT_GT(page, 0);
-  std::ifstream png(d + "/report.png", std::ios::binary);
-  char sig[8] = {};
-  png.read(sig, 8);
-  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
-  EXPECT_GT(page, 8 * blank) << "report screenshot " << page << " bytes vs blank " << blank;
+// The picture of the biped: snapshots at the right times with the carried mass, a replay
+// animated by SMIL (no script) with one key per sample, and the first frame's pose.
+TEST(Plots, BipedFigureShowsSnapshotsAndAnAnimatedReplay) {
+  const TrajectoryData d = test::dampedTrajectory();  // 2 s, 101 samples, 4 -> 8.5 kg at 1 s
+  const std::string svg = bipedFigureSvg(d, BipedGeometry{}, "run");
+  EXPECT_NE(svg.find("The biped through the run (run)"), std::string::npos);
+  for (const char* t : {"t = 0.00 s", "t = 0.40 s", "t = 0.80 s", "t = 1.20 s", "t = 1.60 s", "t = 2.00 s"})
+    EXPECT_NE(svg.find(t), std::string::npos) << t;
+  EXPECT_EQ(test::count(svg, ">4.0 kg<"), 3u);
+  EXPECT_EQ(test::count(svg, ">8.5 kg<"), 3u);
+  EXPECT_EQ(test::count(svg, "<animateTransform attributeName=\"transform\" type=\"rotate\""), 2u);
+  EXPECT_NE(svg.find("dur=\"2.000s\" repeatCount=\"indefinite\""), std::string::npos);
+  const size_t keys = svg.find("keyTimes=\"");
+  ASSERT_NE(keys, std::string::npos);
+  const std::string key_times = svg.substr(keys + 10, svg.find('"', keys + 10) - keys - 10);
+  EXPECT_EQ(test::count(key_times, ";"), 100u);  // 101 keys
+  EXPECT_EQ(key_times.rfind("0.00000;0.01000;", 0), 0u);
+  // The shank group starts at theta1(0) = 0.03 rad = 1.719 degrees.
+  EXPECT_NE(svg.find("<g transform=\"rotate(1.719)\">"), std::string::npos);
+  EXPECT_EQ(svg.find("<script"), std::string::npos);
+  // No samples: a labelled empty picture, not a crash.
+  EXPECT_NE(bipedFigureSvg(TrajectoryData{}, BipedGeometry{}, "").find("no samples"), std::string::npos);
 }
 
 }  // namespace

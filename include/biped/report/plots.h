@@ -35,11 +35,33 @@ struct PlotBounds {
 // θ̇ vs θ of link 1 or 2, start and end marked, failure bounds dashed.
 SvgPlot phasePortrait(const TrajectoryData& d, int link, const std::string& what,
                       const PlotBounds& b = {});
-// Angles, applied torque and carried trunk mass over time, stacked on one time axis.
+// Angles, applied torque (held steps: a row's torque acts until the next row, SPEC) and
+// carried trunk mass over time, stacked on one time axis.
 std::string timeSeriesSvg(const TrajectoryData& d, const std::string& what, const PlotBounds& b = {});
 // Writes DIR/phase_theta1.svg, DIR/phase_theta2.svg and DIR/time_series.svg.
 void writeTrajectoryPlots(const TrajectoryData& d, const std::string& dir, const std::string& what,
                           const PlotBounds& b = {});
+
+// Link lengths for pictures of the biped (SPEC: shank = link 1, trunk = link 2 to the
+// body mass), and where they came from (said in the caption).
+struct BipedGeometry {
+  double shank = 0.2;  // m
+  double trunk = 0.2;  // m
+  std::string source = "link lengths 0.2 m and 0.2 m, the SPEC model's: no model.yaml beside the trajectory";
+};
+
+// Knee and body-mass positions (m) for absolute angles theta1, theta2 (rad) with the ankle
+// at the origin, x forward, z up: x1 = l1 sin theta1, z1 = l1 cos theta1, then the trunk.
+struct BipedPose {
+  double knee_x = 0, knee_z = 0, mass_x = 0, mass_z = 0;
+};
+BipedPose bipedPose(double theta1, double theta2, const BipedGeometry& g);
+
+// The biped itself through a run: on the left the run replayed in real time as an SVG
+// animation (SMIL, no script; repeats), on the right six stick-figure snapshots at evenly
+// spaced times, the last at the final sample. Angles true to scale; the body-mass dot grows
+// with the carried trunk mass.
+std::string bipedFigureSvg(const TrajectoryData& d, const BipedGeometry& g, const std::string& what);
 
 // Learning curves from a learner's progress.csv (columns episode, steps, return,
 // epsilon, balance time; "balance_time" or "balance time"): balance time and return

@@ -1,6 +1,7 @@
 #pragma once
 // Line and scatter plots as standalone SVG files: axes with ticks, axis labels with
-// units, a title and a legend. No external libraries, no network.
+// units, a title and a legend. No external libraries, no network. Every root <svg> carries
+// the project's marker, by which the HTML report knows its own plots (report/svg_safety.h).
 #include <optional>
 #include <string>
 #include <utility>
@@ -15,6 +16,8 @@ struct Series {
   bool markers = false;   // dots instead of a line
   bool dashed = false;
   double width = 1.5;     // line width (px) or dot radius / 0.75 for markers
+  bool held = false;      // a held command (zero-order hold): each value stays until the
+                          // next sample's x, drawn as a staircase, not a line between samples
 };
 
 // A labelled point (e.g. "start" on a phase portrait).
