@@ -454,8 +454,7 @@ class SectionBuilder {
       guarded(f, "could not plot", [&] {
         const auto d = TrajectoryData::fromCsv(io::CsvTable::read(f.string()));
         const BipedGeometry g = geometry();
-        figure(bipedFigureSvg(d, g, rel_ + "/" + name(f)),
-               "the biped through the run, from " + name(f) + " (" + g.source + ")");
+        figure(bipedFigureSvg(d, g, rel_ + "/" + name(f)), "from " + name(f) + "; " + g.source);
         if (has_phase) return;
         figure(phasePortrait(d, 1, rel_ + "/" + name(f)).str(), "from " + name(f), true);
         figure(phasePortrait(d, 2, rel_ + "/" + name(f)).str(), "from " + name(f), true);
@@ -496,7 +495,7 @@ class SectionBuilder {
           const BipedModel m = loadModel(f.string());
           g.shank = m.shank.length;
           g.trunk = m.trunk.length;
-          g.source = "link lengths from model.yaml";
+          g.source = "link lengths from model.yaml";  // said in the caption
         } catch (const InputError&) {
         }
       }

@@ -318,7 +318,7 @@ std::string bipedFigureSvg(const TrajectoryData& d, const BipedGeometry& g, cons
   for (size_t k = 0; k < shots.size(); ++k) {
     const size_t i = shots[k];
     const double cx = 220 + cell * (k + 0.5);
-    o << groundAndUpright(cx, ground, height, cell / 2 - 4);
+    o << groundAndUpright(cx, ground, height, cell / 2 - 8);
     o << stickFigure(bipedPose(d.theta1[i], d.theta2[i], g), px, massAt(i), cx, ground);
     o << "<text x=\"" << fixed(cx) << "\" y=\"" << ground + 18 << "\" text-anchor=\"middle\">t = "
       << fixed(d.t[i], 2) << " s</text>\n";

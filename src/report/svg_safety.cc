@@ -99,7 +99,7 @@ std::string stripXmlDeclaration(const std::string& svg) {
 
 std::string whyNotInline(const std::string& input) {
   const std::string s = stripXmlDeclaration(input);
-  if (s.rfind(svgRootOpen(), 0) != 0) return "not drawn by biped (no marker)";
+  if (s.rfind(svgRootOpen(), 0) != 0) return "no biped marker";
   if (s.find('\0') != std::string::npos) return "NUL byte";
   std::vector<std::string> open;
   bool root_done = false;

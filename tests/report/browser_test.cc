@@ -123,7 +123,7 @@ TEST(Browser, NoScriptRunsFromAHostileDirectory) {
   EXPECT_EQ(dom.find("SECRET"), std::string::npos);
   EXPECT_EQ(dom.find("<script"), std::string::npos);
   EXPECT_EQ(dom.find("foreignObject"), std::string::npos);
-  EXPECT_NE(dom.find("evil.svg (shown as an image: not drawn by biped"), std::string::npos);
+  EXPECT_NE(dom.find("evil.svg (shown as an image: no biped marker)"), std::string::npos);
   EXPECT_NE(dom.find("faked.svg (shown as an image: attribute 'onload' not allowed)"), std::string::npos);
   EXPECT_NE(dom.find("Not included: leak.md"), std::string::npos);
 

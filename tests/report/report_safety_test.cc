@@ -130,7 +130,7 @@ TEST(SvgSafety, ForeignSvgBecomesADataImage) {
   EXPECT_EQ(body.find("<script"), std::string::npos);
   EXPECT_NE(body.find("<img alt=\"evil.svg\" src=\"data:image/svg+xml;base64," + base64(evil) + "\">"),
             std::string::npos);
-  EXPECT_NE(body.find("shown as an image: not drawn by biped"), std::string::npos);
+  EXPECT_NE(body.find("shown as an image: no biped marker"), std::string::npos);
   EXPECT_EQ(base64("biped"), "YmlwZWQ=");
   EXPECT_EQ(base64("bi"), "Ymk=");
   EXPECT_EQ(base64("bip"), "Ymlw");

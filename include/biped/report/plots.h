@@ -47,7 +47,7 @@ void writeTrajectoryPlots(const TrajectoryData& d, const std::string& dir, const
 struct BipedGeometry {
   double shank = 0.2;  // m
   double trunk = 0.2;  // m
-  std::string source = "link lengths 0.2 m and 0.2 m, the SPEC model's: no model.yaml beside the trajectory";
+  std::string source = "the SPEC model's link lengths: no model.yaml beside it";
 };
 
 // Knee and body-mass positions (m) for absolute angles theta1, theta2 (rad) with the ankle
