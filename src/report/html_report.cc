@@ -370,7 +370,10 @@ class SectionBuilder {
     return true;
   }
 
-  void note(const std::string& text) { part_.rawHtml("<p class=\"note\">" + esc(text) + "</p>\n"); }
+  void note(const std::string& text) {
+    part_.rawHtml("<p class=\"note\">" + esc(text) + "</p>\n");
+    content_ = true;
+  }
 
   // Each file's handler runs alone: a malformed file is a note, not a failed report.
   template <typename F>
@@ -379,23 +382,30 @@ class SectionBuilder {
       fn();
     } catch (const InputError& e) {
       note(std::string(what) + " " + name(f) + ": " + e.what());
-      content_ = true;
+    }
+  }
+
+  // Each file with extension `ext` that is small enough, read and handed to `fn` alone.
+  template <typename F>
+  void eachText(const char* ext, F&& fn) {
+    for (auto& f : sec_.files) {
+      if (f.extension() != ext) continue;
+      guarded(f, "could not read", [&] {
+        std::string text;
+        if (!readSmall(f, text)) return;
+        fn(f, text);
+        content_ = true;
+      });
     }
   }
 
   // identify.json as a parameter table; every other JSON flattened to key/value rows.
   void numbers() {
-    for (auto& f : sec_.files) {
-      if (f.extension() != ".json") continue;
-      guarded(f, "could not read", [&] {
-        std::string text;
-        if (!readSmall(f, text)) return;
-        const io::Json j = io::Json::parse(text, f.string());
-        if (name(f) == "identify.json") identifyTable(f, j);
-        else jsonTable(f, j);
-        content_ = true;
-      });
-    }
+    eachText(".json", [&](const fs::path& f, const std::string& text) {
+      const io::Json j = io::Json::parse(text, f.string());
+      if (name(f) == "identify.json") identifyTable(f, j);
+      else jsonTable(f, j);
+    });
   }
 
   void identifyTable(const fs::path& f, const io::Json& j) {
@@ -432,15 +442,9 @@ class SectionBuilder {
 
   // Markdown files (summaries, the tables of robustness.md and results.md), escaped.
   void texts() {
-    for (auto& f : sec_.files) {
-      if (f.extension() != ".md") continue;
-      guarded(f, "could not read", [&] {
-        std::string text;
-        if (!readSmall(f, text)) return;
-        part_.rawHtml("<h4>" + link(f) + "</h4>\n" + markdownHtml(text));
-        content_ = true;
-      });
-    }
+    eachText(".md", [&](const fs::path& f, const std::string& text) {
+      part_.rawHtml("<h4>" + link(f) + "</h4>\n" + markdownHtml(text));
+    });
   }
 
   // Pictures: the biped itself for every trajectory, curves drawn from data files where
@@ -531,7 +535,6 @@ class SectionBuilder {
       std::string list = "Not included: ";
       for (size_t i = 0; i < sec_.skipped.size(); ++i) list += (i ? "; " : "") + sec_.skipped[i];
       note(list);
-      content_ = true;
     }
   }
 

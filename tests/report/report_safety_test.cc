@@ -22,6 +22,13 @@ using test::put;
 using test::slurp;
 using test::tmpDir;
 
+// The report.html built from a fresh directory holding `files` (name, content).
+std::string reportOf(const std::string& name, const std::vector<std::pair<std::string, std::string>>& files) {
+  const std::string d = tmpDir(name);
+  for (const auto& [file, text] : files) put(d + "/" + file, text);
+  return slurp(buildReport(d).path);
+}
+
 // What an attacker's SVG tries, each on its own, behind a faked marker so that it reaches
 // the whitelist rather than failing on the marker.
 TEST(SvgSafety, WhitelistRefusesEveryActiveConstruct) {
@@ -152,11 +159,8 @@ TEST(HtmlReport, HeadCarriesTheContentSecurityPolicyFirst) {
 
 // One test per kind of text the report reads: each comes out as text, never as markup.
 TEST(HtmlReport, JsonKeysAndValuesAreEscaped) {
-  const std::string d = tmpDir("json");
-  put(d + "/m.json", "{\"<script>k()</script>\": \"<img src=x onerror=v()>\", \"n\": {\"<b>\": null}}\n");
-  put(d + "/broken.json", "{\"<script>\": ");
-  buildReport(d);
-  const std::string html = slurp(d + "/report.html");
+  const std::string html = reportOf("json", {{"m.json", "{\"<script>k()</script>\": \"<img src=x onerror=v()>\", \"n\": {\"<b>\": null}}\n"},
+                                                {"broken.json", "{\"<script>\": "}});
   EXPECT_NE(html.find("&lt;script&gt;k()&lt;/script&gt;"), std::string::npos);
   EXPECT_NE(html.find("&lt;img src=x onerror=v()&gt;"), std::string::npos);
   EXPECT_NE(html.find("n.&lt;b&gt;</td><td>n/a</td>"), std::string::npos);  // null reads n/a
@@ -166,11 +170,8 @@ TEST(HtmlReport, JsonKeysAndValuesAreEscaped) {
 }
 
 TEST(HtmlReport, MarkdownStaysText) {
-  const std::string d = tmpDir("md");
-  put(d + "/notes.md", "# <script>h()</script>\n[x](javascript:alert(1)) <img src=x onerror=\"a()\">\n\n"
-                      "| a | <b onmouseover=x()> |\n|---|---|\n| `<i>` | 1 |\n- <svg onload=y()>\n");
-  buildReport(d);
-  const std::string html = slurp(d + "/report.html");
+  const std::string html = reportOf("md", {{"notes.md", "# <script>h()</script>\n[x](javascript:alert(1)) <img src=x onerror=\"a()\">\n\n"
+                                                "| a | <b onmouseover=x()> |\n|---|---|\n| `<i>` | 1 |\n- <svg onload=y()>\n"}});
   EXPECT_NE(html.find("<h4>&lt;script&gt;h()&lt;/script&gt;</h4>"), std::string::npos);
   EXPECT_NE(html.find("[x](javascript:alert(1)) &lt;img src=x onerror=&quot;a()&quot;&gt;"), std::string::npos);
   EXPECT_NE(html.find("<th>&lt;b onmouseover=x()&gt;</th>"), std::string::npos);
@@ -181,10 +182,7 @@ TEST(HtmlReport, MarkdownStaysText) {
 }
 
 TEST(HtmlReport, YamlIsShownAsEscapedText) {
-  const std::string d = tmpDir("yaml");
-  put(d + "/config.yaml", "alpha: 0.2\nnote: \"</pre></details><script>y()</script>\"\n");
-  buildReport(d);
-  const std::string html = slurp(d + "/report.html");
+  const std::string html = reportOf("yaml", {{"config.yaml", "alpha: 0.2\nnote: \"</pre></details><script>y()</script>\"\n"}});
   EXPECT_NE(html.find("<details><summary>config.yaml</summary><pre>alpha: 0.2\nnote: "
                       "&quot;&lt;/pre&gt;&lt;/details&gt;&lt;script&gt;y()&lt;/script&gt;&quot;\n</pre></details>"),
             std::string::npos);
@@ -192,12 +190,9 @@ TEST(HtmlReport, YamlIsShownAsEscapedText) {
 }
 
 TEST(HtmlReport, CsvCellsAndNamesAreEscaped) {
-  const std::string d = tmpDir("csv");
-  put(d + "/log.csv", "time,theta1,theta2,omega1,omega2\n0,0,0,0,0\n0.02,<img src=x onerror=c()>,0,0,0\n");
-  put(d + "/progress.csv", "episode,<script>p()</script>,return,balance_time\n1,2,3,4\n");
-  put(d + "/<b onclick=f()>'q\".csv", "a\n1\n");
-  buildReport(d);
-  const std::string html = slurp(d + "/report.html");
+  const std::string html = reportOf("csv", {{"log.csv", "time,theta1,theta2,omega1,omega2\n0,0,0,0,0\n0.02,<img src=x onerror=c()>,0,0,0\n"},
+                                                {"progress.csv", "episode,<script>p()</script>,return,balance_time\n1,2,3,4\n"},
+                                                {"<b onclick=f()>'q\".csv", "a\n1\n"}});
   EXPECT_NE(html.find("could not plot log.csv"), std::string::npos);
   EXPECT_NE(html.find("got '&lt;img src=x onerror=c()&gt;'"), std::string::npos);
   EXPECT_NE(html.find("&lt;b onclick=f()&gt;'q&quot;.csv"), std::string::npos);
@@ -209,12 +204,9 @@ TEST(HtmlReport, CsvCellsAndNamesAreEscaped) {
 // A file name cannot turn its link into a javascript: URL, and pages that could run
 // scripts of their own are named, not linked.
 TEST(HtmlReport, LinksAreRelativeAndInert) {
-  const std::string d = tmpDir("links");
-  put(d + "/javascript:alert(1)", "x");
-  put(d + "/page.html", "<script>x()</script>");
-  put(d + "/data.txt", "x");
-  buildReport(d);
-  const std::string html = slurp(d + "/report.html");
+  const std::string html = reportOf("links", {{"javascript:alert(1)", "x"},
+                                                {"page.html", "<script>x()</script>"},
+                                                {"data.txt", "x"}});
   EXPECT_NE(html.find("href=\"javascript%3Aalert%281%29\""), std::string::npos);
   EXPECT_EQ(html.find("href=\"javascript:"), std::string::npos);
   EXPECT_EQ(html.find("href=\"page.html\""), std::string::npos);
