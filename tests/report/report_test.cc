@@ -215,5 +215,23 @@ TEST(Plots, BipedFigureShowsSnapshotsAndAnAnimatedReplay) {
   EXPECT_NE(bipedFigureSvg(TrajectoryData{}, BipedGeometry{}, "").find("no samples"), std::string::npos);
 }
 
+// The picture uses the link lengths of a model.yaml beside the trajectory, and says so.
+TEST(HtmlReport, BipedPictureTakesLinkLengthsFromAModelBesideIt) {
+  const std::string d = tmp("geometry");
+  put(d + "/trajectory.csv", test::trajectoryCsv(test::dampedTrajectory()));
+  std::string model = slurp(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml");
+  const size_t shank = model.find("length: 0.2"), trunk = model.find("length: 0.2", shank + 1);
+  ASSERT_NE(trunk, std::string::npos);
+  model.replace(trunk, 11, "length: 0.5");
+  model.replace(shank, 11, "length: 0.3");
+  std::string html = slurp(buildReport(d).path);
+  EXPECT_NE(html.find("link lengths 0.2 m and 0.2 m"), std::string::npos);
+  EXPECT_NE(html.find("from trajectory.csv; the SPEC model's link lengths: no model.yaml beside it"), std::string::npos);
+  put(d + "/model.yaml", model);
+  html = slurp(buildReport(d).path);
+  EXPECT_NE(html.find("link lengths 0.3 m and 0.5 m"), std::string::npos);
+  EXPECT_NE(html.find("from trajectory.csv; link lengths from model.yaml"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace biped::report
