@@ -8,6 +8,7 @@
 #include "cli/command.h"
 #include "biped/io/error.h"
 #include "biped/learn/reproduce.h"
+#include "biped/report/paper_output.h"
 #include "biped/model/model_yaml.h"
 
 namespace biped::cli {
@@ -45,7 +46,6 @@ void run(const Args& a, const std::string& command_line) {
     else config_sets.push_back(s);
   }
   learn::ReproduceOptions o;
-  o.out = a.out;
   o.model = loadModel(a.model, model_sets);
   o.model_label = a.model;
   o.working = learn::loadTrainConfig(a.config, config_sets);
@@ -71,7 +71,9 @@ void run(const Args& a, const std::string& command_line) {
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(stderr, "[%6.1f s] %s\n", el, s.c_str());
   };
-  const auto rows = learn::reproducePaper(o);
+  const learn::PaperReproduction res = learn::reproducePaper(o);
+  report::writePaperReproduction(a.out, res, o);
+  const auto& rows = res.rows;
   std::printf("%-8s %5s %5s %6s %5s %8s %8s %8s %9s %9s\n", "config", "alpha", "gamma", "mass", "seeds",
               "success", "balance", "longest", "amp1", "amp2");
   for (const auto& r : rows)

@@ -1,3 +1,3 @@
 biped_library(learn SOURCES state_grid.cc train_config.cc q_table.cc q_policy.cc evaluator.cc
-              trainer.cc paper_analysis.cc reproduce.cc DEPS biped_control biped_report
+              trainer.cc paper_analysis.cc reproduce.cc DEPS biped_control
               PRIVATE_DEPS yaml-cpp)

@@ -92,6 +92,22 @@ SvgPlot phasePortrait(const TrajectoryData& d, int link, const std::string& what
   return p;
 }
 
+SvgPlot phasePortraits(const std::string& title,
+                       const std::vector<std::pair<std::string, TrajectoryData>>& runs, int link,
+                       const PlotBounds& b) {
+  const bool one = link == 1;
+  const std::string n = one ? "1" : "2";
+  SvgPlot p(title, "theta" + n + " [rad]", "omega" + n + " [rad/s]");
+  for (const auto& [label, d] : runs) {
+    Series s = S(label, one ? d.theta1 : d.theta2, one ? d.omega1 : d.omega2);
+    s.markers = s.x.size() < 10;
+    p.add(s);
+  }
+  const double lim = one ? b.theta1 : b.theta2;
+  p.vline(-lim, "bound").vline(lim);
+  return p;
+}
+
 std::string timeSeriesSvg(const TrajectoryData& d, const std::string& what, const PlotBounds& b) {
   std::vector<SvgPlot> panels;
   SvgPlot a("Link angles", "time [s]", "angle [rad]");

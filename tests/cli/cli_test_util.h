@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <unistd.h>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -20,6 +21,10 @@ inline RunResult runBiped(const std::string& args) {
   const std::string cmd = std::string("cd ") + BIPED_SOURCE_DIR + " && " + BIPED_EXE + " " + args + " 2>&1";
   RunResult r;
   FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) {
+    r.out = "popen failed: " + cmd;
+    return r;  // code stays -1: every caller's exit-code check fails
+  }
   char buf[4096];
   size_t n;
   while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);

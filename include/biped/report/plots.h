@@ -35,6 +35,11 @@ struct PlotBounds {
 // θ̇ vs θ of link 1 or 2, start and end marked, failure bounds dashed.
 SvgPlot phasePortrait(const TrajectoryData& d, int link, const std::string& what,
                       const PlotBounds& b = {});
+// θ̇ vs θ of several labelled runs on one picture (e.g. the paper's Fig. 4 and 5 side
+// by side); failure bounds dashed; dots where a run has only a few samples.
+SvgPlot phasePortraits(const std::string& title,
+                       const std::vector<std::pair<std::string, TrajectoryData>>& runs, int link,
+                       const PlotBounds& b = {});
 // Angles, applied torque (held steps: a row's torque acts until the next row, SPEC) and
 // carried trunk mass over time, stacked on one time axis.
 std::string timeSeriesSvg(const TrajectoryData& d, const std::string& what, const PlotBounds& b = {});
