@@ -13,7 +13,7 @@
 #include "biped/learn/evaluator.h"
 #include "biped/learn/q_policy.h"
 #include "biped/model/model_yaml.h"
-#include "biped/report/svg_plot.h"
+#include "biped/report/evaluate_output.h"
 
 namespace biped::cli {
 namespace {
@@ -63,27 +63,12 @@ void run(const Args& a) {
   const learn::EvalResult r = learn::evaluateController(model, *proto, spec);
 
   const std::string ctl_name = a.controller.policy.empty() ? a.controller.spec : a.controller.policy;
-  io::Json j = io::Json::object();
-  j.set("success_rate", r.success_rate);
-  j.set("mean_balance_time", r.mean_balance_time);
-  j.set("amplitude_theta1", r.amplitude_theta1);
-  j.set("amplitude_theta2", r.amplitude_theta2);
-  j.set("episodes", r.episodes);
-  j.set("successes", r.successes);
-  j.set("longest_episode_steps", r.longest_steps);
-  j.set("duration", spec.duration);
-  j.set("dt", dt);
-  j.set("seed", a.seed);
-  j.set("initial_range", io::Json::arrayOf(std::vector<double>(spec.initial.data(), spec.initial.data() + 4)));
-  j.set("plant", spec.plant);
-  j.set("controller", ctl_name);
-  j.set("trunk_mass", model.initialTrunkMass());
-  j.set("model", a.model.path);
-  j.set("model_hash", modelHashHex(model));
-  j.set("amplitude_definition",
-        "half the peak-to-peak range of the angle over the last half of each successful episode, "
-        "mean over the successful episodes (null when none succeeded)");
-  io::writeFileAtomic(a.json, j.dump() + "\n");
+  report::EvaluationInfo info;
+  info.controller = ctl_name;
+  info.model = a.model.path;
+  info.model_hash = modelHashHex(model);
+  info.trunk_mass = model.initialTrunkMass();
+  io::writeFileAtomic(a.json, report::evaluationJson(r, spec, info).dump() + "\n");
 
   auto amp = [](double v) { return std::isfinite(v) ? io::formatDouble(std::round(v * 1e4) / 1e4) : std::string("-"); };
   std::printf("%s on the %s plant, trunk mass %s kg, %ld episodes of %s s from |x| <= %s (seed %ld):\n",
@@ -97,15 +82,12 @@ void run(const Args& a) {
   if (!a.plots.empty()) {
     auto ctl = proto->clone();
     const Trajectory tr = learn::evaluationEpisode(model, *ctl, spec, r.best_episode);
-    io::ensureDirectory(a.plots);
-    const std::string what = ctl_name + ", episode " + std::to_string(r.best_episode);
-    report::SvgPlot p1("Phase portrait, link 1 (" + what + ")", "theta1 [rad]", "omega1 [rad/s]");
-    p1.add({"theta1", tr.column(1), tr.column(3)});
-    p1.write(io::joinPath(a.plots, "phase_theta1.svg"));
-    report::SvgPlot p2("Phase portrait, link 2 (" + what + ")", "theta2 [rad]", "omega2 [rad/s]");
-    p2.add({"theta2", tr.column(2), tr.column(4)});
-    p2.write(io::joinPath(a.plots, "phase_theta2.svg"));
-    tr.writeCsv(io::joinPath(a.plots, "trajectory.csv"), "biped evaluate: " + what);
+    report::PlotBounds b;
+    b.theta1 = spec.bounds.theta1;
+    b.theta2 = spec.bounds.theta2;
+    b.torque_limit1 = model.ankle.torque_limit;
+    b.torque_limit2 = model.knee.torque_limit;
+    report::writeEpisode(a.plots, tr, ctl_name + ", episode " + std::to_string(r.best_episode), b);
     std::printf("plots of the best episode in %s/\n", a.plots.c_str());
   }
 }

@@ -9,7 +9,7 @@
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
 #include "biped/model/model_yaml.h"
-#include "biped/report/svg_plot.h"
+#include "biped/report/plots.h"
 
 namespace biped::cli {
 namespace {
@@ -54,22 +54,6 @@ struct Args {
   std::string plots;
 };
 
-void writePlots(const Trajectory& tr, const std::string& dir, const std::string& what) {
-  io::ensureDirectory(dir);
-  report::SvgPlot p1("Phase portrait, link 1 (" + what + ")", "theta1 [rad]", "omega1 [rad/s]");
-  p1.add({"theta1", tr.column(1), tr.column(3)});
-  p1.write(io::joinPath(dir, "phase_theta1.svg"));
-  report::SvgPlot p2("Phase portrait, link 2 (" + what + ")", "theta2 [rad]", "omega2 [rad/s]");
-  p2.add({"theta2", tr.column(2), tr.column(4)});
-  p2.write(io::joinPath(dir, "phase_theta2.svg"));
-  report::SvgPlot a("Angles (" + what + ")", "time [s]", "angle [rad]");
-  a.add({"theta1", tr.column(0), tr.column(1)}).add({"theta2", tr.column(0), tr.column(2)});
-  a.write(io::joinPath(dir, "angles.svg"));
-  report::SvgPlot m("Ankle torque and trunk mass (" + what + ")", "time [s]", "tau1 [N m] / mass [kg]");
-  m.add({"tau1 [N m]", tr.column(0), tr.column(5)}).add({"trunk mass [kg]", tr.column(0), tr.column(7)});
-  m.write(io::joinPath(dir, "torque_mass.svg"));
-}
-
 void run(const Args& a) {
   const BipedModel model = a.model.load();
   const double dt = a.dt > 0 ? a.dt : model.control_dt;
@@ -81,8 +65,7 @@ void run(const Args& a) {
   else ctl = makeController(a.controller, model, dt);
   const Trajectory tr = rollout(*plant, *ctl, x0, a.duration, dt);
   const std::string what = "plant " + plant->name() + ", controller " + ctl->name();
-  tr.writeCsv(a.out, "biped simulate: " + what + ", dt " + io::formatDouble(dt) + " s, model " +
-                         a.model.path + " (hash " + modelHashHex(model) + ")");
+  tr.writeCsv(a.out);
   double max1 = 0, max2 = 0;
   for (auto& s : tr.samples) {
     max1 = std::max(max1, std::fabs(s.x[0]));
@@ -94,11 +77,14 @@ void run(const Args& a) {
   std::printf("max |theta1| = %.4f rad, max |theta2| = %.4f rad; final state (%.3g, %.3g, %.3g, %.3g)\n",
               max1, max2, xf[0], xf[1], xf[2], xf[3]);
   if (!a.plots.empty()) {
-    writePlots(tr, a.plots, what);
+    report::PlotBounds b;
+    b.torque_limit1 = model.ankle.torque_limit;
+    b.torque_limit2 = model.knee.torque_limit;
+    io::ensureDirectory(a.plots);
+    report::writeTrajectoryPlots(report::plotData(tr), a.plots, what, b);
     std::string dir = a.plots;
     while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
-    std::printf("plots in %s/ (phase_theta1.svg, phase_theta2.svg, angles.svg, torque_mass.svg)\n",
-                dir.c_str());
+    std::printf("plots in %s/ (phase_theta1.svg, phase_theta2.svg, time_series.svg)\n", dir.c_str());
   }
 }
 

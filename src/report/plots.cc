@@ -69,6 +69,25 @@ TrajectoryData TrajectoryData::fromCsv(const io::CsvTable& table) {
   return d;
 }
 
+TrajectoryData plotData(const Trajectory& t) {
+  TrajectoryData d;
+  d.t = t.column(0);
+  d.theta1 = t.column(1);
+  d.theta2 = t.column(2);
+  d.omega1 = t.column(3);
+  d.omega2 = t.column(4);
+  d.tau1 = t.column(5);
+  d.tau2 = t.column(6);
+  d.trunk_mass = t.column(7);
+  // The last row holds the final state and no torque: repeat the previous torque so
+  // the torque trace does not drop to zero at the end.
+  if (d.tau1.size() >= 2) {
+    d.tau1.back() = d.tau1[d.tau1.size() - 2];
+    d.tau2.back() = d.tau2[d.tau2.size() - 2];
+  }
+  return d;
+}
+
 SvgPlot phasePortrait(const TrajectoryData& d, int link, const std::string& what, const PlotBounds& b) {
   const bool one = link == 1;
   const auto& th = one ? d.theta1 : d.theta2;

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "biped/control/trajectory.h"
 #include "biped/report/svg_plot.h"
 
 namespace biped::io { class CsvTable; }
@@ -20,6 +21,9 @@ struct TrajectoryData {
   // Throws InputError naming the file when time/theta1/theta2 are missing.
   static TrajectoryData fromCsv(const io::CsvTable& table);
 };
+// The columns of a simulated run (the last row's torque repeats the one before it:
+// that row holds the final state and no torque).
+TrajectoryData plotData(const Trajectory& t);
 
 // What to draw as reference lines: failure bounds (rad) and torque limits (N m).
 struct PlotBounds {

@@ -13,8 +13,6 @@
 
 namespace biped::report {
 
-// The SPEC trajectory columns of a run as plot data.
-TrajectoryData plotData(const Trajectory& t);
 // DIR/phase_theta1.svg, DIR/phase_theta2.svg, DIR/time_series.svg of one run.
 void writeRunPlots(const scenario::RunResult& r, const scenario::ScenarioSpec& spec,
                    const BipedModel& plant_model, const std::string& dir, const std::string& what);
