@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "cli/command.h"
+#include "cli/progress.h"
 #include "biped/control/lqr.h"
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
@@ -60,7 +61,10 @@ void run(const Args& a) {
   spec.plant = a.plant.kind;
   spec.plant_options = a.plant.options;
   spec.threads = a.threads;
+  ProgressBar bar("evaluate", spec.episodes);
+  spec.on_episode = [&](long done, long) { bar.update(done); };
   const learn::EvalResult r = learn::evaluateController(model, *proto, spec);
+  bar.finish();
 
   const std::string ctl_name = a.controller.policy.empty() ? a.controller.spec : a.controller.policy;
   report::EvaluationInfo info;

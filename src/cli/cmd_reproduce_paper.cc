@@ -1,6 +1,8 @@
 // biped reproduce-paper: the paper's Q-learning configuration next to the project's
 // working configuration and LQR, with the physical reason the paper's setting fails
 // (learn/reproduce.h).
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -67,7 +69,8 @@ void run(const Args& a, const std::string& command_line) {
   if (o.eval_episodes < 1) throw InputError("--eval-episodes must be >= 1");
   o.command_line = command_line;
   const auto t0 = std::chrono::steady_clock::now();
-  o.log = [t0](const std::string& s) {
+  // Progress lines on a terminal only (logs and pipes stay clean).
+  if (::isatty(STDERR_FILENO)) o.log = [t0](const std::string& s) {
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(stderr, "[%6.1f s] %s\n", el, s.c_str());
   };

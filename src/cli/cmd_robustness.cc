@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "cli/command.h"
+#include "cli/progress.h"
 #include "biped/io/atomic_file.h"
 #include "biped/io/error.h"
 #include "biped/report/robustness_output.h"
@@ -62,7 +63,12 @@ void run(const Args& a) {
     const auto proto = makeController(c, model, dt);
     const std::string name = c.spec == "lqr" ? "lqr" : "policy";
     const auto t0 = std::chrono::steady_clock::now();
-    results.push_back(scenario::runRobustness(base, model, *proto, name, cfg, a.threads, opt));
+    {
+      ProgressBar bar("robustness " + name, 0);
+      scenario::RunOptions o = opt;
+      o.on_run = [&](long done, long total) { bar.update(done, total); };
+      results.push_back(scenario::runRobustness(base, model, *proto, name, cfg, a.threads, o));
+    }
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(stderr, "robustness: %s, %zu runs in %.1f s\n", name.c_str(),

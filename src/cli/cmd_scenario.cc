@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "cli/command.h"
+#include "cli/progress.h"
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
@@ -65,6 +66,8 @@ void run(const Args& a) {
   std::vector<scenario::RunResult> results;
   const uint64_t seed = static_cast<uint64_t>(a.seed);
   if (a.runs >= 1) {
+    ProgressBar bar("scenario", a.runs);
+    opt.on_run = [&](long done, long) { bar.update(done); };
     results = scenario::runBatch(spec, model, robot, *proto, a.runs, seed, a.threads, opt);
   } else {
     auto ctl = proto->clone();

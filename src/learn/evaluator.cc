@@ -1,5 +1,6 @@
 #include "biped/learn/evaluator.h"
 
+#include <atomic>
 #include <cmath>
 
 #include "biped/io/error.h"
@@ -94,10 +95,12 @@ EvalResult evaluateController(const BipedModel& model, const Controller& prototy
     std::unique_ptr<Plant> plant;
     std::unique_ptr<Controller> ctl;
   };
+  std::atomic<long> finished{0};
   io::parallelFor(
       spec.episodes, spec.threads, [&] { return Worker{plantFor(model, spec), prototype.clone()}; },
       [&](long i, Worker& w) {
         r.outcomes[static_cast<size_t>(i)] = runEpisode(*w.plant, *w.ctl, spec, i, nullptr);
+        if (spec.on_episode) spec.on_episode(++finished, spec.episodes);
       });
 
   double time_sum = 0, a1 = 0, a2 = 0;

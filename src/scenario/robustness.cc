@@ -1,6 +1,7 @@
 #include "biped/scenario/robustness.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <sstream>
 
@@ -213,11 +214,13 @@ RobustnessResult runRobustness(const ScenarioSpec& base, const BipedModel& model
     add("perturbation", "body push", i, J, "N s", s, model);
   }
 
+  std::atomic<long> finished{0};
   parallelRuns(static_cast<int>(jobs.size()), threads, prototype, [&](int k, Controller& ctl) {
     Job& j = jobs[k];
     RunResult r = runScenario(j.spec, model, j.plant, ctl, j.seed, false, options);
     j.trial.survived = r.metrics.survived;
     j.trial.balance_time = r.metrics.balance_time;
+    if (options.on_run) options.on_run(++finished, static_cast<long>(jobs.size()));
   });
   for (auto& cat : robustnessCategories()) {
     CategoryScore s{cat, 0, 0};

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <mutex>
@@ -191,9 +192,11 @@ std::vector<RunResult> runBatch(const ScenarioSpec& spec, const BipedModel& cont
                                 const BipedModel& plant_model, const Controller& prototype,
                                 int runs, uint64_t seed, int threads, const RunOptions& options) {
   std::vector<RunResult> results(static_cast<size_t>(runs));
+  std::atomic<long> finished{0};
   parallelRuns(runs, threads, prototype, [&](int i, Controller& c) {
     results[i] = runScenario(spec, controller_model, plant_model, c, runSeed(seed, i), true, options);
     if (i != 0) results[i].trajectory.samples.clear();
+    if (options.on_run) options.on_run(++finished, runs);
   });
   return results;
 }

@@ -28,6 +28,9 @@ struct EvalSpec {
   double trunk_mass = 0.0;  // kg held constant; 0: the model's own schedule
   int threads = 1;
   uint64_t purpose = 2;     // random stream purpose (learn/rng.h); checks use their own
+  // Called with (episodes finished so far, episodes), from any worker thread
+  // (progress display); empty: none.
+  std::function<void(long, long)> on_episode;
 };
 
 struct EpisodeOutcome {

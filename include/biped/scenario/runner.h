@@ -21,6 +21,9 @@ namespace biped::scenario {
 struct RunOptions {
   std::string plant_kind = "simbody";
   PlantOptions plant_options;
+  // Batches and the robustness benchmark call this with (runs finished so far, runs),
+  // from any worker thread (progress display); empty: none.
+  std::function<void(long, long)> on_run;
 };
 
 // What every scenario table reports (control/metrics.h definitions).
