@@ -32,21 +32,10 @@ struct Args {
   bool quick = false;
 };
 
-bool isModelKey(const std::string& key) {
-  static const char* keys[] = {"gravity", "control_dt", "shank", "trunk", "ankle", "knee", "phase"};
-  for (const char* k : keys)
-    if (key == k) return true;
-  return false;
-}
-
 void run(const Args& a, const std::string& command_line) {
-  std::vector<std::string> model_sets, config_sets;
-  for (const auto& s : a.sets) {
-    if (s.rfind("model.", 0) == 0) model_sets.push_back(s.substr(6));
-    else if (s.rfind("config.", 0) == 0) config_sets.push_back(s.substr(7));
-    else if (isModelKey(s.substr(0, s.find_first_of(".=")))) model_sets.push_back(s);
-    else config_sets.push_back(s);
-  }
+  auto routed = routeSets(a.sets, {"config"}, "config");
+  const std::vector<std::string>& model_sets = routed["model"];
+  const std::vector<std::string>& config_sets = routed["config"];
   learn::ReproduceOptions o;
   o.model = loadModel(a.model, model_sets);
   o.model_label = a.model;

@@ -30,13 +30,10 @@ void run(const Args& a) {
   if (a.controller.policy.empty() && a.controller.spec != "lqr")
     throw InputError("give --policy P (LQR is always included) or --controller lqr");
   ModelArgs margs = a.model;
-  std::vector<std::string> scen_sets, cfg_sets;
-  margs.sets.clear();
-  for (const auto& s : a.model.sets) {
-    if (s.rfind("scenario.", 0) == 0) scen_sets.push_back(s.substr(9));
-    else if (s.rfind("config.", 0) == 0) cfg_sets.push_back(s.substr(7));
-    else margs.sets.push_back(s);
-  }
+  auto routed = routeSets(a.model.sets, {"scenario", "config"});
+  margs.sets = routed["model"];
+  const std::vector<std::string>& scen_sets = routed["scenario"];
+  const std::vector<std::string>& cfg_sets = routed["config"];
   const BipedModel model = margs.load();
   const scenario::ScenarioSpec base = scenario::loadScenario(a.scenario, scen_sets);
   scenario::RobustnessConfig cfg = scenario::loadRobustnessConfig(a.config, cfg_sets);

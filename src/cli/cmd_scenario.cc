@@ -29,26 +29,17 @@ struct Args {
   int threads = 2;
 };
 
-// --set paths starting with "scenario." go to the scenario file, "plant." to the
-// plant's model only, the rest to --model (and so to the plant too when there is no
-// --plant-model).
-void splitSets(const std::vector<std::string>& all, std::vector<std::string>& model,
-               std::vector<std::string>& scen, std::vector<std::string>& plant) {
-  for (const auto& s : all) {
-    if (s.rfind("scenario.", 0) == 0) scen.push_back(s.substr(9));
-    else if (s.rfind("plant.", 0) == 0) plant.push_back(s.substr(6));
-    else model.push_back(s);
-  }
-}
-
 void run(const Args& a) {
   if (a.controller.policy.empty() && a.controller.spec.empty())
     throw InputError("give --policy P or --controller lqr");
   if (a.runs < 0) throw InputError("--runs must be >= 1");
+  // --set: "scenario." to the scenario file, "plant." to the plant's model only, the
+  // rest to --model (and so to the plant too when there is no --plant-model).
   ModelArgs margs = a.model;
-  std::vector<std::string> scen_sets, plant_sets;
-  margs.sets.clear();
-  splitSets(a.model.sets, margs.sets, scen_sets, plant_sets);
+  auto routed = routeSets(a.model.sets, {"scenario", "plant"});
+  margs.sets = routed["model"];
+  const std::vector<std::string>& scen_sets = routed["scenario"];
+  const std::vector<std::string>& plant_sets = routed["plant"];
   const BipedModel model = margs.load();
   std::vector<std::string> robot_sets = a.plant_model.empty() ? margs.sets : std::vector<std::string>{};
   robot_sets.insert(robot_sets.end(), plant_sets.begin(), plant_sets.end());

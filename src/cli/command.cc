@@ -1,5 +1,6 @@
 #include "cli/command.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -72,6 +73,26 @@ std::unique_ptr<Controller> makeController(const ControllerArgs& args, const Bip
     return std::make_unique<LqrController>(LqrController::design(model, mass, dt));
   }
   return makePolicyController(spec, model, dt);
+}
+
+std::map<std::string, std::vector<std::string>> routeSets(const std::vector<std::string>& sets,
+                                                          const std::vector<std::string>& prefixes,
+                                                          const std::string& fallback) {
+  std::map<std::string, std::vector<std::string>> out;
+  for (const auto& p : prefixes) out[p];
+  out["model"];
+  out[fallback];
+  for (const auto& s : sets) {
+    const std::string first = s.substr(0, s.find_first_of(".="));
+    const bool prefixed = s.size() > first.size() && s[first.size()] == '.';
+    if (prefixed && (first == "model" || std::find(prefixes.begin(), prefixes.end(), first) != prefixes.end()))
+      out[first].push_back(s.substr(first.size() + 1));
+    else if (isModelPath(s.substr(0, s.find('='))))
+      out["model"].push_back(s);
+    else
+      out[fallback].push_back(s);
+  }
+  return out;
 }
 
 State4 parseState(const std::string& text, const std::string& option) {

@@ -4,6 +4,7 @@
 // all in name order. The subcommand files are thin: parse, call the library, print.
 #include <CLI/CLI.hpp>
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -56,6 +57,14 @@ std::unique_ptr<Controller> makePolicyController(const std::string& path, const 
 // The trunk mass an LQR is designed at by default: midway between double and single
 // support, so one design holds across the 4 → 8.5 kg transition (NOTES.md §1).
 double defaultLqrMass(const BipedModel& model);
+
+// --set routing for subcommands that read several files. "PREFIX.path=value" goes to
+// the list of PREFIX (one of `prefixes`, e.g. "scenario", "config", "plant") without
+// the prefix; "model.path=value" and a bare path whose first key is a model file's
+// top-level key (isModelPath) go to "model"; every other bare path to `fallback`.
+std::map<std::string, std::vector<std::string>> routeSets(const std::vector<std::string>& sets,
+                                                          const std::vector<std::string>& prefixes,
+                                                          const std::string& fallback = "model");
 
 // "a,b,c,d" → 4 numbers; throws InputError naming the option.
 State4 parseState(const std::string& text, const std::string& option);

@@ -42,6 +42,14 @@ JointParams readJoint(FieldReader r) {
 
 }  // namespace
 
+bool isModelPath(const std::string& path) {
+  static const char* keys[] = {"gravity", "control_dt", "shank", "trunk", "ankle", "knee", "phase"};
+  const std::string first = path.substr(0, path.find('.'));
+  for (const char* k : keys)
+    if (first == k) return true;
+  return false;
+}
+
 RampProfile parseProfile(const std::string& s) {
   if (s == "linear") return RampProfile::kLinear;
   if (s == "minimum_jerk") return RampProfile::kMinimumJerk;

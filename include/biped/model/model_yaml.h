@@ -19,6 +19,10 @@ std::string modelToYaml(const BipedModel& m, const std::string& header_comment =
 void writeModel(const std::string& path, const BipedModel& m,
                 const std::string& header_comment = "");
 
+// Whether a dotted path names something in a model file (its first key is one of the
+// file's top-level keys: gravity, control_dt, shank, trunk, ankle, knee, phase).
+bool isModelPath(const std::string& dotted_path);
+
 const char* profileName(RampProfile p);
 RampProfile parseProfile(const std::string& name);  // inverse of profileName
 const char* scheduleName(ScheduleKind k);
