@@ -83,11 +83,21 @@ Trajectory evaluationEpisode(const BipedModel& model, Controller& controller, co
   return tr;
 }
 
+void EvalSpec::validate() const {
+  auto fail = [](const std::string& what) { throw InputError("evaluation: " + what); };
+  if (episodes < 1) fail("episodes: needs at least one episode");
+  if (!(dt > 0)) fail("dt: must be > 0 s");
+  if (!(duration >= dt)) fail("duration: must be at least one control step");
+  if (!((initial.array() >= 0).all() && initial.allFinite())) fail("initial: ranges must be >= 0");
+  if (!(bounds.theta1 > 0 && bounds.theta2 > 0)) fail("bounds: must be > 0 rad");
+  if (!(trunk_mass >= 0)) fail("trunk_mass: must be >= 0 kg (0: the model's schedule)");
+  if (threads < 1) fail("threads: must be >= 1");
+  plant_options.validate("evaluation plant options");
+}
+
 EvalResult evaluateController(const BipedModel& model, const Controller& prototype,
                               const EvalSpec& spec) {
-  if (spec.episodes < 1) throw InputError("evaluation needs at least one episode");
-  if (!(spec.dt > 0) || !(spec.duration >= spec.dt))
-    throw InputError("evaluation needs dt > 0 and a duration of at least one step");
+  spec.validate();
   EvalResult r;
   r.episodes = spec.episodes;
   r.outcomes.resize(static_cast<size_t>(spec.episodes));

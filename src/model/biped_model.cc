@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "biped/io/error.h"
 #include "biped/model/model_yaml.h"
 
 namespace biped {
@@ -17,6 +18,53 @@ double BipedModel::initialTrunkMass() const {
     case ScheduleKind::kState: return phase.trunk_mass_single_support;
   }
   return trunk.mass;
+}
+
+void BipedModel::validate(const std::string& source) const {
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw InputError(source + ": key '" + key + "': " + what);
+  };
+  forEachField(*this, [&](const std::string& p, double v) {
+    if (!std::isfinite(v)) fail(p, "must be finite");
+  });
+  if (gravity < 0) fail("gravity", "must be >= 0 m/s^2");
+  if (!(control_dt > 0)) fail("control_dt", "must be > 0 s");
+  auto link = [&](const std::string& n, const LinkParams& l) {
+    if (!(l.length > 0)) fail(n + ".length", "must be > 0 m");
+    if (l.mass < 0) fail(n + ".mass", "must be >= 0 kg");
+    if (l.com < 0) fail(n + ".com", "must be >= 0 m");
+    if (l.inertia < 0) fail(n + ".inertia", "must be >= 0 kg m^2");
+  };
+  link("shank", shank);
+  link("trunk", trunk);
+  if (!(trunk.mass > 0)) fail("trunk.mass", "must be > 0 kg");
+  auto joint = [&](const std::string& n, const JointParams& j) {
+    if (j.stiffness < 0) fail(n + ".stiffness", "must be >= 0 N m/rad");
+    if (j.damping < 0) fail(n + ".damping", "must be >= 0 N m s/rad");
+    if (j.coulomb < 0) fail(n + ".coulomb", "must be >= 0 N m");
+    if (!(j.coulomb_velocity > 0)) fail(n + ".coulomb_velocity", "must be > 0 rad/s");
+    if (j.armature < 0) fail(n + ".armature", "must be >= 0 kg m^2");
+    if (j.torque_limit < 0) fail(n + ".torque_limit", "must be >= 0 N m");
+    if (std::fabs(j.delay) > 1.0) fail(n + ".delay", "must be within [-1, 1] s");
+  };
+  joint("ankle", ankle);
+  joint("knee", knee);
+  if (!(phase.trunk_mass_double_support > 0)) fail("phase.trunk_mass_double_support", "must be > 0 kg");
+  if (!(phase.trunk_mass_single_support > 0)) fail("phase.trunk_mass_single_support", "must be > 0 kg");
+  if (!(phase.step_length > 0)) fail("phase.step_length", "must be > 0 m");
+  double last_end = -1e300;
+  bool in_single = phase.start_in_single;
+  for (size_t i = 0; i < phase.transitions.size(); ++i) {
+    const PhaseTransition& t = phase.transitions[i];
+    const std::string k = "phase.transitions[" + std::to_string(i) + "]";
+    if (!(t.start >= 0) || !(t.duration >= 0)) fail(k, "start and duration must be >= 0 s");
+    if (t.start < last_end) fail(k, "transition starts before the previous one ends");
+    if (t.to_single == in_single) fail(k, "phases must alternate");
+    in_single = t.to_single;
+    last_end = t.start + t.duration;
+  }
+  if (phase.schedule == ScheduleKind::kTime && phase.transitions.empty())
+    fail("phase.transitions", "a time schedule needs at least one transition");
 }
 
 namespace {

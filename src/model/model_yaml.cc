@@ -123,6 +123,7 @@ static BipedModel modelFromYaml(const YAML::Node& root, const std::string& sourc
     p.fail("transitions", "a time schedule needs at least one transition");
   p.finish();
   r.finish();
+  m.validate(source);  // what the reader does not check field by field
   return m;
 }
 

@@ -1,6 +1,7 @@
 #include "biped/plant/plant.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "biped/io/error.h"
@@ -15,8 +16,22 @@ Torque2 Plant::clampTorque(const Torque2& tau) const {
   return Torque2(std::clamp(tau[0], -l1, l1), std::clamp(tau[1], -l2, l2));
 }
 
+void PlantOptions::validate(const std::string& source) const {
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw InputError(source + ": " + key + ": " + what);
+  };
+  if (integrator != "rkm" && integrator != "rkf" && integrator != "rk3" && integrator != "rk2")
+    fail("integrator", "'" + integrator + "' (expected rkm, rkf, rk3 or rk2)");
+  // Simbody's integrators assert on an accuracy >= 1.
+  if (!(accuracy >= 1e-14 && accuracy <= 0.5)) fail("accuracy", "must be in [1e-14, 0.5]");
+  if (!(fixed_step >= 0) || !std::isfinite(fixed_step)) fail("fixed_step", "must be >= 0 s");
+  if (!(substep > 0) || !std::isfinite(substep)) fail("substep", "must be > 0 s");
+}
+
 std::unique_ptr<Plant> makePlant(const std::string& kind, const BipedModel& model,
                                  const PlantOptions& options) {
+  options.validate();
+  model.validate();
   const ActuationParams act = modelActuation(model);
   act.validate("model");
   std::unique_ptr<Plant> p;

@@ -69,6 +69,25 @@ const std::vector<RobustnessCategory>& robustnessCategoryInfo() {
   return v;
 }
 
+void RobustnessConfig::validate(const std::string& source) const {
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw InputError(source + ": key '" + key + "': " + what);
+  };
+  if (levels < 2) fail("levels", "must be >= 2");
+  if (!(model_range >= 0 && model_range <= 0.95)) fail("model.range", "must be in [0, 0.95]");
+  BipedModel probe;
+  for (const auto& p : model_parameters)
+    if (p != "trunk.mass" && !findField(probe, p)) fail("model.parameters", "no model field '" + p + "'");
+  if (!(velocity_noise_max >= 0)) fail("velocity_noise.max", "must be >= 0 rad/s");
+  if (!(torque_noise_max >= 0)) fail("torque_noise.max", "must be >= 0 N m");
+  if (!(lag_max >= 0)) fail("torque_response.max_lag", "must be >= 0 s");
+  if (!(delay_max >= 0)) fail("time_delay.max", "must be >= 0 s");
+  if (!(push_impulse_max >= 0)) fail("perturbation.max_impulse", "must be >= 0 N s");
+  if (!(push_duration > 0)) fail("perturbation.duration", "must be > 0 s");
+  if (!(push_window_start >= 0 && push_window_end >= push_window_start))
+    fail("perturbation.window_end", "window must satisfy 0 <= start <= end");
+}
+
 double RobustnessConfig::maxLevel(size_t category) const {
   switch (category) {
     case 1: return velocity_noise_max;
@@ -129,6 +148,7 @@ RobustnessConfig robustnessConfigFromYaml(const std::string& text, const std::st
   c.push_window_end = p.number("window_end", c.push_window_end, c.push_window_start);
   p.finish();
   r.finish();
+  c.validate(source);
   return c;
 }
 
@@ -156,6 +176,7 @@ std::string robustnessConfigYaml(const RobustnessConfig& c) {
 RobustnessResult runRobustness(const ScenarioSpec& base, const BipedModel& model,
                                const Controller& prototype, const std::string& controller_name,
                                const RobustnessConfig& c, int threads, const RunOptions& options) {
+  c.validate();
   RobustnessResult res;
   res.controller = controller_name;
   std::vector<Job> jobs;

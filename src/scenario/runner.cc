@@ -69,6 +69,7 @@ uint64_t runSeed(uint64_t seed, uint64_t index) { return splitmix(splitmix(seed)
 RunResult runScenario(const ScenarioSpec& spec, const BipedModel& controller_model,
                       const BipedModel& plant_base, Controller& controller, uint64_t seed,
                       bool randomize, const RunOptions& options) {
+  spec.validate();
   const BipedModel plant_model = spec.plantModel(plant_base);
   const double dt = spec.dt ? *spec.dt : controller_model.control_dt;
   auto plant = makePlant(options.plant_kind, plant_model, options.plant_options);

@@ -132,10 +132,10 @@ BipedModel ScenarioSpec::plantModel(const BipedModel& nominal) const {
     if (!v) throw InputError(mm.where + ": no model field '" + mm.field + "'");
     *v = mm.is_scale ? *v * mm.amount : mm.amount;
   }
-  // Re-validate through the model reader, so a mismatch cannot build a plant the
-  // model file would have refused (negative mass, com outside the link, ...).
+  // Validate, so a mismatch cannot build a plant the model file would have refused.
   try {
-    return parseModel(modelToYaml(m), "plant model");
+    m.validate("plant model");
+    return m;
   } catch (const InputError& e) {
     std::string list;
     for (const auto& mm : mismatch) list += (list.empty() ? "" : ", ") + mm.field;
@@ -186,12 +186,38 @@ static ScenarioSpec scenarioFromYaml(const YAML::Node& root, const std::string& 
   f.finish();
   r.finish();
 
-  for (const auto& p : s.pushes)
-    if (p.time >= s.duration)
-      throw InputError(p.where + ": push at " + io::formatDouble(p.time) +
-                       " s starts after the scenario ends (duration " +
-                       io::formatDouble(s.duration) + " s)");
+  s.validate();
   return s;
+}
+
+void ScenarioSpec::validate() const {
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw InputError(source + ": key '" + key + "': " + what);
+  };
+  if (!(duration > 0) || !std::isfinite(duration)) fail("duration", "must be > 0 s");
+  if (dt && !(*dt > 0)) fail("dt", "must be > 0 s");
+  for (double v : initial)
+    if (!std::isfinite(v)) fail("initial", "must be finite");
+  for (const auto& p : pushes) {
+    if (!(p.duration > 0)) throw InputError(p.where + ": push duration must be > 0 s");
+    if (!(p.time >= 0)) throw InputError(p.where + ": push time must be >= 0 s");
+    if (p.time >= duration)
+      throw InputError(p.where + ": push at " + io::formatDouble(p.time) +
+                       " s starts after the scenario ends (duration " + io::formatDouble(duration) + " s)");
+  }
+  for (double sg : sensor_noise.sigma)
+    if (!(sg >= 0)) fail("sensor_noise", "sigma must be >= 0");
+  if (!(actuation.delay >= 0)) fail("actuation.delay", "must be >= 0 s");
+  if (actuation.delay_steps < 0) fail("actuation.delay_steps", "must be >= 0");
+  if (!(actuation.lag >= 0)) fail("actuation.lag", "must be >= 0 s");
+  if (!(actuation.torque_noise >= 0)) fail("actuation.torque_noise", "must be >= 0 N m");
+  for (double w : randomize.initial)
+    if (!(w >= 0)) fail("randomize.initial", "half-widths must be >= 0");
+  if (!(randomize.push_time >= 0)) fail("randomize.push_time", "must be >= 0 s");
+  if (!(bounds.theta1 > 0 && bounds.theta2 > 0)) fail("failure", "bounds must be > 0 rad");
+  BipedModel probe;
+  for (const auto& m : mismatch)
+    if (!findField(probe, m.field)) throw InputError(m.where + ": no model field '" + m.field + "'");
 }
 
 ScenarioSpec parseScenario(const std::string& text, const std::string& source,

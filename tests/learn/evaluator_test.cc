@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "biped/control/lqr.h"
+#include "biped/io/error.h"
 #include "biped/learn/evaluator.h"
 #include "biped/model/model_yaml.h"
 
@@ -56,6 +57,30 @@ TEST(EvaluationEpisode, ASimulationFailureLeavesNoNonFiniteRow) {
   const EvalResult r = evaluateController(m, ctl, s);
   EXPECT_EQ(r.successes, 0);
   EXPECT_EQ(r.outcomes[0].steps, 3);
+}
+
+TEST(EvalSpec, ValidateNamesTheFieldAtFault) {
+  EvalSpec s;
+  EXPECT_NO_THROW(s.validate());
+  auto error = [](EvalSpec x) {
+    try {
+      x.validate();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  s.episodes = 0;
+  EXPECT_NE(error(s).find("episodes"), std::string::npos);
+  s = {};
+  s.duration = 0.01;  // less than one 0.02 s step
+  EXPECT_NE(error(s).find("duration"), std::string::npos);
+  s = {};
+  s.initial[2] = -0.1;
+  EXPECT_NE(error(s).find("initial"), std::string::npos);
+  s = {};
+  s.plant_options.substep = 0;
+  EXPECT_NE(error(s).find("substep"), std::string::npos);
 }
 
 }  // namespace

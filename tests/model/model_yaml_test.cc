@@ -121,6 +121,32 @@ TEST(MassSchedule, ARampStartsFromTheMassCarriedSoItNeverJumps) {
   EXPECT_DOUBLE_EQ(s.massAt(1.25, 0, 0), 8.5);
 }
 
+TEST(ModelValidate, AModelBuiltInCodeMeetsTheFileRules) {
+  BipedModel m = parseModel(kSmall, "m.yaml");
+  EXPECT_NO_THROW(m.validate());
+  auto error = [](BipedModel x) {
+    try {
+      x.validate("robot");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  BipedModel bad = m;
+  bad.ankle.damping = -0.1;
+  EXPECT_EQ(error(bad), "robot: key 'ankle.damping': must be >= 0 N m s/rad");
+  bad = m;
+  bad.trunk.mass = 0;
+  EXPECT_NE(error(bad).find("trunk.mass"), std::string::npos);
+  bad = m;
+  bad.knee.coulomb_velocity = NAN;
+  EXPECT_NE(error(bad).find("knee.coulomb_velocity"), std::string::npos);
+  bad = m;
+  bad.phase.schedule = ScheduleKind::kTime;
+  bad.phase.transitions = {{1.0, 0.5, true}, {2.0, 0.5, true}};
+  EXPECT_NE(error(bad).find("alternate"), std::string::npos);
+}
+
 TEST(MassSchedule, StateShareFollowsTheBodyPosition) {
   MassSchedule s = MassSchedule::stateShare(4.0, 8.5, 0.3, 0.2, 0.2, RampProfile::kLinear);
   EXPECT_DOUBLE_EQ(s.massAt(0, 0, 0), 8.5);  // body over the stance foot

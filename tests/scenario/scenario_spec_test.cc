@@ -137,6 +137,21 @@ TEST(ScenarioSpec, AMismatchThatMakesAnInvalidPlantNamesTheScenarioLine) {
   }
 }
 
+TEST(ScenarioSpec, ASpecChangedInCodeIsValidatedByTheRunnerToo) {
+  ScenarioSpec s = parseScenario("name: t\nduration: 1.0\nphase: {schedule: constant}\n", "t.yaml");
+  EXPECT_NO_THROW(s.validate());
+  s.actuation.lag = -0.01;
+  try {
+    s.validate();
+    FAIL() << "accepted a negative lag";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "t.yaml: key 'actuation.lag': must be >= 0 s");
+  }
+  s.actuation.lag = 0;
+  s.bounds.theta2 = 0;
+  EXPECT_THROW(s.validate(), InputError);
+}
+
 TEST(ScenarioSpec, SetOverridesApply) {
   const ScenarioSpec s =
       parseScenario("duration: 5\n", "s.yaml", {"duration=2.5", "actuation.lag=0.01"});

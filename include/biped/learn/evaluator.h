@@ -31,6 +31,8 @@ struct EvalSpec {
   // Called with (episodes finished so far, episodes), from any worker thread
   // (progress display); empty: none.
   std::function<void(long, long)> on_episode;
+  // Throws InputError naming the field out of range.
+  void validate() const;
 };
 
 struct EpisodeOutcome {

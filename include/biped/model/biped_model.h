@@ -69,6 +69,10 @@ struct BipedModel {
 
   // The mass of the trunk at t = 0 under the schedule (trunk.mass when constant).
   double initialTrunkMass() const;
+  // Throws InputError "SOURCE: key 'ankle.damping': ..." on the first field out of its
+  // physical range (what the model file refuses), so models built or changed in code
+  // (mismatch, randomization, identification) meet the same rules as files.
+  void validate(const std::string& source = "model") const;
 };
 
 // Visits every numeric field by its dotted YAML path ("ankle.stiffness", ...), the

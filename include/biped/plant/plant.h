@@ -27,6 +27,8 @@ struct PlantOptions {
   // s, the analytic twin's RK4 substep: 2 ms measured 5e-8 rad error over 10 s of
   // LQR-balanced motion at ~400 k control steps/s (tests/bench/bench_plant.cc).
   double substep = 0.002;
+  // Throws InputError naming the option out of range.
+  void validate(const std::string& source = "plant options") const;
 };
 
 class Plant {

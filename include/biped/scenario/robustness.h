@@ -34,6 +34,8 @@ struct RobustnessConfig {
   double push_window_end = 4.0;     // s
   // The largest level of category k (robustnessCategories() order); model: the range.
   double maxLevel(size_t category) const;
+  // Throws InputError naming the field out of range.
+  void validate(const std::string& source = "robustness config") const;
 };
 RobustnessConfig loadRobustnessConfig(const std::string& path, const std::vector<std::string>& sets);
 RobustnessConfig robustnessConfigFromYaml(const std::string& text, const std::string& source,

@@ -87,6 +87,10 @@ struct ScenarioSpec {
   Randomize randomize;
   FailureBounds bounds;  // failure bounds (default: the paper's)
 
+  // Throws InputError naming the scenario file (and the element's line where there
+  // is one) on the first value out of range; the reader and the runner call it.
+  void validate() const;
+
   // The plant's model: `nominal` with the mismatch applied, re-validated. Throws
   // InputError naming the scenario file and line of an override that makes it invalid.
   BipedModel plantModel(const BipedModel& nominal) const;
