@@ -9,6 +9,7 @@
 #include "biped/control/lqr.h"
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
+#include "biped/io/format.h"
 #include "biped/io/error.h"
 #include "biped/io/json.h"
 #include "biped/learn/evaluator.h"
@@ -74,7 +75,7 @@ void run(const Args& a) {
   info.trunk_mass = model.initialTrunkMass();
   io::writeFileAtomic(a.json, report::evaluationJson(r, spec, info).dump() + "\n");
 
-  auto amp = [](double v) { return std::isfinite(v) ? io::formatDouble(std::round(v * 1e4) / 1e4) : std::string("-"); };
+  auto amp = [](double v) { return io::formatGeneral(v, 4); };
   std::printf("%s on the %s plant, trunk mass %s kg, %ld episodes of %s s from |x| <= %s (seed %ld):\n",
               ctl_name.c_str(), spec.plant.c_str(), io::formatDouble(model.initialTrunkMass()).c_str(),
               r.episodes, io::formatDouble(spec.duration).c_str(), a.initial.c_str(), a.seed);

@@ -9,6 +9,7 @@
 
 #include "cli/command.h"
 #include "biped/io/error.h"
+#include "biped/io/format.h"
 #include "biped/learn/reproduce.h"
 #include "biped/report/paper_output.h"
 #include "biped/model/model_yaml.h"
@@ -69,11 +70,10 @@ void run(const Args& a, const std::string& command_line) {
   std::printf("%-8s %5s %5s %6s %5s %8s %8s %8s %9s %9s\n", "config", "alpha", "gamma", "mass", "seeds",
               "success", "balance", "longest", "amp1", "amp2");
   for (const auto& r : rows)
-    std::printf("%-8s %5s %5s %6.2f %5d %8.3f %8.2f %8ld %9.4f %9.4f\n", r.config.c_str(),
-                std::isfinite(r.alpha) ? std::to_string(r.alpha).substr(0, 4).c_str() : "-",
-                std::isfinite(r.gamma) ? std::to_string(r.gamma).substr(0, 4).c_str() : "-", r.trunk_mass,
-                r.seeds, r.success_rate, r.mean_balance_time, r.longest_episode_steps, r.amplitude_theta1,
-                r.amplitude_theta2);
+    std::printf("%-8s %5s %5s %6.2f %5d %8.3f %8.2f %8ld %9s %9s\n", r.config.c_str(),
+                io::formatGeneral(r.alpha, 3).c_str(), io::formatGeneral(r.gamma, 3).c_str(), r.trunk_mass,
+                r.seeds, r.success_rate, r.mean_balance_time, r.longest_episode_steps,
+                io::formatFixed(r.amplitude_theta1, 4).c_str(), io::formatFixed(r.amplitude_theta2, 4).c_str());
   std::printf("wrote %s/{results.csv, results.md, README.md, fig_m*_theta*.svg, phase/, policies/}\n",
               a.out.c_str());
 }

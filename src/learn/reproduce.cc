@@ -7,6 +7,7 @@
 
 #include "biped/control/lqr.h"
 #include "biped/io/csv.h"
+#include "biped/io/format.h"
 #include "biped/learn/evaluator.h"
 #include "biped/learn/paper_analysis.h"
 #include "biped/learn/q_policy.h"
@@ -20,12 +21,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-std::string fmt(double v, int digits = 3) {
-  if (!std::isfinite(v)) return "";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", digits, v);
-  return b;
-}
+std::string fmt(double v, int digits = 3) { return io::formatFixed(v, digits); }
 std::string g(double v) { return io::formatDouble(v); }
 
 BipedModel atMass(const BipedModel& m, double mass) {

@@ -6,6 +6,7 @@
 
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
+#include "biped/io/format.h"
 #include "biped/model/model_yaml.h"
 #include "biped/report/plots.h"
 #include "biped/report/scenario_output.h"
@@ -14,12 +15,7 @@ namespace biped::report {
 
 namespace {
 
-std::string fmt(double v, int digits = 3) {
-  if (!std::isfinite(v)) return "";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", digits, v);
-  return b;
-}
+std::string fmt(double v, int digits = 3) { return io::formatFixed(v, digits); }
 std::string g(double v) { return io::formatDouble(v); }
 
 // The phase portraits θ̇ vs θ of several runs (paper Fig. 4 and 5), DIR/NAME_theta{1,2}.svg.
@@ -62,13 +58,13 @@ std::string resultsMd(const std::vector<learn::ReproduceRow>& rows) {
        "longest training episode [steps] | amplitude theta1 [rad] | amplitude theta2 [rad] |\n";
   o << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
-    o << "| " << r.config << " | " << (std::isfinite(r.alpha) ? g(r.alpha) : "-") << " | "
-      << (std::isfinite(r.gamma) ? g(r.gamma) : "-") << " | " << g(r.trunk_mass) << " | " << r.seeds
+    o << "| " << r.config << " | " << (std::isfinite(r.alpha) ? g(r.alpha) : std::string(io::kMissing)) << " | "
+      << (std::isfinite(r.gamma) ? g(r.gamma) : std::string(io::kMissing)) << " | " << g(r.trunk_mass) << " | " << r.seeds
       << " | " << fmt(r.success_rate, 3) << " | " << fmt(r.mean_balance_time, 2) << " | "
-      << (r.config == "lqr" ? "- (eval " + std::to_string(r.longest_eval_steps) + ")"
+      << (r.config == "lqr" ? "n/a (eval " + std::to_string(r.longest_eval_steps) + ")"
                             : std::to_string(r.longest_episode_steps))
-      << " | " << (std::isfinite(r.amplitude_theta1) ? fmt(r.amplitude_theta1, 4) : "-") << " | "
-      << (std::isfinite(r.amplitude_theta2) ? fmt(r.amplitude_theta2, 4) : "-") << " |\n";
+      << " | " << fmt(r.amplitude_theta1, 4) << " | "
+      << fmt(r.amplitude_theta2, 4) << " |\n";
   }
   return o.str();
 }

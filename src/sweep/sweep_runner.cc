@@ -6,6 +6,7 @@
 
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
+#include "biped/io/format.h"
 #include "biped/io/error.h"
 #include "io/parallel.h"
 #include "biped/learn/evaluator.h"
@@ -115,12 +116,7 @@ struct Stat {
     return m;
   }
 };
-std::string fmt(double v, const char* f = "%.3f") {
-  if (!std::isfinite(v)) return "–";
-  char b[32];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
+std::string fmt(double v, int digits = 3) { return io::formatFixed(v, digits); }
 }  // namespace
 
 std::string collect(const std::string& dir) {
@@ -142,11 +138,12 @@ std::string collect(const std::string& dir) {
   const size_t n_seeds = spec.seeds.size();
   const size_t n_evals = spec.eval_masses.empty() ? 1 : spec.eval_masses.size();
   std::string csv =
-      "# mean and sample standard deviation over seeds; trunk_mass empty: the model's schedule\n"
       "config,trunk_mass,seeds,success_rate_mean,success_rate_std,mean_balance_time_mean,"
       "mean_balance_time_std,amplitude_theta1_mean,amplitude_theta2_mean,"
       "longest_episode_steps_max,env_steps_mean\n";
-  std::string md = "| config | trunk mass (kg) | seeds | success rate | mean balance time (s) | "
+  std::string md = "Mean ± sample standard deviation over the seeds; amplitudes over the successful "
+                   "episodes (n/a: none succeeded); trunk mass \"schedule\": the model's own.\n\n"
+                   "| config | trunk mass (kg) | seeds | success rate | mean balance time (s) | "
                    "amplitude θ1 (rad) | amplitude θ2 (rad) | longest episode (steps) | env steps |\n"
                    "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (size_t c = 0; c < spec.configs.size(); ++c) {
@@ -164,16 +161,17 @@ std::string collect(const std::string& dir) {
       }
       const double mass = spec.eval_masses.empty() ? NAN : spec.eval_masses[e];
       const std::string& name = spec.configs[c].name;
-      auto num = [](double v) { return std::isfinite(v) ? io::formatDouble(v) : std::string("nan"); };
+      // Machine output: a missing value is an empty cell.
+      auto num = [](double v) { return std::isfinite(v) ? io::formatDouble(v) : std::string(); };
       csv += name + "," + (std::isfinite(mass) ? num(mass) : "") + "," + std::to_string(n_seeds) + "," +
              num(sr.mean()) + "," + num(sr.spread()) + "," + num(bt.mean()) + "," + num(bt.spread()) +
              "," + num(a1.mean()) + "," + num(a2.mean()) + "," + num(longest.max()) + "," +
              num(steps.mean()) + "\n";
-      md += "| " + name + " | " + (std::isfinite(mass) ? fmt(mass, "%.2f") : "schedule") + " | " +
+      md += "| " + name + " | " + (std::isfinite(mass) ? fmt(mass, 2) : "schedule") + " | " +
             std::to_string(n_seeds) + " | " + fmt(sr.mean()) + " ± " + fmt(sr.spread()) + " | " +
-            fmt(bt.mean(), "%.2f") + " ± " + fmt(bt.spread(), "%.2f") + " | " + fmt(a1.mean(), "%.4f") +
-            " | " + fmt(a2.mean(), "%.4f") + " | " + fmt(longest.max(), "%.0f") + " | " +
-            fmt(steps.mean(), "%.0f") + " |\n";
+            fmt(bt.mean(), 2) + " ± " + fmt(bt.spread(), 2) + " | " + fmt(a1.mean(), 4) +
+            " | " + fmt(a2.mean(), 4) + " | " + fmt(longest.max(), 0) + " | " +
+            fmt(steps.mean(), 0) + " |\n";
     }
   }
   io::writeFileAtomic(io::joinPath(dir, "results.csv"), csv);
