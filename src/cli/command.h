@@ -55,7 +55,7 @@ std::unique_ptr<Controller> makeController(const ControllerArgs& args, const Bip
 std::unique_ptr<Controller> makePolicyController(const std::string& path, const BipedModel& model,
                                                  double dt_s);
 // The trunk mass an LQR is designed at by default: midway between double and single
-// support, so one design holds across the 4 → 8.5 kg transition (NOTES.md §1).
+// support, so one design holds across the 4 → 8.5 kg transition (docs/learn.md, "Why the paper cannot balance").
 double defaultLqrMass(const BipedModel& model);
 
 // --set routing for subcommands that read several files. "PREFIX.path=value" goes to

@@ -1,6 +1,6 @@
 // biped reproduce-paper on a tiny budget: the SPEC outputs exist and read as plain
 // CSV, and the paper's configuration never survives more than two control steps
-// (NOTES §1: one ±10 N m step leaves θ2 next to its bound and still moving away).
+// (one ±10 N m step leaves θ2 next to its bound and still moving away).
 #include <gtest/gtest.h>
 
 #include <sstream>
