@@ -4,8 +4,10 @@
 #include <cstdio>
 
 #include "cli/command.h"
+#include "cli/progress.h"
 #include "biped/io/atomic_file.h"
 #include "biped/io/error.h"
+#include "biped/report/robustness_output.h"
 #include "biped/scenario/robustness.h"
 #include "biped/scenario/scenario_spec.h"
 
@@ -28,13 +30,10 @@ void run(const Args& a) {
   if (a.controller.policy.empty() && a.controller.spec != "lqr")
     throw InputError("give --policy P (LQR is always included) or --controller lqr");
   ModelArgs margs = a.model;
-  std::vector<std::string> scen_sets, cfg_sets;
-  margs.sets.clear();
-  for (const auto& s : a.model.sets) {
-    if (s.rfind("scenario.", 0) == 0) scen_sets.push_back(s.substr(9));
-    else if (s.rfind("config.", 0) == 0) cfg_sets.push_back(s.substr(7));
-    else margs.sets.push_back(s);
-  }
+  auto routed = routeSets(a.model.sets, {"scenario", "config"});
+  margs.sets = routed["model"];
+  const std::vector<std::string>& scen_sets = routed["scenario"];
+  const std::vector<std::string>& cfg_sets = routed["config"];
   const BipedModel model = margs.load();
   const scenario::ScenarioSpec base = scenario::loadScenario(a.scenario, scen_sets);
   scenario::RobustnessConfig cfg = scenario::loadRobustnessConfig(a.config, cfg_sets);
@@ -58,10 +57,15 @@ void run(const Args& a) {
 
   std::vector<scenario::RobustnessResult> results;
   for (const auto& c : ctls) {
-    auto factory = [c, model, dt] { return makeController(c, model, dt); };
+    const auto proto = makeController(c, model, dt);
     const std::string name = c.spec == "lqr" ? "lqr" : "policy";
     const auto t0 = std::chrono::steady_clock::now();
-    results.push_back(scenario::runRobustness(base, model, factory, name, cfg, a.threads, opt));
+    {
+      ProgressBar bar("robustness " + name, 0);
+      scenario::RunOptions o = opt;
+      o.on_run = [&](long done, long total) { bar.update(done, total); };
+      results.push_back(scenario::runRobustness(base, model, *proto, name, cfg, a.threads, o));
+    }
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(stderr, "robustness: %s, %zu runs in %.1f s\n", name.c_str(),
@@ -69,14 +73,14 @@ void run(const Args& a) {
   }
   std::printf("Robustness benchmark: base scenario %s, plant %s, %d levels per category\n",
               a.scenario.c_str(), a.plant.kind.c_str(), cfg.levels);
-  std::printf("%s", scenario::robustnessMarkdown(results, cfg).c_str());
+  std::printf("%s", report::robustnessMarkdown(results, cfg).c_str());
   if (!results.front().skipped_parameters.empty()) {
     std::printf("(model parameters at 0, not varied:");
     for (auto& p : results.front().skipped_parameters) std::printf(" %s", p.c_str());
     std::printf(")\n");
   }
   if (!a.out.empty()) {
-    scenario::writeRobustness(a.out, results, cfg, a.scenario);
+    report::writeRobustness(a.out, results, cfg, a.scenario);
     io::writeFileAtomic(io::joinPath(a.out, "config.yaml"),
                         "# biped robustness configuration, fully resolved\n" +
                             scenario::robustnessConfigYaml(cfg));

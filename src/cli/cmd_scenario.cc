@@ -5,12 +5,13 @@
 #include <thread>
 
 #include "cli/command.h"
+#include "cli/progress.h"
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
 #include "biped/model/model_yaml.h"
 #include "biped/scenario/runner.h"
-#include "biped/scenario/scenario_plots.h"
+#include "biped/report/scenario_output.h"
 #include "biped/scenario/scenario_spec.h"
 
 namespace biped::cli {
@@ -28,26 +29,17 @@ struct Args {
   int threads = 2;
 };
 
-// --set paths starting with "scenario." go to the scenario file, "plant." to the
-// plant's model only, the rest to --model (and so to the plant too when there is no
-// --plant-model).
-void splitSets(const std::vector<std::string>& all, std::vector<std::string>& model,
-               std::vector<std::string>& scen, std::vector<std::string>& plant) {
-  for (const auto& s : all) {
-    if (s.rfind("scenario.", 0) == 0) scen.push_back(s.substr(9));
-    else if (s.rfind("plant.", 0) == 0) plant.push_back(s.substr(6));
-    else model.push_back(s);
-  }
-}
-
 void run(const Args& a) {
   if (a.controller.policy.empty() && a.controller.spec.empty())
     throw InputError("give --policy P or --controller lqr");
   if (a.runs < 0) throw InputError("--runs must be >= 1");
+  // --set: "scenario." to the scenario file, "plant." to the plant's model only, the
+  // rest to --model (and so to the plant too when there is no --plant-model).
   ModelArgs margs = a.model;
-  std::vector<std::string> scen_sets, plant_sets;
-  margs.sets.clear();
-  splitSets(a.model.sets, margs.sets, scen_sets, plant_sets);
+  auto routed = routeSets(a.model.sets, {"scenario", "plant"});
+  margs.sets = routed["model"];
+  const std::vector<std::string>& scen_sets = routed["scenario"];
+  const std::vector<std::string>& plant_sets = routed["plant"];
   const BipedModel model = margs.load();
   std::vector<std::string> robot_sets = a.plant_model.empty() ? margs.sets : std::vector<std::string>{};
   robot_sets.insert(robot_sets.end(), plant_sets.begin(), plant_sets.end());
@@ -59,39 +51,32 @@ void run(const Args& a) {
   opt.plant_kind = a.plant.kind;
   opt.plant_options = a.plant.options;
   const ControllerArgs cargs = a.controller;
-  auto factory = [cargs, model, dt] { return makeController(cargs, model, dt); };
-  const std::string ctl_name = factory()->name();
+  const auto proto = makeController(cargs, model, dt);
+  const std::string ctl_name = proto->name();
 
-  io::ensureDirectory(a.out);
   std::vector<scenario::RunResult> results;
-  io::Json metrics;
   const uint64_t seed = static_cast<uint64_t>(a.seed);
   if (a.runs >= 1) {
-    results = scenario::runBatch(spec, model, robot, factory, a.runs, seed, a.threads, opt);
-    metrics = scenario::batchJson(results, seed);
+    ProgressBar bar("scenario", a.runs);
+    opt.on_run = [&](long done, long) { bar.update(done); };
+    results = scenario::runBatch(spec, model, robot, *proto, a.runs, seed, a.threads, opt);
   } else {
-    auto ctl = factory();
+    auto ctl = proto->clone();
     results.push_back(scenario::runScenario(spec, model, robot, *ctl, seed, false, opt));
-    metrics = scenario::metricsJson(results.front().metrics);
   }
-  const std::string name = spec.name.empty() ? a.scenario : spec.name;
-  const std::string what = name + ", " + ctl_name + " on " + a.plant.kind;
-  metrics.set("scenario", name);
-  metrics.set("controller", ctl_name);
-  metrics.set("plant", a.plant.kind);
-  metrics.set("model_hash", modelHashHex(model));
-  metrics.set("plant_model_hash", modelHashHex(plant_model));
+  report::ScenarioRunInfo info;
+  info.scenario = spec.name.empty() ? a.scenario : spec.name;
+  info.controller = ctl_name;
+  info.plant = a.plant.kind;
+  info.model_hash = modelHashHex(model);
+  info.plant_model_hash = modelHashHex(plant_model);
+  info.scenario_yaml = scenario::resolvedScenarioYaml(a.scenario, scen_sets);
+  info.dt = dt;
+  info.runs = a.runs;
+  info.seed = seed;
+  const io::Json metrics = report::writeScenario(a.out, results, spec, plant_model, info);
+  const std::string& name = info.scenario;
   const auto& first = results.front();
-  first.trajectory.writeCsv(
-      io::joinPath(a.out, "trajectory.csv"),
-      "biped scenario " + name + ": controller " + ctl_name + ", plant " + a.plant.kind + ", dt " +
-          io::formatDouble(dt) + " s, seed " + std::to_string(first.metrics.seed) +
-          (a.runs >= 1 ? " (run 0 of " + std::to_string(a.runs) + ")" : ""));
-  scenario::writeRunPlots(first, spec, plant_model, a.out, what);
-  io::writeFileAtomic(io::joinPath(a.out, "scenario.yaml"),
-                      scenario::resolvedScenarioYaml(a.scenario, scen_sets));
-  io::writeFileAtomic(io::joinPath(a.out, "metrics.json"), metrics.dump(2) + "\n");
-
   const auto& m = first.metrics;
   std::printf("scenario %s, controller %s, plant %s: %s", name.c_str(), ctl_name.c_str(),
               a.plant.kind.c_str(), m.survived ? "survived" : "FELL");

@@ -7,7 +7,7 @@
 #include "biped/control/lqr.h"
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
-#include "biped/io/rng.h"
+#include "biped/io/random.h"
 
 namespace biped::identify {
 namespace {
@@ -79,16 +79,9 @@ RecordResult record(const BipedModel& model, const RecordOptions& o) {
   RecordResult out;
   out.velocity_noise = o.velocity_noise >= 0 ? o.velocity_noise : 10.0 * o.noise;
   const double dt = 1.0 / o.rate_hz;
-  const double delay[2] = {model.ankle.delay, model.knee.delay};
-  for (int j = 0; j < 2; ++j)
-    if (!(delay[j] >= 0))
-      throw InputError(std::string(j == 0 ? "ankle" : "knee") + ".delay: a plant cannot act before the "
-                       "command (got " + io::formatDouble(delay[j]) + " s)");
-  // The plant gets the delayed command from here (exact, at any instant), so it is
-  // built without the model's delays.
-  BipedModel plant_model = model;
-  plant_model.ankle.delay = plant_model.knee.delay = 0.0;
-  auto plant = makePlant(o.plant, plant_model, o.plant_options);
+  // The plant acts on the commands the model's delays late (plant/actuator.h: the
+  // delayed command switches exactly, also between rows and controller instants).
+  auto plant = makePlant(o.plant, model, o.plant_options);
   LqrController lqr = LqrController::design(model, o.lqr_mass, dt);
   const bool actuated[2] = {model.ankle.torque_limit > 0, model.knee.torque_limit > 0};
   const Excitation ex[2] = {Excitation(o.excitation, o.duration_s, 0),
@@ -123,18 +116,6 @@ RecordResult record(const BipedModel& model, const RecordOptions& o) {
     for (int j = 2; j < 4; ++j) m[j] += out.velocity_noise * sensor.normal();
     return m;
   };
-  // Commands issued so far, (time, clamped command), for the delayed actuation.
-  std::vector<std::pair<double, Torque2>> issued;
-  auto acting = [&](double t) {  // the torque the joints apply at t
-    Torque2 a = Torque2::Zero();
-    for (int j = 0; j < 2; ++j) {
-      const double tj = t - delay[j] + 1e-12;
-      auto it = std::upper_bound(issued.begin(), issued.end(), tj,
-                                 [](double v, const std::pair<double, Torque2>& c) { return v < c.first; });
-      if (it != issued.begin()) a[j] = std::prev(it)->second[j];
-    }
-    return a;
-  };
   plant->reset(0.0, o.initial);
   size_t next_row = 0, next_tick = 0;
   Torque2 held = Torque2::Zero();
@@ -160,7 +141,6 @@ RecordResult record(const BipedModel& model, const RecordOptions& o) {
       for (int j = 0; j < 2; ++j)
         if (actuated[j]) cmd[j] += ex[j].at(t);
       held = plant->clampTorque(cmd);
-      issued.emplace_back(t, held);
       ++next_tick;
     }
     if (is_row) {
@@ -179,13 +159,10 @@ RecordResult record(const BipedModel& model, const RecordOptions& o) {
       ++next_row;
       if (next_row == rows.size()) break;
     }
-    // Step to the next event: a row, a tick, or a delayed command taking effect.
+    // Step to the next row or controller instant, the command held.
     double t_next = rows[next_row];
     if (next_tick < ticks.size()) t_next = std::min(t_next, ticks[next_tick]);
-    for (int j = 0; j < 2; ++j)
-      for (auto it = issued.rbegin(); it != issued.rend() && it->first + delay[j] > t + 1e-12; ++it)
-        if (it->first + delay[j] < t_next) t_next = it->first + delay[j];
-    if (t_next > t) plant->step(acting(t), t_next - t);
+    if (t_next > t) plant->step(held, t_next - t);
   }
   out.saturated = static_cast<double>(saturated) / static_cast<double>(out.measured.samples.size());
 

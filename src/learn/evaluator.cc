@@ -1,5 +1,6 @@
 #include "biped/learn/evaluator.h"
 
+#include <atomic>
 #include <cmath>
 
 #include "biped/io/error.h"
@@ -32,6 +33,7 @@ EpisodeOutcome runEpisode(Plant& plant, Controller& ctl, const EvalSpec& spec, l
   ctl.reset();
   bool failed = spec.bounds.violated(out.x0);
   long taken = 0;  // control steps taken, the failing one included
+  bool crashed = false;
   while (taken < steps && !failed) {
     Sample s;
     s.t = plant.time();
@@ -41,18 +43,21 @@ EpisodeOutcome runEpisode(Plant& plant, Controller& ctl, const EvalSpec& spec, l
     try {
       s.tau = plant.step(ctl.act(Observation{s.t, s.x, s.trunk_mass}), spec.dt);
     } catch (const SimulationError&) {
-      tr.samples.push_back(s);
+      tr.samples.push_back(s);  // the step that failed began here; no non-finite row
       failed = true;
+      crashed = true;
       break;
     }
     tr.samples.push_back(s);
     failed = spec.bounds.violated(plant.state());
   }
-  Sample last;
-  last.t = plant.time();
-  last.x = plant.state();
-  last.trunk_mass = plant.trunkMass();
-  tr.samples.push_back(last);
+  if (!crashed) {
+    Sample last;
+    last.t = plant.time();
+    last.x = plant.state();
+    last.trunk_mass = plant.schedule().massAt(last.t, last.x[0], last.x[1]);  // as every row
+    tr.samples.push_back(last);
+  }
   out.steps = taken;
   out.success = !failed;
   if (out.success) {
@@ -62,7 +67,7 @@ EpisodeOutcome runEpisode(Plant& plant, Controller& ctl, const EvalSpec& spec, l
   return out;
 }
 
-std::unique_ptr<Plant> planFor(const BipedModel& model, const EvalSpec& spec) {
+std::unique_ptr<Plant> plantFor(const BipedModel& model, const EvalSpec& spec) {
   auto plant = makePlant(spec.plant, model, spec.plant_options);
   if (spec.trunk_mass > 0) plant->setSchedule(MassSchedule::constant(spec.trunk_mass));
   return plant;
@@ -72,17 +77,27 @@ std::unique_ptr<Plant> planFor(const BipedModel& model, const EvalSpec& spec) {
 
 Trajectory evaluationEpisode(const BipedModel& model, Controller& controller, const EvalSpec& spec,
                              long index) {
-  auto plant = planFor(model, spec);
+  auto plant = plantFor(model, spec);
   Trajectory tr;
   runEpisode(*plant, controller, spec, index, &tr);
   return tr;
 }
 
-EvalResult evaluateController(const BipedModel& model, const ControllerFactory& make,
+void EvalSpec::validate() const {
+  auto fail = [](const std::string& what) { throw InputError("evaluation: " + what); };
+  if (episodes < 1) fail("episodes: needs at least one episode");
+  if (!(dt > 0)) fail("dt: must be > 0 s");
+  if (!(duration >= dt)) fail("duration: must be at least one control step");
+  if (!((initial.array() >= 0).all() && initial.allFinite())) fail("initial: ranges must be >= 0");
+  if (!(bounds.theta1 > 0 && bounds.theta2 > 0)) fail("bounds: must be > 0 rad");
+  if (!(trunk_mass >= 0)) fail("trunk_mass: must be >= 0 kg (0: the model's schedule)");
+  if (threads < 1) fail("threads: must be >= 1");
+  plant_options.validate("evaluation plant options");
+}
+
+EvalResult evaluateController(const BipedModel& model, const Controller& prototype,
                               const EvalSpec& spec) {
-  if (spec.episodes < 1) throw InputError("evaluation needs at least one episode");
-  if (!(spec.dt > 0) || !(spec.duration >= spec.dt))
-    throw InputError("evaluation needs dt > 0 and a duration of at least one step");
+  spec.validate();
   EvalResult r;
   r.episodes = spec.episodes;
   r.outcomes.resize(static_cast<size_t>(spec.episodes));
@@ -90,10 +105,12 @@ EvalResult evaluateController(const BipedModel& model, const ControllerFactory& 
     std::unique_ptr<Plant> plant;
     std::unique_ptr<Controller> ctl;
   };
+  std::atomic<long> finished{0};
   io::parallelFor(
-      spec.episodes, spec.threads, [&] { return Worker{planFor(model, spec), make()}; },
+      spec.episodes, spec.threads, [&] { return Worker{plantFor(model, spec), prototype.clone()}; },
       [&](long i, Worker& w) {
         r.outcomes[static_cast<size_t>(i)] = runEpisode(*w.plant, *w.ctl, spec, i, nullptr);
+        if (spec.on_episode) spec.on_episode(++finished, spec.episodes);
       });
 
   double time_sum = 0, a1 = 0, a2 = 0;

@@ -8,6 +8,7 @@
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
 #include "io/yaml_fields.h"
+#include "model/phase_yaml.h"
 
 namespace biped {
 
@@ -34,9 +35,19 @@ JointParams readJoint(FieldReader r) {
   j.coulomb_velocity = r.positive("coulomb_velocity", 0.01);
   j.armature = r.number("armature", 0.0, 0.0);
   j.torque_limit = r.number("torque_limit", 0.0, 0.0);
-  j.delay = r.number("delay", 0.0);  // may be negative as identified; plants refuse that
+  j.delay = r.number("delay", 0.0, -1.0, 1.0);
   r.finish();
   return j;
+}
+
+}  // namespace
+
+bool isModelPath(const std::string& path) {
+  static const char* keys[] = {"gravity", "control_dt", "shank", "trunk", "ankle", "knee", "phase"};
+  const std::string first = path.substr(0, path.find('.'));
+  for (const char* k : keys)
+    if (first == k) return true;
+  return false;
 }
 
 RampProfile parseProfile(const std::string& s) {
@@ -45,7 +56,26 @@ RampProfile parseProfile(const std::string& s) {
   return RampProfile::kSmoothstep;
 }
 
-}  // namespace
+std::vector<PhaseTransition> readTransitions(std::vector<io::FieldReader>& list, bool start_in_single) {
+  std::vector<PhaseTransition> out;
+  double last_end = -1e300;
+  bool in_single = start_in_single;
+  for (auto& t : list) {
+    PhaseTransition tr;
+    tr.start = t.number("start", std::nullopt, 0.0);
+    tr.duration = t.number("duration", 0.5, 0.0);
+    tr.to_single = t.choice("to", {"single", "double"}) == "single";
+    t.finish();
+    if (tr.start < last_end) t.fail("start", "transition starts before the previous one ends");
+    if (tr.to_single == in_single)
+      t.fail("to", std::string("the leg is already in ") + (in_single ? "single" : "double") +
+                       " support here (phases must alternate)");
+    in_single = tr.to_single;
+    last_end = tr.start + tr.duration;
+    out.push_back(tr);
+  }
+  return out;
+}
 
 const char* profileName(RampProfile p) {
   switch (p) {
@@ -87,22 +117,13 @@ static BipedModel modelFromYaml(const YAML::Node& root, const std::string& sourc
       parseProfile(p.choice("profile", {"linear", "smoothstep", "minimum_jerk"}, "smoothstep"));
   m.phase.start_in_single = p.choice("start", {"double", "single"}, "double") == "single";
   m.phase.step_length = p.positive("step_length", 0.3);
-  double last_end = -1e300;
-  for (auto& t : p.children("transitions", true)) {
-    PhaseTransition tr;
-    tr.start = t.number("start", std::nullopt, 0.0);
-    tr.duration = t.number("duration", 0.5, 0.0);
-    tr.to_single = t.choice("to", {"single", "double"}) == "single";
-    if (tr.start < last_end)
-      t.fail("start", "transition starts before the previous one ends");
-    last_end = tr.start + tr.duration;
-    t.finish();
-    m.phase.transitions.push_back(tr);
-  }
+  std::vector<FieldReader> list = p.children("transitions", true);
+  m.phase.transitions = readTransitions(list, m.phase.start_in_single);
   if (m.phase.schedule == ScheduleKind::kTime && m.phase.transitions.empty())
     p.fail("transitions", "a time schedule needs at least one transition");
   p.finish();
   r.finish();
+  m.validate(source);  // what the reader does not check field by field
   return m;
 }
 
@@ -141,7 +162,9 @@ std::string modelToYaml(const BipedModel& m, const std::string& header_comment) 
     o << "  coulomb_velocity: " << f(j.coulomb_velocity) << "  # rad/s, tanh smoothing\n";
     o << "  armature: " << f(j.armature) << "    # kg m^2\n";
     o << "  torque_limit: " << f(j.torque_limit) << "  # N m, 0 = unactuated\n";
-    if (j.delay != 0.0) o << "  delay: " << f(j.delay) << "       # s, actuation delay\n";
+    // Written only when set, so the text (and the hash) of a model without delay is
+    // what it was before delays existed: policies trained on it still match.
+    if (j.delay != 0) o << "  delay: " << f(j.delay) << "   # s, command to torque\n";
   };
   link("shank", "link 1, ankle to knee", m.shank);
   link("trunk", "link 2, knee to the body mass", m.trunk);

@@ -1,9 +1,11 @@
 #include "biped/plant/plant.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "biped/io/error.h"
+#include "biped/plant/actuator.h"
 #include "biped/plant/analytic_plant.h"
 #include "biped/plant/simbody_plant.h"
 
@@ -14,11 +16,30 @@ Torque2 Plant::clampTorque(const Torque2& tau) const {
   return Torque2(std::clamp(tau[0], -l1, l1), std::clamp(tau[1], -l2, l2));
 }
 
+void PlantOptions::validate(const std::string& source) const {
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw InputError(source + ": " + key + ": " + what);
+  };
+  if (integrator != "rkm" && integrator != "rkf" && integrator != "rk3" && integrator != "rk2")
+    fail("integrator", "'" + integrator + "' (expected rkm, rkf, rk3 or rk2)");
+  // Simbody's integrators assert on an accuracy >= 1.
+  if (!(accuracy >= 1e-14 && accuracy <= 0.5)) fail("accuracy", "must be in [1e-14, 0.5]");
+  if (!(fixed_step >= 0) || !std::isfinite(fixed_step)) fail("fixed_step", "must be >= 0 s");
+  if (!(substep > 0) || !std::isfinite(substep)) fail("substep", "must be > 0 s");
+}
+
 std::unique_ptr<Plant> makePlant(const std::string& kind, const BipedModel& model,
                                  const PlantOptions& options) {
-  if (kind == "simbody") return std::make_unique<SimbodyPlant>(model, options);
-  if (kind == "analytic") return std::make_unique<AnalyticPlant>(model, options);
-  throw InputError("unknown plant '" + kind + "' (expected simbody or analytic)");
+  options.validate();
+  model.validate();
+  const ActuationParams act = modelActuation(model);
+  act.validate("model");
+  std::unique_ptr<Plant> p;
+  if (kind == "simbody") p = std::make_unique<SimbodyPlant>(model, options);
+  else if (kind == "analytic") p = std::make_unique<AnalyticPlant>(model, options);
+  else throw InputError("unknown plant '" + kind + "' (expected simbody or analytic)");
+  if (act.any()) return std::make_unique<ActuatedPlant>(std::move(p), act);
+  return p;
 }
 
 }  // namespace biped

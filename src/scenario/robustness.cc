@@ -1,29 +1,21 @@
 #include "biped/scenario/robustness.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
-#include <cstdio>
-#include <map>
-#include <random>
 #include <sstream>
 
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
+#include "biped/io/random.h"
 #include "io/yaml_fields.h"
-#include "biped/report/plots.h"
-#include "biped/report/svg_plot.h"
 
 namespace biped::scenario {
 
 namespace {
 
-struct CategoryInfo {
-  const char* name;
-  const char* title;
-  const char* unit;
-};
-const CategoryInfo kCategories[] = {
+const RobustnessCategory kCategories[] = {
     {"model", "model inaccuracy (parameter scale)", "x nominal"},
     {"velocity_noise", "velocity noise (sigma on omega1, omega2)", "rad/s"},
     {"torque_noise", "torque noise (sigma on the applied torque)", "N m"},
@@ -72,6 +64,47 @@ struct Job {
 
 }  // namespace
 
+const std::vector<RobustnessCategory>& robustnessCategoryInfo() {
+  static const std::vector<RobustnessCategory> v(std::begin(kCategories), std::end(kCategories));
+  return v;
+}
+
+void RobustnessConfig::validate(const std::string& source) const {
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw InputError(source + ": key '" + key + "': " + what);
+  };
+  if (levels < 2) fail("levels", "must be >= 2");
+  if (!(model_range >= 0 && model_range <= 0.95)) fail("model.range", "must be in [0, 0.95]");
+  BipedModel probe;
+  for (const auto& p : model_parameters)
+    if (p != "trunk.mass" && !findField(probe, p)) fail("model.parameters", "no model field '" + p + "'");
+  if (!(velocity_noise_max >= 0)) fail("velocity_noise.max", "must be >= 0 rad/s");
+  if (!(torque_noise_max >= 0)) fail("torque_noise.max", "must be >= 0 N m");
+  if (!(lag_max >= 0)) fail("torque_response.max_lag", "must be >= 0 s");
+  if (!(delay_max >= 0)) fail("time_delay.max", "must be >= 0 s");
+  if (!(push_impulse_max >= 0)) fail("perturbation.max_impulse", "must be >= 0 N s");
+  if (!(push_duration > 0)) fail("perturbation.duration", "must be > 0 s");
+  if (!(push_window_start >= 0 && push_window_end >= push_window_start))
+    fail("perturbation.window_end", "window must satisfy 0 <= start <= end");
+}
+
+double RobustnessConfig::maxLevel(size_t category) const {
+  switch (category) {
+    case 1: return velocity_noise_max;
+    case 2: return torque_noise_max;
+    case 3: return lag_max;
+    case 4: return delay_max;
+    case 5: return push_impulse_max;
+  }
+  return model_range;
+}
+
+double RobustnessResult::mean() const {
+  double m = 0;
+  for (const auto& s : scores) m += s.score();
+  return scores.empty() ? 0.0 : m / static_cast<double>(scores.size());
+}
+
 const std::vector<std::string>& robustnessCategories() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> v;
@@ -115,6 +148,7 @@ RobustnessConfig robustnessConfigFromYaml(const std::string& text, const std::st
   c.push_window_end = p.number("window_end", c.push_window_end, c.push_window_start);
   p.finish();
   r.finish();
+  c.validate(source);
   return c;
 }
 
@@ -140,8 +174,9 @@ std::string robustnessConfigYaml(const RobustnessConfig& c) {
 }
 
 RobustnessResult runRobustness(const ScenarioSpec& base, const BipedModel& model,
-                               const ControllerFactory& factory, const std::string& controller_name,
+                               const Controller& prototype, const std::string& controller_name,
                                const RobustnessConfig& c, int threads, const RunOptions& options) {
+  c.validate();
   RobustnessResult res;
   res.controller = controller_name;
   std::vector<Job> jobs;
@@ -190,22 +225,23 @@ RobustnessResult runRobustness(const ScenarioSpec& base, const BipedModel& model
     ScenarioSpec s = base;
     const double J = level(c.push_impulse_max, i, L);
     // Time and direction of the push from the trial's own seed.
-    std::mt19937_64 rng(runSeed(c.seed ^ 0x5055534855ull, static_cast<uint64_t>(i)));
-    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Rng rng(runSeed(c.seed ^ 0x5055534855ull, static_cast<uint64_t>(i)));
     Push p;
-    p.time = c.push_window_start + u(rng) * (c.push_window_end - c.push_window_start);
+    p.time = c.push_window_start + rng.uniform() * (c.push_window_end - c.push_window_start);
     p.duration = c.push_duration;
-    p.force = (u(rng) < 0.5 ? -1.0 : 1.0) * J / c.push_duration;
+    p.force = (rng.uniform() < 0.5 ? -1.0 : 1.0) * J / c.push_duration;
     p.where = "robustness perturbation";
     if (p.time < s.duration) s.pushes.push_back(p);
     add("perturbation", "body push", i, J, "N s", s, model);
   }
 
-  parallelRuns(static_cast<int>(jobs.size()), threads, factory, [&](int k, Controller& ctl) {
+  std::atomic<long> finished{0};
+  parallelRuns(static_cast<int>(jobs.size()), threads, prototype, [&](int k, Controller& ctl) {
     Job& j = jobs[k];
     RunResult r = runScenario(j.spec, model, j.plant, ctl, j.seed, false, options);
     j.trial.survived = r.metrics.survived;
     j.trial.balance_time = r.metrics.balance_time;
+    if (options.on_run) options.on_run(++finished, static_cast<long>(jobs.size()));
   });
   for (auto& cat : robustnessCategories()) {
     CategoryScore s{cat, 0, 0};
@@ -218,144 +254,6 @@ RobustnessResult runRobustness(const ScenarioSpec& base, const BipedModel& model
   }
   for (auto& j : jobs) res.trials.push_back(j.trial);
   return res;
-}
-
-std::string robustnessMarkdown(const std::vector<RobustnessResult>& results, const RobustnessConfig& c) {
-  std::ostringstream o;
-  o << "| category | levels |";
-  for (auto& r : results) o << " " << r.controller << " |";
-  o << "\n|---|---|";
-  for (size_t i = 0; i < results.size(); ++i) o << "---|";
-  o << "\n";
-  char b[64];
-  for (size_t k = 0; k < robustnessCategories().size(); ++k) {
-    const CategoryInfo& info = kCategories[k];
-    std::string range;
-    if (k == 0) std::snprintf(b, sizeof b, "x%.2f..%.2f", 1 - c.model_range, 1 + c.model_range);
-    else {
-      const double mx = k == 1 ? c.velocity_noise_max : k == 2 ? c.torque_noise_max : k == 3 ? c.lag_max
-                        : k == 4 ? c.delay_max : c.push_impulse_max;
-      std::snprintf(b, sizeof b, "0..%g %s", mx, info.unit);
-    }
-    range = b;
-    o << "| " << info.name << " | " << range << " |";
-    for (auto& r : results) {
-      const auto& s = r.scores[k];
-      std::snprintf(b, sizeof b, " %.3f (%d/%d) |", s.score(), s.successes, s.trials);
-      o << b;
-    }
-    o << "\n";
-  }
-  o << "| **mean** | |";
-  for (auto& r : results) {
-    double m = 0;
-    for (auto& s : r.scores) m += s.score();
-    std::snprintf(b, sizeof b, " **%.3f** |", m / std::max<size_t>(1, r.scores.size()));
-    o << b;
-  }
-  o << "\n";
-  return o.str();
-}
-
-void writeRobustness(const std::string& dir, const std::vector<RobustnessResult>& results,
-                     const RobustnessConfig& c, const std::string& base_scenario) {
-  io::ensureDirectory(dir);
-  // Scores, long format: one row per category and controller.
-  std::ostringstream csv;
-  csv << "category,controller,successes,trials,score\n";
-  for (auto& r : results)
-    for (auto& s : r.scores)
-      csv << s.category << "," << r.controller << "," << s.successes << "," << s.trials << ","
-          << io::formatDouble(s.score()) << "\n";
-  io::writeFileAtomic(io::joinPath(dir, "robustness.csv"), csv.str());
-
-  std::ostringstream lv;
-  lv << "controller,category,parameter,level,value,unit,survived,balance_time\n";
-  for (auto& r : results)
-    for (auto& t : r.trials)
-      lv << r.controller << "," << t.category << "," << t.parameter << "," << t.level << ","
-         << io::formatDouble(t.value) << "," << t.unit << "," << (t.survived ? 1 : 0) << ","
-         << io::formatDouble(t.balance_time) << "\n";
-  io::writeFileAtomic(io::joinPath(dir, "robustness_levels.csv"), lv.str());
-
-  std::string md = "# Robustness benchmark\n\nBase scenario " + base_scenario + "; " +
-                   std::to_string(c.levels) +
-                   " levels per category (model: per parameter); score = share of runs that stayed "
-                   "inside the failure bounds.\n\n" +
-                   robustnessMarkdown(results, c);
-  for (auto& r : results)
-    if (!r.skipped_parameters.empty()) {
-      md += "\n" + r.controller + ": model parameters that are 0 in the model and were not varied: ";
-      for (size_t i = 0; i < r.skipped_parameters.size(); ++i)
-        md += (i ? ", " : "") + r.skipped_parameters[i];
-      md += "\n";
-      break;
-    }
-  io::writeFileAtomic(io::joinPath(dir, "robustness.md"), md);
-
-  io::Json j = io::Json::object();
-  j.set("base_scenario", base_scenario);
-  j.set("levels", c.levels);
-  io::Json ctls = io::Json::object();
-  for (auto& r : results) {
-    io::Json s = io::Json::object();
-    double mean = 0;
-    for (auto& sc : r.scores) {
-      s.set(sc.category, sc.score());
-      mean += sc.score();
-    }
-    s.set("mean", mean / std::max<size_t>(1, r.scores.size()));
-    ctls.set(r.controller, s);
-  }
-  j.set("scores", ctls);
-  io::writeFileAtomic(io::joinPath(dir, "robustness.json"), j.dump(2) + "\n");
-
-  // Pictures: score bars, and survival share per level for each category.
-  std::vector<std::string> cats;
-  for (auto& k : kCategories) cats.push_back(k.name);
-  std::vector<report::BarSeries> bars;
-  for (auto& r : results) {
-    report::BarSeries b;
-    b.label = r.controller;
-    for (auto& s : r.scores) b.values.push_back(s.score());
-    bars.push_back(b);
-  }
-  io::writeFileAtomic(io::joinPath(dir, "robustness.svg"),
-                      report::barChartSvg("Robustness score per category (share of successful runs)", cats,
-                                          bars, "score [share of runs]", 1.0));
-  std::vector<report::SvgPlot> panels;
-  for (size_t k = 0; k < robustnessCategories().size(); ++k) {
-    const CategoryInfo& info = kCategories[k];
-    report::SvgPlot p(info.title, std::string("level [") + info.unit + "]", "share survived");
-    p.size(720, 230).yRange(-0.05, 1.05);
-    for (auto& r : results) {
-      std::map<int, std::pair<double, int>> by_level;  // level → (sum survived, count)
-      std::map<int, double> value;
-      for (auto& t : r.trials)
-        if (t.category == info.name) {
-          by_level[t.level].first += t.survived;
-          by_level[t.level].second += 1;
-          value[t.level] = t.value;
-        }
-      report::Series s;
-      s.label = r.controller;
-      for (auto& [lvl, sc] : by_level) {
-        s.x.push_back(value[lvl]);
-        s.y.push_back(sc.first / sc.second);
-      }
-      // Line and dots at the measured levels, in the controller's own colour.
-      static const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e"};
-      s.color = colors[(&r - results.data()) % 4];
-      report::Series dots = s;
-      dots.label.clear();
-      dots.markers = true;
-      dots.width = 2.0;
-      p.add(s).add(dots);
-    }
-    panels.push_back(p);
-  }
-  report::writeStack(io::joinPath(dir, "robustness_levels.svg"), panels,
-                     "Survival per disturbance level (model: share of parameters)");
 }
 
 }  // namespace biped::scenario

@@ -8,16 +8,11 @@
 #include "biped/io/error.h"
 #include "io/yaml_fields.h"
 #include "biped/model/model_yaml.h"
+#include "model/phase_yaml.h"
 
 namespace biped::scenario {
 
 namespace {
-
-RampProfile parseProfile(const std::string& s) {
-  if (s == "linear") return RampProfile::kLinear;
-  if (s == "minimum_jerk") return RampProfile::kMinimumJerk;
-  return RampProfile::kSmoothstep;
-}
 
 std::array<double, 4> four(io::FieldReader& r, const std::string& key, std::array<double, 4> fallback) {
   const std::vector<double> v = r.numbers(key, std::vector<double>(fallback.begin(), fallback.end()));
@@ -44,26 +39,11 @@ PhaseSpec readPhase(io::FieldReader p) {
   s.step_length = p.positive("step_length", 0.3);
   if (p.has("mass")) s.constant_mass = p.positive("mass", 1.0);
   else p.number("mass", 0.0);  // registers the key for suggestions
-  double last_end = -1e300;
-  bool in_single = s.start_in_single;
   std::vector<io::FieldReader> list = p.children("transitions", true);
   p.finish();
   if (s.kind != PhaseSpec::Kind::kConstant && s.constant_mass)
     p.fail("mass", "only a constant schedule takes a mass");
-  for (auto& t : list) {
-    PhaseTransition tr;
-    tr.start = t.number("start", std::nullopt, 0.0);
-    tr.duration = t.number("duration", 0.5, 0.0);
-    tr.to_single = t.choice("to", {"single", "double"}) == "single";
-    t.finish();
-    if (tr.start < last_end) t.fail("start", "transition starts before the previous one ends");
-    if (tr.to_single == in_single)
-      t.fail("to", std::string("the leg is already in ") + (in_single ? "single" : "double") +
-                       " support here (phases must alternate)");
-    in_single = tr.to_single;
-    last_end = tr.start + tr.duration;
-    s.transitions.push_back(tr);
-  }
+  s.transitions = readTransitions(list, s.start_in_single);
   if (s.kind == PhaseSpec::Kind::kTime && s.transitions.empty())
     p.fail("transitions", "a time schedule needs at least one transition");
   if (s.kind != PhaseSpec::Kind::kTime && !s.transitions.empty())
@@ -152,10 +132,10 @@ BipedModel ScenarioSpec::plantModel(const BipedModel& nominal) const {
     if (!v) throw InputError(mm.where + ": no model field '" + mm.field + "'");
     *v = mm.is_scale ? *v * mm.amount : mm.amount;
   }
-  // Re-validate through the model reader, so a mismatch cannot build a plant the
-  // model file would have refused (negative mass, com outside the link, ...).
+  // Validate, so a mismatch cannot build a plant the model file would have refused.
   try {
-    return parseModel(modelToYaml(m), "plant model");
+    m.validate("plant model");
+    return m;
   } catch (const InputError& e) {
     std::string list;
     for (const auto& mm : mismatch) list += (list.empty() ? "" : ", ") + mm.field;
@@ -201,17 +181,43 @@ static ScenarioSpec scenarioFromYaml(const YAML::Node& root, const std::string& 
   z.finish();
 
   io::FieldReader f = r.child("failure", true);
-  s.fail_theta1 = f.positive("theta1", 0.209);
-  s.fail_theta2 = f.positive("theta2", 0.1046);
+  s.bounds.theta1 = f.positive("theta1", FailureBounds{}.theta1);
+  s.bounds.theta2 = f.positive("theta2", FailureBounds{}.theta2);
   f.finish();
   r.finish();
 
-  for (const auto& p : s.pushes)
-    if (p.time >= s.duration)
-      throw InputError(p.where + ": push at " + io::formatDouble(p.time) +
-                       " s starts after the scenario ends (duration " +
-                       io::formatDouble(s.duration) + " s)");
+  s.validate();
   return s;
+}
+
+void ScenarioSpec::validate() const {
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw InputError(source + ": key '" + key + "': " + what);
+  };
+  if (!(duration > 0) || !std::isfinite(duration)) fail("duration", "must be > 0 s");
+  if (dt && !(*dt > 0)) fail("dt", "must be > 0 s");
+  for (double v : initial)
+    if (!std::isfinite(v)) fail("initial", "must be finite");
+  for (const auto& p : pushes) {
+    if (!(p.duration > 0)) throw InputError(p.where + ": push duration must be > 0 s");
+    if (!(p.time >= 0)) throw InputError(p.where + ": push time must be >= 0 s");
+    if (p.time >= duration)
+      throw InputError(p.where + ": push at " + io::formatDouble(p.time) +
+                       " s starts after the scenario ends (duration " + io::formatDouble(duration) + " s)");
+  }
+  for (double sg : sensor_noise.sigma)
+    if (!(sg >= 0)) fail("sensor_noise", "sigma must be >= 0");
+  if (!(actuation.delay >= 0)) fail("actuation.delay", "must be >= 0 s");
+  if (actuation.delay_steps < 0) fail("actuation.delay_steps", "must be >= 0");
+  if (!(actuation.lag >= 0)) fail("actuation.lag", "must be >= 0 s");
+  if (!(actuation.torque_noise >= 0)) fail("actuation.torque_noise", "must be >= 0 N m");
+  for (double w : randomize.initial)
+    if (!(w >= 0)) fail("randomize.initial", "half-widths must be >= 0");
+  if (!(randomize.push_time >= 0)) fail("randomize.push_time", "must be >= 0 s");
+  if (!(bounds.theta1 > 0 && bounds.theta2 > 0)) fail("failure", "bounds must be > 0 rad");
+  BipedModel probe;
+  for (const auto& m : mismatch)
+    if (!findField(probe, m.field)) throw InputError(m.where + ": no model field '" + m.field + "'");
 }
 
 ScenarioSpec parseScenario(const std::string& text, const std::string& source,

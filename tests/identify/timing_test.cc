@@ -10,7 +10,7 @@
 #include "biped/identify/recorder.h"
 #include "biped/identify/torque_signal.h"
 #include "biped/io/error.h"
-#include "biped/io/rng.h"
+#include "biped/io/random.h"
 #include "biped/model/model_yaml.h"
 
 namespace biped::identify {

@@ -72,7 +72,7 @@ failure: {theta1: 0.3, theta2: 0.2}
   ASSERT_EQ(s.mismatch.size(), 2u);
   EXPECT_TRUE(s.mismatch[0].is_scale);
   EXPECT_FALSE(s.mismatch[1].is_scale);
-  EXPECT_DOUBLE_EQ(s.fail_theta1, 0.3);
+  EXPECT_DOUBLE_EQ(s.bounds.theta1, 0.3);
 }
 
 TEST(ScenarioSpec, UnknownKeysAreRefusedWithASuggestionAndTheLine) {
@@ -135,6 +135,21 @@ TEST(ScenarioSpec, AMismatchThatMakesAnInvalidPlantNamesTheScenarioLine) {
     EXPECT_NE(msg.find("m.yaml:3"), std::string::npos) << msg;
     EXPECT_NE(msg.find("trunk.mass"), std::string::npos) << msg;
   }
+}
+
+TEST(ScenarioSpec, ASpecChangedInCodeIsValidatedByTheRunnerToo) {
+  ScenarioSpec s = parseScenario("name: t\nduration: 1.0\nphase: {schedule: constant}\n", "t.yaml");
+  EXPECT_NO_THROW(s.validate());
+  s.actuation.lag = -0.01;
+  try {
+    s.validate();
+    FAIL() << "accepted a negative lag";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "t.yaml: key 'actuation.lag': must be >= 0 s");
+  }
+  s.actuation.lag = 0;
+  s.bounds.theta2 = 0;
+  EXPECT_THROW(s.validate(), InputError);
 }
 
 TEST(ScenarioSpec, SetOverridesApply) {

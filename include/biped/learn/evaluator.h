@@ -28,6 +28,11 @@ struct EvalSpec {
   double trunk_mass = 0.0;  // kg held constant; 0: the model's own schedule
   int threads = 1;
   uint64_t purpose = 2;     // random stream purpose (learn/rng.h); checks use their own
+  // Called with (episodes finished so far, episodes), from any worker thread
+  // (progress display); empty: none.
+  std::function<void(long, long)> on_episode;
+  // Throws InputError naming the field out of range.
+  void validate() const;
 };
 
 struct EpisodeOutcome {
@@ -50,9 +55,8 @@ struct EvalResult {
   std::vector<EpisodeOutcome> outcomes;
 };
 
-using ControllerFactory = std::function<std::unique_ptr<Controller>()>;
-
-EvalResult evaluateController(const BipedModel& model, const ControllerFactory& make,
+// Runs spec.episodes episodes, each worker thread on its own clone of `prototype`.
+EvalResult evaluateController(const BipedModel& model, const Controller& prototype,
                               const EvalSpec& spec);
 
 // Re-runs episode `index` of `spec` and returns its trajectory (up to and including

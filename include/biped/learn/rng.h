@@ -1,9 +1,7 @@
 #pragma once
-// The random stream purposes of training and evaluation; the generator itself is
-// biped::Rng (io/rng.h), shared with the synthetic logs of identify/.
-#include <cstdint>
-
-#include "biped/io/rng.h"
+// The random streams of training and evaluation: the project's deterministic Rng
+// (io/random.h) and the purposes learn/ draws for.
+#include "biped/io/random.h"
 
 namespace biped::learn {
 

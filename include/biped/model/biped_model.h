@@ -28,7 +28,9 @@ struct JointParams {
   double coulomb_velocity = 0.01; // rad/s, tanh smoothing width of the Coulomb term
   double armature = 0.0;          // kg m^2
   double torque_limit = 0.0;      // N m; 0 = unactuated
-  double delay = 0.0;             // s, actuation delay: the torque acting at t is the command at t − delay
+  // s, actuation delay: the torque acting at t is the command at t − delay. Plants
+  // simulate delay >= 0 (plant/actuator.h); identification may report a negative one.
+  double delay = 0.0;
 };
 
 // How the trunk mass carried by the stance leg changes (paper §III: 4 kg in double
@@ -67,6 +69,10 @@ struct BipedModel {
 
   // The mass of the trunk at t = 0 under the schedule (trunk.mass when constant).
   double initialTrunkMass() const;
+  // Throws InputError "SOURCE: key 'ankle.damping': ..." on the first field out of its
+  // physical range (what the model file refuses), so models built or changed in code
+  // (mismatch, randomization, identification) meet the same rules as files.
+  void validate(const std::string& source = "model") const;
 };
 
 // Visits every numeric field by its dotted YAML path ("ankle.stiffness", ...), the

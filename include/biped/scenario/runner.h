@@ -13,7 +13,6 @@
 
 #include "biped/control/controller.h"
 #include "biped/control/trajectory.h"
-#include "biped/io/json.h"
 #include "biped/plant/plant.h"
 #include "biped/scenario/scenario_spec.h"
 
@@ -22,6 +21,9 @@ namespace biped::scenario {
 struct RunOptions {
   std::string plant_kind = "simbody";
   PlantOptions plant_options;
+  // Batches and the robustness benchmark call this with (runs finished so far, runs),
+  // from any worker thread (progress display); empty: none.
+  std::function<void(long, long)> on_run;
 };
 
 // What every scenario table reports (control/metrics.h definitions).
@@ -35,7 +37,7 @@ struct RunMetrics {
   std::string failure;                    // "" | "theta1" | "theta2" | "simulation: ..."
   double peak_theta1 = 0.0, peak_theta2 = 0.0;  // rad, max |θ|
   double rms_theta1 = 0.0, rms_theta2 = 0.0;    // rad
-  double limit_cycle_theta1 = 0.0, limit_cycle_theta2 = 0.0;  // rad, last half of the run
+  double limit_cycle_theta1 = 0.0, limit_cycle_theta2 = 0.0;  // rad, last half; NaN if it fell
   double control_effort_rms = 0.0;  // N m, RMS of the applied |τ| over the run
   double peak_torque = 0.0;         // N m, max applied |τ1|, |τ2|
 };
@@ -54,25 +56,17 @@ RunResult runScenario(const ScenarioSpec& spec, const BipedModel& controller_mod
                       const BipedModel& plant_model, Controller& controller, uint64_t seed,
                       bool randomize, const RunOptions& options = {});
 
-using ControllerFactory = std::function<std::unique_ptr<Controller>()>;
-
 // Calls job(i, controller) for i in [0, n) on up to `threads` threads, each with its
-// own controller from `factory`; rethrows the first exception after all threads end.
-void parallelRuns(int n, int threads, const ControllerFactory& factory,
+// own clone of `prototype`; rethrows the first exception after all threads end.
+void parallelRuns(int n, int threads, const Controller& prototype,
                   const std::function<void(int, Controller&)>& job);
 
 // `runs` randomized runs; run i uses runSeed(seed, i). Keeps the trajectory of run 0
 // only (the others' are emptied to save memory).
 std::vector<RunResult> runBatch(const ScenarioSpec& spec, const BipedModel& controller_model,
-                                const BipedModel& plant_model, const ControllerFactory& factory,
+                                const BipedModel& plant_model, const Controller& prototype,
                                 int runs, uint64_t seed, int threads, const RunOptions& options = {});
 
 uint64_t runSeed(uint64_t seed, uint64_t index);
-
-// Metrics of one run as JSON (SPEC: "survived" first).
-io::Json metricsJson(const RunMetrics& m);
-// A batch: run 0's metrics at the top level (it is trajectory.csv), then "runs",
-// "survival_rate", means, and one compact row per run.
-io::Json batchJson(const std::vector<RunResult>& runs, uint64_t seed);
 
 }  // namespace biped::scenario

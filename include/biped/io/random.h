@@ -1,11 +1,9 @@
 #pragma once
-// Deterministic random numbers for everything that must give the same bytes with every
-// toolchain (training, evaluation, synthetic logs): every draw comes from a stream
-// derived from (seed, purpose, index) by hashing, so a draw does not depend on what ran
-// before it: a resumed run, a run on another thread, or a run with a different number
-// of threads draws the same numbers. SplitMix64 with our own bit-to-double conversion
-// and normal draws (no std:: distributions, whose output differs between standard
-// libraries).
+// Deterministic random numbers for everything that must give the same bytes on any
+// standard library: SplitMix64 with our own bit-to-double conversion and our own
+// normal draw (no std:: distributions, whose output differs between libraries).
+// Streams are derived from (seed, purpose, index) by hashing, so a draw does not
+// depend on what ran before it (resumed runs, other threads, other thread counts).
 #include <cmath>
 #include <cstdint>
 
@@ -31,21 +29,35 @@ class Rng {
   uint32_t below(uint32_t n) {
     return static_cast<uint32_t>(((next() >> 32) * static_cast<uint64_t>(n)) >> 32);
   }
-  // Standard normal (Box–Muller on two uniforms; one draw per call).
+  // Standard normal (Marsaglia's polar method; both values of a pair are used).
   double normal() {
-    const double u1 = 1.0 - uniform();  // (0, 1]
-    const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    double u, v, s;
+    do {
+      u = 2.0 * uniform() - 1.0;
+      v = 2.0 * uniform() - 1.0;
+      s = u * u + v * v;
+    } while (s >= 1.0 || s == 0.0);
+    const double f = std::sqrt(-2.0 * std::log(s) / s);
+    spare_ = v * f;
+    has_spare_ = true;
+    return u * f;
   }
   uint64_t state() const { return s_; }
 
- private:
   static uint64_t mix(uint64_t z) {
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
     return z ^ (z >> 31);
   }
+
+ private:
   uint64_t s_;
+  double spare_ = 0.0;
+  bool has_spare_ = false;
 };
 
 }  // namespace biped
