@@ -1,6 +1,6 @@
 #!/bin/bash
 # Regenerates the example logs and fitted results in calibration/ with the commands of
-# README.md, "Identifying joint parameters". Usage: calibration/reproduce.sh (from anywhere; needs build/biped).
+# docs/identify.md. Usage: calibration/reproduce.sh (from anywhere; needs build/biped).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${BIPED:-build/biped}
@@ -9,8 +9,8 @@ C=calibration
 FIT=ankle.stiffness,ankle.damping,knee.damping
 REC="$B record --model models/paper_biped.yaml --set ankle.stiffness=2.5 --set ankle.damping=0.15 --set knee.damping=0.03 --duration 30 --rate 200 --excitation chirp --noise 0.002 --seed 1"
 
-# 1. Synthetic logs of the issue: 30 s, 200 Hz, 0.002 rad; with rates, positions only,
-#    and with 1 % glitched rows.
+# 1. The three 30 s cases: 200 Hz, 0.002 rad; with rates, positions only, and with 1 %
+#    glitched rows.
 $REC --out $C/paper_k2.5_seed1.csv
 cut -d, -f1-3,6-8 $C/paper_k2.5_seed1.csv > $C/paper_k2.5_seed1_positions.csv
 $REC --outliers 0.01 --out $C/paper_k2.5_seed1_outliers.csv
@@ -19,14 +19,8 @@ for log in paper_k2.5_seed1 paper_k2.5_seed1_positions paper_k2.5_seed1_outliers
      --out $C/${log}_calibrated.yaml --report $C/${log}_report
 done
 
-# 2. Real hardware: DFKI double pendulum C.1. Friction of both joints fitted on one log,
-#    the other two held out, scored beside their own model_2.0 by the same code.
+# 2. Real hardware: DFKI double pendulum C.1, the fixed procedure on two logs
+#    (settings by cross-validation inside them), 143704 held out.
 if [ -d "$D" ]; then
-  $B identify --model models/dfki_c1.yaml --columns $C/dfki_c1_columns.yaml \
-     --log $D/c1_sysid_20230629-143339.csv \
-     --validate $D/c1_sysid_20230629-143524.csv --validate $D/c1_sysid_20230629-143704.csv \
-     --compare models/dfki_c1_model2.yaml \
-     --fit ankle.damping,ankle.coulomb,knee.damping,knee.coulomb --method equation \
-     --window 0.05 --filter 0.15 \
-     --out $C/dfki_c1_calibrated.yaml --report $C/dfki_c1_report
+  $C/dfki_procedure.sh $D/c1_sysid_20230629-143339.csv $D/c1_sysid_20230629-143524.csv $C/dfki_c1
 fi
