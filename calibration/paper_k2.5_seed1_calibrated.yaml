@@ -1,4 +1,4 @@
-# calibrated by biped identify (method both) from calibration/paper_k2.5_seed1.csv; prior models/paper_biped.yaml
+# calibrated by biped identify (method both, fit ankle.stiffness,ankle.damping,knee.damping) from calibration/paper_k2.5_seed1.csv; prior models/paper_biped.yaml
 gravity: 9.81        # m/s^2
 control_dt: 0.02     # s, default control period
 shank:                 # link 1, ankle to knee
@@ -12,15 +12,15 @@ trunk:                 # link 2, knee to the body mass
   com: 0.2        # m from the lower joint
   inertia: 0    # kg m^2 about the centre of mass
 ankle:                 # joint 1, angle theta1
-  stiffness: 2.5023469039192445   # N m/rad
-  damping: 0.15027997641014507     # N m s/rad
+  stiffness: 2.495284825411935   # N m/rad
+  damping: 0.1493777802438067     # N m s/rad
   coulomb: 0     # N m
   coulomb_velocity: 0.01  # rad/s, tanh smoothing
   armature: 0    # kg m^2
   torque_limit: 10  # N m, 0 = unactuated
 knee:                 # joint 2, relative angle theta2 - theta1
   stiffness: 0   # N m/rad
-  damping: 0.030305856957375237     # N m s/rad
+  damping: 0.02991926610347909     # N m s/rad
   coulomb: 0     # N m
   coulomb_velocity: 0.01  # rad/s, tanh smoothing
   armature: 0    # kg m^2

@@ -1,8 +1,6 @@
 // biped identify: fit joint (and optionally link) parameters of a model to recorded
 // logs; writes the calibrated model, and identify.json, plots and the Ceres summary
 // in the report folder (report/identify_output.h).
-#include <unistd.h>
-
 #include <cstdio>
 
 #include "biped/identify/identify.h"
@@ -11,6 +9,7 @@
 #include "biped/io/error.h"
 #include "biped/model/model_yaml.h"
 #include "cli/command.h"
+#include "cli/progress.h"
 #include "report/identify_output.h"
 
 namespace biped::cli {
@@ -94,14 +93,14 @@ void run(const Args& a) {
   std::vector<identify::PreparedLog> logs;
   for (const auto& path : a.logs)
     logs.push_back(identify::prepareLog(identify::readMotionLog(path, map), model, opt.differentiator));
-  const bool tty = ::isatty(STDERR_FILENO);
-  if (tty && opt.method != "equation")
-    opt.output.progress = [](int it, double cost) {
-      std::fprintf(stderr, "\routput error: iteration %3d, cost %.6g   ", it, cost);
-      std::fflush(stderr);
-    };
-  const identify::IdentifyResult r = identify::identify(model, logs, opt);
-  if (tty && opt.method != "equation") std::fprintf(stderr, "\r%60s\r", "");
+  // Output error's Ceres iterations on a terminal (each solve counts from 0 again).
+  identify::IdentifyResult r;
+  {
+    ProgressBar bar("output error, iterations of a solve", opt.output.max_iterations);
+    if (bar.active() && opt.method != "equation")
+      opt.output.progress = [&bar](int it, double) { bar.update(it); };
+    r = identify::identify(model, logs, opt);
+  }
   std::string header = "calibrated by biped identify (method " + opt.method + ", fit " + opt.fit + ") from";
   for (const auto& l : a.logs) header += " " + l;
   header += "; prior " + a.model.path;

@@ -9,31 +9,15 @@
 #include "biped/identify/identify.h"
 #include "biped/identify/recorder.h"
 #include "biped/model/model_yaml.h"
+#include "identify_test_util.h"
 
 namespace biped::identify {
 namespace {
 
-BipedModel paper(std::vector<std::string> sets = {}) {
-  return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml", sets);
-}
+using testing::asLog;
+using testing::paper;
 
-PreparedLog asLog(const Trajectory& tr, const BipedModel& m) {
-  MotionLog log;
-  log.source = "delayed";
-  for (size_t i = 0; i < tr.samples.size(); ++i) {
-    const Sample& s = tr.samples[i];
-    log.t.push_back(s.t);
-    log.theta1.push_back(s.x[0]);
-    log.theta2.push_back(s.x[1]);
-    log.omega1.push_back(s.x[2]);
-    log.omega2.push_back(s.x[3]);
-    log.tau1.push_back(s.tau[0]);
-    log.tau2.push_back(s.tau[1]);
-    log.trunk_mass.push_back(s.trunk_mass);
-    log.line.push_back(static_cast<int>(i) + 2);
-  }
-  return prepareLog(log, m, {});
-}
+
 
 class Delayed : public ::testing::Test {
  protected:
@@ -49,7 +33,7 @@ class Delayed : public ::testing::Test {
     const RecordResult r = record(paper({"ankle.stiffness=2.5", "ankle.damping=0.15", "knee.stiffness=1.0",
                                          "knee.damping=0.03", "ankle.delay=0.01"}),
                                   o);
-    log_ = new PreparedLog(asLog(r.measured, paper()));
+    log_ = new PreparedLog(asLog(r.measured, paper(), true));
   }
   static void TearDownTestSuite() { delete log_; }
   static PreparedLog* log_;

@@ -10,37 +10,17 @@
 #include "biped/identify/recorder.h"
 #include "biped/io/error.h"
 #include "biped/model/model_yaml.h"
+#include "identify_test_util.h"
 
 namespace biped::identify {
 namespace {
 
-BipedModel paper(std::vector<std::string> sets = {}) {
-  return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml", sets);
-}
+using testing::asLog;
+using testing::paper;
+
 const std::vector<std::string> kTruth = {"ankle.stiffness=2.5", "ankle.damping=0.15",
                                          "knee.damping=0.03"};
 
-// The recorder's trajectory as a log (the same numbers `biped record` writes).
-PreparedLog asLog(const Trajectory& tr, const BipedModel& m, bool rates,
-                  const DifferentiatorOptions& d = {}) {
-  MotionLog log;
-  log.source = "recorded";
-  for (size_t i = 0; i < tr.samples.size(); ++i) {
-    const Sample& s = tr.samples[i];
-    log.t.push_back(s.t);
-    log.theta1.push_back(s.x[0]);
-    log.theta2.push_back(s.x[1]);
-    if (rates) {
-      log.omega1.push_back(s.x[2]);
-      log.omega2.push_back(s.x[3]);
-    }
-    log.tau1.push_back(s.tau[0]);
-    log.tau2.push_back(s.tau[1]);
-    log.trunk_mass.push_back(s.trunk_mass);
-    log.line.push_back(static_cast<int>(i) + 2);
-  }
-  return prepareLog(log, m, d);
-}
 
 RecordOptions mustShowRecording(uint64_t seed) {
   RecordOptions o;

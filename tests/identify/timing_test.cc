@@ -12,13 +12,13 @@
 #include "biped/io/error.h"
 #include "biped/io/random.h"
 #include "biped/model/model_yaml.h"
+#include "identify_test_util.h"
 
 namespace biped::identify {
 namespace {
 
-BipedModel paper(std::vector<std::string> sets = {}) {
-  return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml", sets);
-}
+using testing::paper;
+
 
 // A 200 Hz controller's commands, held, read by a logger with 4-6 ms steps.
 struct Sampled {

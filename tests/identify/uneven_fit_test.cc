@@ -9,32 +9,15 @@
 #include "biped/identify/identify.h"
 #include "biped/identify/recorder.h"
 #include "biped/model/model_yaml.h"
+#include "identify_test_util.h"
 
 namespace biped::identify {
 namespace {
 
-BipedModel paper(std::vector<std::string> sets = {}) {
-  return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml", sets);
-}
+using testing::asLog;
+using testing::paper;
 
-// Positions only, read with the given timing.
-PreparedLog positionsOnly(const Trajectory& tr, const BipedModel& m, TorqueTiming timing) {
-  MotionLog log;
-  log.source = "uneven";
-  log.timing = timing;
-  log.controller_rate_hz = 200;
-  for (size_t i = 0; i < tr.samples.size(); ++i) {
-    const Sample& s = tr.samples[i];
-    log.t.push_back(s.t);
-    log.theta1.push_back(s.x[0]);
-    log.theta2.push_back(s.x[1]);
-    log.tau1.push_back(s.tau[0]);
-    log.tau2.push_back(s.tau[1]);
-    log.trunk_mass.push_back(s.trunk_mass);
-    log.line.push_back(static_cast<int>(i) + 2);
-  }
-  return prepareLog(log, m, {});
-}
+
 
 void fitAndCheck(uint64_t seed, bool control_at_rows) {
   RecordOptions o;
@@ -54,7 +37,7 @@ void fitAndCheck(uint64_t seed, bool control_at_rows) {
   IdentifyOptions io;
   io.fit = "ankle.stiffness,ankle.damping,knee.stiffness,knee.damping";
   const TorqueTiming timing = control_at_rows ? TorqueTiming::kZoh : TorqueTiming::kHeldSampled;
-  const IdentifyResult r = identify(prior, {positionsOnly(rec.measured, prior, timing)}, io);
+  const IdentifyResult r = identify(prior, {asLog(rec.measured, prior, false, {}, timing, 200)}, io);
   const double truth[4] = {2.5, 0.15, 1.0, 0.03}, tol[4] = {0.03, 0.10, 0.15, 0.15};
   ASSERT_EQ(r.estimates.size(), 4u);
   for (int i = 0; i < 4; ++i) {

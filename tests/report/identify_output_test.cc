@@ -10,33 +10,16 @@
 #include "biped/io/atomic_file.h"
 #include "biped/model/model_yaml.h"
 #include "report/identify_output.h"
+#include "../identify/identify_test_util.h"
 
 namespace biped::report {
 namespace {
 
 using namespace biped::identify;
+using identify::testing::asLog;
+using identify::testing::paper;
 
-BipedModel paper(std::vector<std::string> sets = {}) {
-  return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml", sets);
-}
 
-PreparedLog asLog(const Trajectory& tr, const BipedModel& m) {
-  MotionLog log;
-  log.source = "recorded";
-  for (size_t i = 0; i < tr.samples.size(); ++i) {
-    const Sample& s = tr.samples[i];
-    log.t.push_back(s.t);
-    log.theta1.push_back(s.x[0]);
-    log.theta2.push_back(s.x[1]);
-    log.omega1.push_back(s.x[2]);
-    log.omega2.push_back(s.x[3]);
-    log.tau1.push_back(s.tau[0]);
-    log.tau2.push_back(s.tau[1]);
-    log.trunk_mass.push_back(s.trunk_mass);
-    log.line.push_back(static_cast<int>(i) + 2);
-  }
-  return prepareLog(log, m, {});
-}
 
 TEST(IdentifyJson, WeakParameterKeepsItsIntervalAndTheCovarianceBlockIsComplete) {
   // The paper's k = 0.01 N m/rad beside 17.7 N m/rad of gravity stiffness: weakly
@@ -50,7 +33,7 @@ TEST(IdentifyJson, WeakParameterKeepsItsIntervalAndTheCovarianceBlockIsComplete)
   const RecordResult rec = record(m, o);
   IdentifyOptions io;
   io.fit = "ankle.stiffness,ankle.damping";
-  const IdentifyResult r = identify::identify(m, {asLog(rec.measured, m)}, io);
+  const IdentifyResult r = identify::identify(m, {asLog(rec.measured, m, true)}, io);
   const io::Json j = identifyJson(r);
   const io::Json& k = j["parameters"]["ankle.stiffness"];
   EXPECT_TRUE(k["weakly_determined"].boolean());
@@ -80,7 +63,7 @@ TEST(IdentifyJson, WeakParameterKeepsItsIntervalAndTheCovarianceBlockIsComplete)
 
   char tmpl[] = "/tmp/biped_identify_report_XXXXXX";
   const std::string dir = mkdtemp(tmpl);
-  writeIdentifyReport(r, {asLog(rec.measured, m)}, dir);
+  writeIdentifyReport(r, {asLog(rec.measured, m, true)}, dir);
   for (const char* f : {"identify.json", "ceres_summary.txt", "torque_fit.svg", "torque_residuals.svg",
                         "angle_fit.svg", "validation.svg"})
     EXPECT_FALSE(io::readFile(dir + "/" + f).empty()) << f;

@@ -1,0 +1,42 @@
+#pragma once
+// Shared by the identification tests: the paper model with --set-style overrides, and a
+// recorder trajectory as a prepared log (the same numbers `biped record` writes).
+#include <string>
+#include <vector>
+
+#include "biped/control/trajectory.h"
+#include "biped/identify/prepared_log.h"
+#include "biped/model/model_yaml.h"
+
+namespace biped::identify::testing {
+
+inline BipedModel paper(const std::vector<std::string>& sets = {}) {
+  return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml", sets);
+}
+
+// `rates`: keep the velocity columns; `timing`: how the torque column is read.
+inline PreparedLog asLog(const Trajectory& tr, const BipedModel& m, bool rates,
+                         const DifferentiatorOptions& d = {}, TorqueTiming timing = TorqueTiming::kZoh,
+                         double controller_rate_hz = 0.0) {
+  MotionLog log;
+  log.source = "recorded";
+  log.timing = timing;
+  log.controller_rate_hz = controller_rate_hz;
+  for (size_t i = 0; i < tr.samples.size(); ++i) {
+    const Sample& s = tr.samples[i];
+    log.t.push_back(s.t);
+    log.theta1.push_back(s.x[0]);
+    log.theta2.push_back(s.x[1]);
+    if (rates) {
+      log.omega1.push_back(s.x[2]);
+      log.omega2.push_back(s.x[3]);
+    }
+    log.tau1.push_back(s.tau[0]);
+    log.tau2.push_back(s.tau[1]);
+    log.trunk_mass.push_back(s.trunk_mass);
+    log.line.push_back(static_cast<int>(i) + 2);
+  }
+  return prepareLog(log, m, d);
+}
+
+}  // namespace biped::identify::testing
