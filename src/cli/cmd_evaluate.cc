@@ -116,7 +116,7 @@ void setup(CLI::App& root) {
   cmd->add_option("--initial", args->initial,
                   "Initial states uniform in +-R per component, or R1,R2,R3,R4 (rad, rad/s)")
       ->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Worker threads")->capture_default_str();
+  addThreadsOption(cmd, args->threads, "Parallel episodes");
   cmd->add_option("--json", args->json, "Result JSON to write")->required();
   cmd->add_option("--plots", args->plots, "Also write phase portraits of the best episode here");
   cmd->callback([args, ctl] {

@@ -104,7 +104,7 @@ void setup(CLI::App& root) {
   cmd->add_option("--eval-episodes", args->eval_episodes, "Evaluation episodes per row and seed")
       ->capture_default_str();
   cmd->add_option("--eval-seed", args->eval_seed, "Evaluation seed")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Worker threads")->capture_default_str();
+  addThreadsOption(cmd, args->threads, "Worker threads");
   cmd->add_flag("--quick", args->quick,
                 "A few minutes: working config 40000 episodes and 1 seed, 50 evaluation episodes");
   cmd->callback([args, cmd] {

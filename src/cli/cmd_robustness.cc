@@ -114,9 +114,7 @@ void setup(CLI::App& root) {
   cmd->add_option("--levels", args->levels, "Levels per category (default 21)")->check(CLI::Range(2, 1000));
   cmd->add_flag("--quick", args->quick, "5 levels per category (for tests and a first look)");
   cmd->add_option("--out", args->out, "Write the tables and figures to this directory");
-  cmd->add_option("--threads", args->threads, "Parallel runs (results do not depend on it)")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
+  addThreadsOption(cmd, args->threads);
   cmd->callback([args] { run(*args); });
 }
 

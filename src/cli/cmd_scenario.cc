@@ -121,9 +121,7 @@ void setup(CLI::App& root) {
   cmd->add_option("--runs", args->runs,
                   "Repeat N times with randomized initial state, noise and push timing");
   cmd->add_option("--seed", args->seed, "Seed of the noise and randomization")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Parallel runs (results do not depend on it)")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
+  addThreadsOption(cmd, args->threads);
   cmd->callback([args] { run(*args); });
 }
 

@@ -95,6 +95,12 @@ std::map<std::string, std::vector<std::string>> routeSets(const std::vector<std:
   return out;
 }
 
+void addThreadsOption(CLI::App* cmd, int& threads, const std::string& what) {
+  cmd->add_option("--threads", threads, what + " (results do not depend on it)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+}
+
 State4 parseState(const std::string& text, const std::string& option) {
   std::vector<double> v;
   std::stringstream ss(text);

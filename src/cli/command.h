@@ -66,6 +66,9 @@ std::map<std::string, std::vector<std::string>> routeSets(const std::vector<std:
                                                           const std::vector<std::string>& prefixes,
                                                           const std::string& fallback = "model");
 
+// --threads N (1..64): worker threads of a batch; results do not depend on it.
+void addThreadsOption(CLI::App* cmd, int& threads, const std::string& what = "Parallel runs");
+
 // "a,b,c,d" → 4 numbers; throws InputError naming the option.
 State4 parseState(const std::string& text, const std::string& option);
 
