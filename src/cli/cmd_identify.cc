@@ -28,6 +28,7 @@ struct Args {
   std::string score = "both";
   std::string settings = "given";
   std::vector<std::string> fit_candidates;
+  std::string oe_covariance = "sandwich";  // output error's covariance (OutputErrorOptions::sandwich)
   identify::IdentifyOptions opt;
 };
 
@@ -86,6 +87,8 @@ io::Json chooseSettings(const Args& a, const BipedModel& model, const identify::
 void run(const Args& a) {
   a.opt.validate();  // a bad --fit fails before any log is read
   const BipedModel model = a.model.load();
+  // A bad --prior-sigma entry fails before any log is read.
+  identify::ParameterSet::parse(a.opt.fit).setPriors(a.opt.prior_sigma, model);
   const identify::ColumnMap map = columnMap(a);
   identify::IdentifyOptions opt = a.opt;
   io::Json settings = io::Json::object();
@@ -185,6 +188,14 @@ void setup(CLI::App& root) {
                   "Comma-separated model fields to fit: {ankle,knee}.{stiffness,damping,coulomb,"
                   "armature,delay}, {shank,trunk}.{mass,com,inertia}")
       ->capture_default_str();
+  cmd->add_option("--prior-sigma", o.prior_sigma,
+                  "Gaussian priors centred on the model's values: PATH=REL,... or links=REL (every fitted "
+                  "{shank,trunk}.{mass,com,inertia}), REL the prior's sigma relative to the model's value");
+  cmd->add_option("--oe-covariance", args->oe_covariance,
+                  "Output error's covariance: sandwich (segment clusters, 0.2 s correlated) or plain "
+                  "(white residuals)")
+      ->check(CLI::IsMember({"sandwich", "plain"}))
+      ->capture_default_str();
   cmd->add_option("--method", o.method,
                   "equation (inverse dynamics on smoothed derivatives), output (multiple shooting "
                   "through the twin), or both (output error from the equation-error fit and from the prior)")
@@ -216,11 +227,14 @@ void setup(CLI::App& root) {
   cmd->add_option("--substep", o.output.max_substep_s, "Output error: largest RK4 step in s")->capture_default_str();
   cmd->add_option("--huber", o.equation.huber, "Equation error: Huber width in residual sigmas")
       ->capture_default_str();
+  cmd->add_flag("--no-delay-grid", [args](std::int64_t) { args->opt.delay_grid = false; },
+                "Fitted delays: no output-error start from the delay grid (0..20 ms)");
   cmd->add_flag("--no-validation", [args](std::int64_t) { args->opt.validate_model = false; },
                 "Skip the residual tests after the fit");
   cmd->add_flag("--verbose", o.equation.verbose, "Print the Ceres iterations");
   cmd->callback([args] {
     args->opt.output.verbose = args->opt.equation.verbose;
+    args->opt.output.sandwich = args->oe_covariance == "sandwich";
     run(*args);
   });
 }

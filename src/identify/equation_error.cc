@@ -228,6 +228,14 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
 
   double sigma[2] = {scale[0], scale[1]};
   std::vector<std::unique_ptr<RawResiduals>> raws;
+  // Gaussian priors (--prior-sigma) centred on the model's values; their weight is
+  // raised below to the sandwich's inflation, so data whose residuals correlate do not
+  // outweigh the prior by the count of their residuals alone.
+  const std::vector<double> centre = ps.values(model);
+  std::vector<double> prior_sigma;
+  for (const auto& q : ps.params()) prior_sigma.push_back(q.prior_sigma);
+  double prior_weight = 1.0;
+  std::vector<std::pair<ceres::ResidualBlockId, double>> prior_blocks;
   auto build = [&](bool robust, ceres::Problem& problem,
                    std::vector<std::vector<ceres::ResidualBlockId>>& ordered, size_t& nres) {
     ordered.clear();
@@ -251,6 +259,8 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
         res.samples += outs.size();
       }
     }
+    prior_blocks = addGaussianPriors(problem, x.data(), static_cast<int>(p), centre, prior_sigma, &prior_weight);
+    nres += prior_blocks.size();
     if (nres <= p)
       throw InputError("equation error: " + std::to_string(nres) + " residuals for " +
                        std::to_string(p) + " parameters (logs too short for the differentiator and filter windows?)");
@@ -297,11 +307,7 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
   std::vector<std::vector<ceres::ResidualBlockId>> ordered;
   size_t nres = 0;
   build(true, problem, ordered, nres);
-  const ceres::Solver::Summary summary = solve(true, problem);
-  res.converged = summary.termination_type == ceres::CONVERGENCE;
-  res.cost = summary.final_cost;
-  res.values = x;
-  res.residuals = nres;
+  ceres::Solver::Summary summary = solve(true, problem);
 
   // Neighbouring residuals share most of their differentiator and filter windows.
   UncertaintyOptions uo;
@@ -322,7 +328,21 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
     lower.push_back(q.lower);
     upper.push_back(q.upper);
   }
+  uo.prior_blocks = prior_blocks;
   res.uncertainty = computeUncertainty(problem, x.data(), paths, lower, upper, summary.final_cost, nres, p, uo);
+  if (!prior_blocks.empty() && res.uncertainty.sandwich && res.uncertainty.inflation > 1.0) {
+    // The magnitude adjustment (uncertainty.h): the prior weighted by the inflation,
+    // solved again, and its residuals' variance in the sandwich that weight.
+    prior_weight = std::min(res.uncertainty.inflation, 1e4);
+    for (auto& b : uo.prior_blocks) b.second = prior_weight;
+    summary = solve(true, problem);
+    res.uncertainty = computeUncertainty(problem, x.data(), paths, lower, upper, summary.final_cost, nres, p, uo);
+  }
+  markPriors(res.uncertainty, prior_sigma);
+  res.converged = summary.termination_type == ceres::CONVERGENCE;
+  res.cost = summary.final_cost;
+  res.values = x;
+  res.residuals = nres;
 
   BipedModel fitted = model;
   ps.apply(fitted, x);

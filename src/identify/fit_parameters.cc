@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include "biped/io/error.h"
@@ -108,6 +109,62 @@ std::vector<double> ParameterSet::values(const BipedModel& m) const {
 
 void ParameterSet::apply(BipedModel& m, const std::vector<double>& v) const {
   for (size_t i = 0; i < params_.size(); ++i) *findField(m, params_[i].path) = v[i];
+}
+
+namespace {
+bool isLinkTerm(Target t) {
+  return t == Target::kShankMass || t == Target::kShankCom || t == Target::kShankInertia ||
+         t == Target::kTrunkMass || t == Target::kTrunkCom || t == Target::kTrunkInertia;
+}
+}  // namespace
+
+void ParameterSet::setPriors(const std::string& spec, const BipedModel& m) {
+  for (auto& p : params_) p.prior_sigma = 0.0;
+  std::stringstream ss(spec);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    if (item.empty()) continue;
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos)
+      throw InputError("--prior-sigma '" + item + "': expected PATH=REL or links=REL");
+    const std::string key = item.substr(0, eq), num = item.substr(eq + 1);
+    char* end = nullptr;
+    const double rel = std::strtod(num.c_str(), &end);
+    if (num.empty() || *end != '\0' || !(rel > 0) || !std::isfinite(rel))
+      throw InputError("--prior-sigma '" + item + "': the relative sigma must be a number > 0");
+    const bool group = key == "links";
+    if (!group && std::none_of(table().begin(), table().end(), [&](const Entry& e) { return key == e.path; }))
+      throw InputError("--prior-sigma '" + item + "': '" + key + "' is not a fittable parameter (or 'links')");
+    for (auto& p : params_) {
+      if (!(group ? isLinkTerm(p.target) : p.path == key)) continue;
+      const double v = fieldValue(m, p.path);
+      if (!(std::fabs(v) > 0))
+        throw InputError("--prior-sigma '" + item + "': the model's " + p.path +
+                         " is 0, so a sigma relative to it is 0; leave it without a prior");
+      p.prior_sigma = rel * std::fabs(v);
+    }
+  }
+}
+
+bool ParameterSet::hasPriors() const {
+  return std::any_of(params_.begin(), params_.end(), [](const FitParameter& p) { return p.prior_sigma > 0; });
+}
+
+ParameterSet ParameterSet::without(const std::vector<int>& drop) const {
+  ParameterSet out;
+  for (size_t i = 0; i < params_.size(); ++i)
+    if (std::find(drop.begin(), drop.end(), static_cast<int>(i)) == drop.end()) out.params_.push_back(params_[i]);
+  return out;
+}
+
+std::vector<int> ParameterSet::delayIndices() const {
+  std::vector<int> d;
+  for (size_t i = 0; i < params_.size(); ++i)
+    if (params_[i].target == Target::kAnkleDelay || params_[i].target == Target::kKneeDelay)
+      d.push_back(static_cast<int>(i));
+  return d;
 }
 
 }  // namespace biped::identify

@@ -29,6 +29,11 @@ std::string logNote(const PreparedLog& L) {
   return n;
 }
 
+// The delay grid of IdentifyOptions::delay_grid: 0 .. kGridPoints·kGridStepS s.
+constexpr double kGridStepS = 0.0025;
+constexpr int kGridPoints = 8;
+constexpr int kGridIterations = 10;
+
 }  // namespace
 
 void IdentifyOptions::validate() const {
@@ -48,6 +53,7 @@ IdentifyResult identify(const BipedModel& model, const std::vector<PreparedLog>&
   r.prior = model;
   r.output_options = o.output;
   r.params = ParameterSet::parse(o.fit);
+  r.params.setPriors(o.prior_sigma, model);
   r.prior_values = r.params.values(model);
   if (r.params.fitsTrunkMass())
     for (const auto& L : logs)
@@ -81,6 +87,26 @@ IdentifyResult identify(const BipedModel& model, const std::vector<PreparedLog>&
     }
     if (o.method == "equation") return;
     starts.emplace_back("prior", prior);
+    const std::vector<int> delays = ps.delayIndices();
+    if (o.delay_grid && !delays.empty()) {
+      // Short solves (no re-weighting: every cost on the same noise levels), the one
+      // that ends lowest continued as a start of its own.
+      OutputErrorOptions go = o.output;
+      go.max_iterations = kGridIterations;
+      go.reweight_passes = 0;
+      go.uncertainty = false;
+      go.progress = nullptr;
+      double best = INFINITY, best_d = 0;
+      std::vector<double> best_x;
+      for (int k = 0; k <= kGridPoints; ++k) {
+        const double d = kGridStepS * k;
+        std::vector<double> x0 = prior;
+        for (int i : delays) x0[static_cast<size_t>(i)] = d;
+        const FitResult f = fitOutputError(model, ps, logs, ps.clamp(x0), go);
+        if (f.cost < best) best = f.cost, best_d = d, best_x = f.values;
+      }
+      starts.emplace_back("delay grid (" + g(1e3 * best_d, 3) + " ms)", best_x);
+    }
     bool have = false;
     for (const auto& [from, x0] : starts) {
       FitResult f = fitOutputError(model, ps, logs, x0, o.output);
@@ -94,17 +120,16 @@ IdentifyResult identify(const BipedModel& model, const std::vector<PreparedLog>&
   std::vector<ParameterEstimate> est = r.final().uncertainty.params;
   std::vector<std::string> keep;
   std::vector<ParameterEstimate> fixed;
-  for (const auto& e : est) {
-    if (e.structural) fixed.push_back(e);
-    else keep.push_back(e.path);
+  std::vector<int> drop;
+  for (size_t i = 0; i < est.size(); ++i) {
+    if (est[i].structural) fixed.push_back(est[i]), drop.push_back(static_cast<int>(i));
+    else keep.push_back(est[i].path);
   }
   if (!fixed.empty() && !keep.empty()) {
-    std::string list;
-    for (const auto& k : keep) list += (list.empty() ? "" : ",") + k;
     std::string names;
     for (const auto& f : fixed) names += (names.empty() ? "" : ", ") + f.path;
     r.warnings.push_back("refitted without " + names + " (kept at the prior: not identifiable from these logs)");
-    fitted = ParameterSet::parse(list);
+    fitted = r.params.without(drop);  // the priors kept
     run(fitted);
     est = r.final().uncertainty.params;
   }

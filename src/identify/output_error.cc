@@ -360,6 +360,10 @@ std::vector<std::vector<TorqueSignal>> filledSignals(const std::vector<PreparedL
 
 }  // namespace
 
+// Residuals of neighbouring segments are taken as correlated over this span, s (the
+// sandwich's Bartlett lag: ceil(span / segment) segments).
+constexpr double kCorrelatedS = 0.2;
+
 FitResult fitOutputError(const BipedModel& model, const ParameterSet& ps,
                          const std::vector<PreparedLog>& logs, const std::vector<double>& initial,
                          const OutputErrorOptions& o) {
@@ -389,17 +393,31 @@ FitResult fitOutputError(const BipedModel& model, const ParameterSet& ps,
   ceres::Problem problem;
   ceres::ParameterBlockOrdering* ordering = new ceres::ParameterBlockOrdering;
   size_t active = 0;
+  // Priors: the unseen commands' and the parameters' (--prior-sigma, centred on the
+  // model's values); they enter the sandwich as priors, not as data.
+  UncertaintyOptions uo;
   for (size_t i = 0; i < u.size(); ++i) {
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CommandPrior, 1, 1>(
-                                 new CommandPrior{u_prior[i], 1.0 / u_sigma[i]}),
-                             nullptr, &u[i]);
+    uo.prior_blocks.emplace_back(problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CommandPrior, 1, 1>(
+                                                              new CommandPrior{u_prior[i], 1.0 / u_sigma[i]}),
+                                                          nullptr, &u[i]),
+                                 1.0);
     ordering->AddElementToGroup(&u[i], 1);
     ++active;
   }
+  const std::vector<double> centre = ps.values(model);
+  std::vector<double> prior_sigma;
+  for (const auto& q : ps.params()) prior_sigma.push_back(q.prior_sigma);
+  const double prior_weight = 1.0;
+  for (const auto& b : addGaussianPriors(problem, x.data(), static_cast<int>(p), centre, prior_sigma, &prior_weight)) {
+    uo.prior_blocks.push_back(b);
+    ++active;
+  }
+  uo.ordered_blocks.resize(logs.size());
   for (size_t k = 0; k < segs.size(); ++k) {
     auto* f = new SegmentResidual{&segs[k], &model, &ps, o.max_substep_s, o.huber, {}};
     const double proc[4] = {o.continuity_angle, o.continuity_angle, o.continuity_rate, o.continuity_rate};
     for (int i = 0; i < 4; ++i) f->inv_proc[i] = link ? 1.0 / proc[i] : 0.0;
+    ceres::ResidualBlockId id = nullptr;
     if (!segs[k].free.empty()) {
       auto* cost = new ceres::DynamicAutoDiffCostFunction<SegmentResidual, 10>(f);
       std::vector<double*> blocks = {states[k].data(), x.data()};
@@ -414,15 +432,16 @@ FitResult fitOutputError(const BipedModel& model, const ParameterSet& ps,
         blocks.push_back(&u[fc.index]);
       }
       cost->SetNumResiduals(segs[k].residuals());
-      problem.AddResidualBlock(cost, nullptr, blocks);
+      id = problem.AddResidualBlock(cost, nullptr, blocks);
       if (segs[k].linked) active += 4;
     } else if (segs[k].linked) {
-      problem.AddResidualBlock(costFor(f, segs[k].residuals(), p, true), nullptr, states[k].data(), x.data(),
-                               states[k + 1].data());
+      id = problem.AddResidualBlock(costFor(f, segs[k].residuals(), p, true), nullptr, states[k].data(), x.data(),
+                                    states[k + 1].data());
       active += 4;
     } else {
-      problem.AddResidualBlock(costFor(f, segs[k].residuals(), p, false), nullptr, states[k].data(), x.data());
+      id = problem.AddResidualBlock(costFor(f, segs[k].residuals(), p, false), nullptr, states[k].data(), x.data());
     }
+    uo.ordered_blocks[static_cast<size_t>(segs[k].log - logs.data())].push_back(id);
     ordering->AddElementToGroup(states[k].data(), link ? 1 : 0);
     for (size_t r = segs[k].first; r < segs[k].stop(); ++r)
       if (!segs[k].log->smooth.outlier[r]) active += static_cast<size_t>(segs[k].channels);
@@ -503,9 +522,21 @@ FitResult fitOutputError(const BipedModel& model, const ParameterSet& ps,
     lower.push_back(q.lower);
     upper.push_back(q.upper);
   }
-  if (!o.fix_parameters)
+  if (!o.fix_parameters && o.uncertainty) {
+    // Each segment a cluster, neighbours within `kCorrelatedS` correlated (the model's
+    // misfit and the closed loop leave structure beyond one segment): the sandwich.
+    // Without it (--oe-covariance plain) the white-residual σ²·(JᵀJ)⁻¹, unless priors on
+    // the parameters need the posterior form (then clusters at lag 0).
+    uo.sandwich = o.sandwich;
+    uo.hac_lag = o.sandwich ? static_cast<int>(std::ceil(kCorrelatedS / o.segment_s - 1e-9)) : 0;
+    if (!o.sandwich && !ps.hasPriors()) {
+      uo.ordered_blocks.clear();
+      uo.prior_blocks.clear();
+    }
     res.uncertainty = computeUncertainty(problem, x.data(), paths, lower, upper, summary.final_cost, active,
-                                         p + 4 * segs.size() + u.size());
+                                         p + 4 * segs.size() + u.size(), uo);
+    markPriors(res.uncertainty, prior_sigma);
+  }
 
   // RMS angle error at the solution (rad), outliers left out.
   double ss = 0;

@@ -1,6 +1,9 @@
 #include "biped/identify/uncertainty.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
 #include <cmath>
 #include <cstdio>
 
@@ -25,6 +28,161 @@ void jacobianFor(ceres::Problem& problem, double* block,
   r = Eigen::Map<Eigen::VectorXd>(res.data(), static_cast<Eigen::Index>(res.size()));
 }
 
+// The sandwich H⁻¹ (f·Ω + Σ v J_pᵀJ_p) H⁻¹ of uncertainty.h over every free parameter
+// block, its block `block` (size p) returned in S; `inflation` the mean generalized
+// eigenvalue of f·Ω against the white-residual variance σ²·XᵀJ_dᵀJ_dX of the same
+// estimator. False when H cannot be factored.
+bool sandwichCovariance(ceres::Problem& problem, double* block, int p, size_t residuals,
+                        const UncertaintyOptions& options, Eigen::MatrixXd& S, double& inflation) {
+  // Free parameter blocks, `block` first.
+  std::vector<double*> blocks;
+  problem.GetParameterBlocks(&blocks);
+  std::vector<double*> free = {block};
+  for (double* b : blocks)
+    if (b != block && !problem.IsParameterBlockConstant(b)) free.push_back(b);
+  Eigen::Index n = 0;
+  for (double* b : free) n += problem.ParameterBlockSize(b);
+  // Data blocks, then priors.
+  std::vector<ceres::ResidualBlockId> order;
+  for (const auto& series : options.ordered_blocks) order.insert(order.end(), series.begin(), series.end());
+  const size_t data_blocks = order.size();
+  for (const auto& [id, v] : options.prior_blocks) order.push_back(id);
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = free;
+  eo.residual_blocks = order;
+  eo.num_threads = 1;
+  std::vector<double> res;
+  ceres::CRSMatrix crs;
+  problem.Evaluate(eo, nullptr, &res, nullptr, &crs);
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(crs.values.size());
+  for (int i = 0; i < crs.num_rows; ++i)
+    for (int k = crs.rows[i]; k < crs.rows[i + 1]; ++k) trip.emplace_back(i, crs.cols[k], crs.values[k]);
+  Eigen::SparseMatrix<double> J(crs.num_rows, crs.num_cols);
+  J.setFromTriplets(trip.begin(), trip.end());
+  const Eigen::SparseMatrix<double> H = Eigen::SparseMatrix<double>(J.transpose()) * J;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(H);
+  if (ldlt.info() != Eigen::Success) return false;
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n, p);
+  for (int i = 0; i < p; ++i) E(i, i) = 1.0;
+  const Eigen::MatrixXd X = ldlt.solve(E);
+  if (ldlt.info() != Eigen::Success || !X.allFinite()) return false;
+  const Eigen::MatrixXd B = J * X;  // each residual's influence on the parameters
+  // Row ranges of the blocks.
+  std::vector<Eigen::Index> start(order.size() + 1, 0);
+  for (size_t b = 0; b < order.size(); ++b)
+    start[b + 1] = start[b] + problem.GetCostFunctionForResidualBlock(order[b])->num_residuals();
+  // The blocks' own leverage (CR2, Bell & McCaffrey 2002): a block's residuals are
+  // shrunk by the fit toward zero by (I − Hat_bb), Hat_bb = J_b H⁻¹ J_bᵀ, most where the
+  // block has nuisance parameters of its own (output error's segment states), so its
+  // score is formed from (I − Hat_bb)^(−1/2) r_b; unbiased for white residuals.
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> Jr = J;
+  Eigen::MatrixXd Hinv;
+  if (n <= 300) Hinv = ldlt.solve(Eigen::MatrixXd::Identity(n, n));
+  auto adjusted = [&](Eigen::Index r0, Eigen::Index m, const Eigen::VectorXd& r) -> Eigen::VectorXd {
+    std::vector<Eigen::Index> cols;
+    for (Eigen::Index i = r0; i < r0 + m; ++i)
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(Jr, i); it; ++it)
+        if (it.value() != 0.0) cols.push_back(it.col());
+    std::sort(cols.begin(), cols.end());
+    cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
+    const Eigen::Index c = static_cast<Eigen::Index>(cols.size());
+    if (c == 0) return r;
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m, c), K(c, c);
+    for (Eigen::Index i = 0; i < m; ++i)
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(Jr, r0 + i); it; ++it) {
+        const auto at = std::lower_bound(cols.begin(), cols.end(), it.col());
+        if (at != cols.end() && *at == it.col()) A(i, at - cols.begin()) = it.value();
+      }
+    if (Hinv.size()) {
+      for (Eigen::Index a = 0; a < c; ++a)
+        for (Eigen::Index b = 0; b < c; ++b) K(a, b) = Hinv(cols[a], cols[b]);
+    } else {
+      Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n, c);
+      for (Eigen::Index a = 0; a < c; ++a) E(cols[a], a) = 1.0;
+      const Eigen::MatrixXd Z = ldlt.solve(E);
+      for (Eigen::Index a = 0; a < c; ++a)
+        for (Eigen::Index b = 0; b < c; ++b) K(a, b) = Z(cols[a], b);
+    }
+    // Hat_bb = W Wᵀ with W = A K^(1/2); its nonzero eigenvalues are those of WᵀW.
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ek(0.5 * (K + K.transpose()));
+    const Eigen::MatrixXd W = A * ek.eigenvectors() * ek.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ew(W.transpose() * W);
+    Eigen::VectorXd out = r;
+    for (Eigen::Index k = 0; k < c; ++k) {
+      const double lam = ew.eigenvalues()[k];
+      if (!(lam > 1e-12)) continue;
+      const Eigen::VectorXd u = W * ew.eigenvectors().col(k) / std::sqrt(lam);
+      out += (1.0 / std::sqrt(std::max(1.0 - lam, 1e-3)) - 1.0) * u * u.dot(r);
+    }
+    return out;
+  };
+  // Scores of the data blocks, per series, and Bartlett-weighted sums.
+  Eigen::MatrixXd Omega = Eigen::MatrixXd::Zero(p, p), White = Eigen::MatrixXd::Zero(p, p);
+  double ss = 0;
+  Eigen::Index data_rows = start[data_blocks];
+  size_t b0 = 0;
+  for (const auto& series : options.ordered_blocks) {
+    const Eigen::Index nb = static_cast<Eigen::Index>(series.size());
+    Eigen::MatrixXd G(nb, p);
+    for (Eigen::Index k = 0; k < nb; ++k) {
+      const size_t b = b0 + static_cast<size_t>(k);
+      const Eigen::Index r0 = start[b], m = start[b + 1] - start[b];
+      const Eigen::VectorXd rb = Eigen::Map<const Eigen::VectorXd>(res.data() + r0, m);
+      G.row(k) = (B.middleRows(r0, m).transpose() * adjusted(r0, m, rb)).transpose();
+      White += B.middleRows(r0, m).transpose() * B.middleRows(r0, m);
+      ss += rb.squaredNorm();
+    }
+    Omega += G.transpose() * G;
+    for (int l = 1; l <= options.hac_lag && l < nb; ++l) {
+      const double w = 1.0 - static_cast<double>(l) / (options.hac_lag + 1);
+      const Eigen::MatrixXd Xl = G.topRows(nb - l).transpose() * G.bottomRows(nb - l);
+      Omega += w * (Xl + Xl.transpose());
+    }
+    b0 += series.size();
+  }
+  // (The leverage adjustment replaces a global small-sample factor N / (N − n).)
+  (void)residuals;
+  const double f = 1.0;
+  S = Omega;
+  for (size_t k = 0; k < options.prior_blocks.size(); ++k) {
+    const size_t b = data_blocks + k;
+    const Eigen::MatrixXd Bp = B.middleRows(start[b], start[b + 1] - start[b]);
+    S += options.prior_blocks[k].second * (Bp.transpose() * Bp);
+  }
+  // The same estimator's variance were the data residuals white with their variance.
+  const double sigma2 = ss / std::max(1.0, static_cast<double>(data_rows) - static_cast<double>(n));
+  White *= sigma2;
+  inflation = 1.0;
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ge(f * Omega, White);
+  if (ge.info() == Eigen::Success && ge.eigenvalues().allFinite()) inflation = ge.eigenvalues().mean();
+  return S.allFinite();
+}
+
+// r = √w (x_i − centre)/σ on one entry of a parameter block of size p.
+class PriorCost : public ceres::CostFunction {
+ public:
+  PriorCost(int p, int i, double centre, double sigma, const double* weight)
+      : i_(i), centre_(centre), inv_sigma_(1.0 / sigma), weight_(weight) {
+    set_num_residuals(1);
+    mutable_parameter_block_sizes()->push_back(p);
+  }
+  bool Evaluate(double const* const* x, double* r, double** jac) const override {
+    const double s = std::sqrt(*weight_) * inv_sigma_;
+    r[0] = s * (x[0][i_] - centre_);
+    if (jac && jac[0]) {
+      const int p = parameter_block_sizes()[0];
+      for (int k = 0; k < p; ++k) jac[0][k] = k == i_ ? s : 0.0;
+    }
+    return true;
+  }
+
+ private:
+  int i_;
+  double centre_, inv_sigma_;
+  const double* weight_;
+};
+
 std::string fmt(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g", v);
@@ -32,6 +190,31 @@ std::string fmt(double v) {
 }
 
 }  // namespace
+
+std::vector<std::pair<ceres::ResidualBlockId, double>> addGaussianPriors(ceres::Problem& problem, double* x, int p,
+                                                                       const std::vector<double>& centre,
+                                                                       const std::vector<double>& sigma,
+                                                                       const double* weight) {
+  std::vector<std::pair<ceres::ResidualBlockId, double>> out;
+  for (int i = 0; i < p && i < static_cast<int>(sigma.size()); ++i)
+    if (sigma[i] > 0) out.emplace_back(problem.AddResidualBlock(new PriorCost(p, i, centre[i], sigma[i], weight), nullptr, x), 1.0);
+  return out;
+}
+
+void markPriors(Uncertainty& u, const std::vector<double>& sigma) {
+  for (size_t i = 0; i < u.params.size() && i < sigma.size(); ++i) {
+    auto& e = u.params[i];
+    e.prior_sigma = sigma[i];
+    if (!(sigma[i] > 0) || !e.identifiable) continue;
+    e.prior_dominated = e.std_error > sigma[i] / std::sqrt(2.0);
+    if (e.prior_dominated) {
+      const std::string n = "prior-dominated: the data carry less about it than the prior (sigma " + fmt(e.std_error) +
+                            " against the prior's " + fmt(sigma[i]) + ")";
+      e.note = e.note.empty() ? n : e.note + "; " + n;
+      u.warnings.push_back(e.path + " " + n);
+    }
+  }
+}
 
 Uncertainty computeUncertainty(ceres::Problem& problem, double* block,
                                const std::vector<std::string>& paths, const std::vector<double>& lower,
@@ -109,32 +292,17 @@ Uncertainty computeUncertainty(ceres::Problem& problem, double* block,
   }
 
   Eigen::MatrixXd C = u.sigma2 * C0;
-  if (!options.ordered_blocks.empty() && options.hac_lag > 0) {
-    // Sandwich with Bartlett weights: per-block score g_b = J_bᵀ r_b.
-    Eigen::MatrixXd Omega = Eigen::MatrixXd::Zero(p, p);
-    for (const auto& blocks : options.ordered_blocks) {
-      if (blocks.empty()) continue;
-      Eigen::MatrixXd J;
-      Eigen::VectorXd r;
-      jacobianFor(problem, block, blocks, J, r);
-      Eigen::MatrixXd G(static_cast<Eigen::Index>(blocks.size()), p);
-      Eigen::Index row = 0;
-      for (size_t b = 0; b < blocks.size(); ++b) {
-        const int m = problem.GetCostFunctionForResidualBlock(blocks[b])->num_residuals();
-        G.row(static_cast<Eigen::Index>(b)) =
-            (J.middleRows(row, m).transpose() * r.segment(row, m)).transpose();
-        row += m;
-      }
-      Omega += G.transpose() * G;
-      const Eigen::Index nb = G.rows();
-      for (int l = 1; l <= options.hac_lag && l < nb; ++l) {
-        const double w = 1.0 - static_cast<double>(l) / (options.hac_lag + 1);
-        const Eigen::MatrixXd X = G.topRows(nb - l).transpose() * G.bottomRows(nb - l);
-        Omega += w * (X + X.transpose());
-      }
+  if (!options.ordered_blocks.empty() &&
+      (options.sandwich || options.hac_lag > 0 || !options.prior_blocks.empty())) {
+    Eigen::MatrixXd S;
+    double inflation = 1.0;
+    if (sandwichCovariance(problem, block, p, residuals, options, S, inflation)) {
+      C = S;
+      u.inflation = inflation;
+      u.sandwich = true;
+    } else {
+      u.warnings.push_back("the sandwich covariance could not be formed; the intervals assume white residuals");
     }
-    const double small_sample = static_cast<double>(residuals) / dof;
-    C = small_sample * (C0 * Omega * C0);
   }
 
   // Correlation matrix and its conditioning.

@@ -35,6 +35,10 @@ io::Json estimatesJson(const std::vector<ParameterEstimate>& es, const std::vect
     p.set("weakly_determined", e.weakly_determined);
     p.set("at_bound", e.at_bound);
     p.set("trustworthy", e.trustworthy);
+    if (e.prior_sigma > 0) {
+      p.set("prior_sigma", e.prior_sigma);
+      p.set("prior_dominated", e.prior_dominated);
+    }
     p.set("prior", i < prior.size() ? prior[i] : std::nan(""));
     if (i < ps.size()) p.set("unit", ps.params()[i].unit);
     if (!e.note.empty()) p.set("note", e.note);
@@ -48,6 +52,7 @@ std::string flagsOf(const ParameterEstimate& e) {
   auto add = [&](const char* w) { f += (f.empty() ? "" : ",") + std::string(w); };
   if (e.weakly_determined) add("weak");
   if (e.at_bound) add("at-bound");
+  if (e.prior_dominated) add("prior-dominated");
   if (!e.trustworthy) add("untrusted");
   return f;
 }
@@ -125,6 +130,8 @@ io::Json identifyJson(const IdentifyResult& r) {
   j.set("rms_residual_units", f.rms_units);
   j.set("residual_sigma2", f.uncertainty.sigma2);
   j.set("reciprocal_condition", f.uncertainty.reciprocal_condition);
+  j.set("covariance_estimator", f.uncertainty.sandwich ? "sandwich" : "white");
+  j.set("covariance_inflation", f.uncertainty.inflation);
   io::Json cov = io::Json::object();
   io::Json names = io::Json::array();
   for (const auto& p : r.covariance_paths) names.push(p);

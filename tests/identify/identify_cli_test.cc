@@ -103,6 +103,12 @@ TEST(IdentifyCli, BadLogGivesOneLineNamingFileRowColumn) {
   r = run("identify --model " + kModel + " --log " + bad + " --fit ankle.stifness --out " + out);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("ankle.stifness"), std::string::npos) << r.err;
+
+  // A bad --prior-sigma entry: one line naming it, before any log is read.
+  r = run("identify --model " + kModel + " --log " + bad + " --prior-sigma ankle.damping=0.1,links=x --out " + out);
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("--prior-sigma 'links=x'"), std::string::npos) << r.err;
 }
 
 TEST(IdentifyCli, RecordFailsLoudlyWhenTheRobotFalls) {

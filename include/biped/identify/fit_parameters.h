@@ -24,6 +24,9 @@ struct FitParameter {
   double lower = 0.0;  // physical lower bound
   double upper = 0.0;  // upper bound, or 0 for none
   std::string unit;    // for the table
+  // Standard deviation of a Gaussian prior centred on the model's value, in the
+  // parameter's units (0: none, a flat prior within the bounds).
+  double prior_sigma = 0.0;
 };
 
 // The delay bounds, s: identification may report a negative delay (a log whose torque
@@ -53,6 +56,18 @@ class ParameterSet {
   }
   std::vector<double> values(const BipedModel& m) const;  // current model values
   void apply(BipedModel& m, const std::vector<double>& v) const;
+
+  // Gaussian priors (`--prior-sigma`): "PATH=REL,..." with REL the prior's standard
+  // deviation relative to the model's value of PATH, or "links=REL" for every fitted
+  // link term ({shank,trunk}.{mass,com,inertia}); "" clears them. Entries for
+  // parameters not fitted are ignored; a model value of 0 cannot carry a relative σ
+  // (InputError names the entry).
+  void setPriors(const std::string& spec, const BipedModel& m);
+  bool hasPriors() const;
+  // The set without the parameters at `drop` (indices), priors kept.
+  ParameterSet without(const std::vector<int>& drop) const;
+  // Indices of the fitted delays (ankle, knee), in set order.
+  std::vector<int> delayIndices() const;
 
  private:
   std::vector<FitParameter> params_;

@@ -22,6 +22,14 @@ struct IdentifyOptions {
   FitOptions equation;
   OutputErrorOptions output;
   bool validate_model = true;   // residual tests (validation.h) after the fit
+  // Gaussian priors centred on the model's values (`--prior-sigma`, ParameterSet::setPriors):
+  // "PATH=REL,...|links=REL", REL relative to the model's value; "" none.
+  std::string prior_sigma;
+  // Fitted delays: a further output-error start from the best point of a delay grid
+  // (identify.cc: every fitted delay at 0, 2.5, ..., 20 ms, the rest at the prior, 10
+  // iterations each). With held commands the cost has local minima about one command
+  // period apart, from which a start near 0 does not always come back.
+  bool delay_grid = true;
 
   // Throws InputError naming the option at fault.
   void validate() const;

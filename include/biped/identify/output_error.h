@@ -29,6 +29,10 @@ struct OutputErrorOptions {
   double continuity_rate = 1e-3;   // rad/s
   int max_iterations = 100;
   int reweight_passes = 1;       // re-solves with noise levels from the residuals
+  // Covariance: the sandwich over segment clusters (uncertainty.h; neighbours within
+  // 0.2 s correlated) or, false, the white-residual σ²·(JᵀJ)⁻¹ (`--oe-covariance plain`).
+  bool sandwich = true;
+  bool uncertainty = true;       // false: no covariance (a short exploratory solve)
   bool verbose = false;
   // Hold the model parameters at `initial` and fit only the segment states (a model
   // check: validation of a fit made by another method).

@@ -5,9 +5,17 @@
 // ceres::Covariance returns (JᵀJ)⁻¹ for the weighted residuals; it assumes unit
 // variance, so it is scaled by σ² = 2·cost/(N − p). Where the residuals of neighbouring
 // samples are correlated (equation error: every estimate comes from a window of
-// samples), the scaled matrix understates the spread; then the sandwich
-// (JᵀJ)⁻¹ Ω (JᵀJ)⁻¹ with a Bartlett-weighted (Newey–West) Ω over `hac_lag` neighbouring
-// residual blocks is used instead, which reduces to the first when the lag is 0.
+// samples; output error: the model's misfit and the closed loop leave structure over
+// a segment), the scaled matrix understates the spread; then the sandwich
+// H⁻¹ (Ω + Σ_prior v·J_priorᵀJ_prior) H⁻¹ is used instead, with H = JᵀJ over every
+// residual (data and priors) and every free parameter block (segment states and
+// commands no row saw included: their uncertainty propagates into the parameters), Ω
+// the Bartlett-weighted (Newey–West) sum of the data blocks' scores over `hac_lag`
+// neighbouring blocks (each block counted whole: a cluster; its residuals corrected
+// for the block's own leverage, CR2 of Bell & McCaffrey 2002, which matters where a
+// block has nuisance parameters of its own), and the priors entering with the variance
+// v of their residuals. With white residuals and no prior it reduces to the first
+// (`inflation` ≈ 1); with a prior it is the posterior covariance.
 //
 // Every parameter with a covariance gets its standard error and 95 % interval (SPEC).
 // It is flagged, not silenced, when
@@ -38,6 +46,10 @@ struct ParameterEstimate {
   // (rank, conditioning): the calibrated model keeps the prior for it and the rest is
   // refitted without it.
   bool structural = false;
+  double prior_sigma = 0.0;  // the Gaussian prior's σ (0: none)
+  // With a prior: the data carry less information about it than the prior does (its
+  // posterior σ is above 1/√2 of the prior's).
+  bool prior_dominated = false;
   bool weakly_determined = false;  // 95 % interval wider than ±50 % of the value
   bool at_bound = false;           // ended on a bound of its range
   // False when the model fails its validation (residual tests): the interval assumes a
@@ -47,10 +59,14 @@ struct ParameterEstimate {
 };
 
 struct UncertaintyOptions {
-  // Residual blocks in time order, one vector per log, for the correlated-residual
-  // (sandwich) estimate; empty: plain σ²·(JᵀJ)⁻¹.
+  // The residual blocks that carry data, in time order, one vector per log, for the
+  // sandwich estimate; empty: plain σ²·(JᵀJ)⁻¹ (and no priors allowed).
   std::vector<std::vector<ceres::ResidualBlockId>> ordered_blocks;
-  int hac_lag = 0;  // residual blocks of correlation to account for
+  int hac_lag = 0;        // neighbouring blocks whose scores correlate
+  bool sandwich = false;  // the sandwich even at lag 0 (each block a cluster)
+  // Prior residual blocks and the variance of their residuals (1 for a prior as
+  // stated; the prior weight when it was scaled up to meet correlated data).
+  std::vector<std::pair<ceres::ResidualBlockId, double>> prior_blocks;
 };
 
 struct Uncertainty {
@@ -61,11 +77,29 @@ struct Uncertainty {
   std::vector<std::vector<double>> correlation;  // p × p (empty when not computed)
   std::vector<std::vector<double>> covariance;   // p × p, the parameters' units (empty when not computed)
   std::vector<std::string> warnings;
+  // The sandwich's variance relative to the white-residual one of the same estimator
+  // (mean generalized eigenvalue; 1 without the sandwich): how many times the residual
+  // count overstates the data's information (the magnitude adjustment of composite
+  // likelihoods, Ribatet, Cooley & Davison 2012).
+  double inflation = 1.0;
+  bool sandwich = false;  // the covariance is the sandwich
 };
+
+// Gaussian priors on the entries of the parameter block `x` (size p) whose sigma[i] > 0:
+// one residual block each, r = √(*weight)·(x_i − centre_i)/σ_i (the weight read at
+// every evaluation, so a fit may raise it and solve again). Returns the blocks for
+// UncertaintyOptions::prior_blocks with variance 1 (set it to the weight used).
+std::vector<std::pair<ceres::ResidualBlockId, double>> addGaussianPriors(ceres::Problem& problem, double* x, int p,
+                                                                       const std::vector<double>& centre,
+                                                                       const std::vector<double>& sigma,
+                                                                       const double* weight);
+// Sets prior_sigma and prior_dominated (posterior σ above 1/√2 of the prior's: the data
+// carry less information about it than the prior) on the estimates, in block order.
+void markPriors(Uncertainty& u, const std::vector<double>& sigma);
 
 // `block` is the fitted parameter vector (size p) inside `problem`, `lower`/`upper` its
 // bounds (upper ≤ lower: none);
-// `residuals` the number of residuals that carry data (N), `total_parameters` every
+// `residuals` the number of residuals (N, priors included), `total_parameters` every
 // free parameter of the problem (p plus any nuisance parameters such as segment states).
 Uncertainty computeUncertainty(ceres::Problem& problem, double* block,
                                const std::vector<std::string>& paths, const std::vector<double>& lower,
