@@ -15,6 +15,7 @@
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
 #include "biped/io/json.h"
+#include "biped/learn/randomize.h"
 #include "biped/learn/trainer.h"
 #include "biped/model/model_yaml.h"
 
@@ -30,6 +31,8 @@ struct Args {
   std::string out;
   bool resume = false;
   long stop_after = 0;
+  std::string uncertainty;
+  double uncertainty_scale = 1.0;
 };
 
 bool isModelKey(const std::string& key) {
@@ -90,6 +93,18 @@ void run(const Args& a) {
   const BipedModel model = loadModel(a.model.path, model_sets);
   learn::TrainConfig config = learn::loadTrainConfig(a.config, config_sets);
   config.seed = a.seed;
+  if (!a.uncertainty.empty()) {
+    config.randomize.uncertainty = learn::readUncertainty(a.uncertainty, model, a.uncertainty_scale);
+    const auto& u = config.randomize.uncertainty;
+    for (size_t i = 0; i < u.parameters.size(); ++i) {
+      const double mv = fieldValue(model, u.parameters[i]);
+      if (std::fabs(mv - u.mean[i]) > 1e-9 * std::max(1.0, std::fabs(u.mean[i])))
+        std::fprintf(stderr, "biped: warning: %s: %s is %s in the model but %s in the identification; "
+                     "the training plants are drawn around the identification's value\n",
+                     a.uncertainty.c_str(), u.parameters[i].c_str(), io::formatDouble(mv).c_str(),
+                     io::formatDouble(u.mean[i]).c_str());
+    }
+  }
   if (a.seeds < 1) throw InputError("--seeds must be >= 1");
   if (a.seed < 0) throw InputError("--seed must be >= 0");
   std::vector<long> seeds;
@@ -233,6 +248,12 @@ void setup(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--threads", args->threads, "Worker threads (default: min(seeds, 2))");
   cmd->add_option("--out", args->out, "Output directory")->required();
+  cmd->add_option("--uncertainty", args->uncertainty,
+                  "identify.json of biped identify: train on plants drawn per episode from its fitted "
+                  "values and covariance (clipped at physical bounds); the controller's model stays --model");
+  cmd->add_option("--uncertainty-scale", args->uncertainty_scale,
+                  "Scale K of the identification's standard errors (draws from N(value, K^2 cov))")
+      ->capture_default_str();
   cmd->add_flag("--resume", args->resume,
                 "Continue from DIR's checkpoint (same config, seed and model): same bytes as an "
                 "uninterrupted run");

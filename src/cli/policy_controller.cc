@@ -20,8 +20,7 @@ std::unique_ptr<Controller> makePolicyController(const std::string& path, const 
   const learn::PolicyFit fit = learn::checkPolicyFit(policy, path, model, dt);
   if (!fit.refusal.empty()) throw InputError(fit.refusal);
   for (const auto& w : fit.warnings) std::cerr << "biped: warning: " << w << "\n";
-  return std::make_unique<learn::QPolicyController>(
-      std::make_shared<const learn::QTable>(std::move(policy.table)), "q-policy");
+  return learn::makePolicyController(policy, path, "q-policy");
 }
 
 }  // namespace biped::cli

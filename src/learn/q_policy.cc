@@ -5,6 +5,7 @@
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
 #include "io/yaml_fields.h"
+#include "biped/learn/estimator.h"
 #include "biped/learn/train_config.h"
 #include "biped/model/model_yaml.h"
 
@@ -84,6 +85,20 @@ PolicyFit checkPolicyFit(const Policy& policy, const std::string& source, const 
     fit.warnings.push_back(msg);
   }
   return fit;
+}
+
+std::unique_ptr<Controller> makePolicyController(const Policy& policy, const std::string& source,
+                                                 std::string label) {
+  auto table = std::make_shared<const QTable>(policy.table);
+  std::unique_ptr<Controller> c = std::make_unique<QPolicyController>(table, label);
+  if (policy.info.config_yaml.empty()) return c;
+  // Read on neutral defaults: a key a policy file predates is absent, not the
+  // current default's value.
+  const TrainConfig cfg = parseTrainConfig(policy.info.config_yaml, source + " (training config)", {},
+                                           TrainConfig{});
+  if (!cfg.estimator.active()) return c;
+  const BipedModel trained = parseModel(policy.info.model_yaml, source + " (training model)");
+  return std::make_unique<EstimatingController>(std::move(c), trained, policy.info.dt, cfg.estimator);
 }
 
 }  // namespace biped::learn

@@ -47,6 +47,47 @@ float QTable::maxValue(size_t cell) const {
   return *std::max_element(q, q + actions_.size());
 }
 
+float QTable::value(const Features& f, size_t action) const {
+  float v = 0.0f;
+  for (int i = 0; i < f.count; ++i) v += f.weight[i] * row(f.row[i])[action];
+  return v;
+}
+
+void QTable::values(const Features& f, float* q) const {
+  const size_t na = actions_.size();
+  if (f.count == 1) {
+    std::copy(row(f.row[0]), row(f.row[0]) + na, q);
+    return;
+  }
+  std::fill(q, q + na, 0.0f);
+  for (int i = 0; i < f.count; ++i) {
+    const float w = f.weight[i];
+    if (w == 0.0f) continue;
+    const float* r = row(f.row[i]);
+    for (size_t a = 0; a < na; ++a) q[a] += w * r[a];
+  }
+}
+
+size_t QTable::greedy(const Features& f) const {
+  if (f.count == 1) return greedy(f.row[0]);
+  float q[1024];
+  values(f, q);
+  size_t best = preference_[0];
+  float v = q[best];
+  for (size_t i = 1; i < preference_.size(); ++i) {
+    const size_t a = preference_[i];
+    if (q[a] > v) { v = q[a]; best = a; }
+  }
+  return best;
+}
+
+float QTable::maxValue(const Features& f) const {
+  if (f.count == 1) return maxValue(f.row[0]);
+  float q[1024];
+  values(f, q);
+  return *std::max_element(q, q + actions_.size());
+}
+
 uint64_t fnv1a64(const char* data, size_t n, uint64_t h) {
   for (size_t i = 0; i < n; ++i) {
     h ^= static_cast<unsigned char>(data[i]);
@@ -112,6 +153,11 @@ std::string headerYaml(const Policy& p) {
     }
     e << YAML::EndSeq;
   }
+  if (g.interpolates()) e << YAML::Key << "interpolation" << YAML::Value << "multilinear";
+  if (g.hasPreviousCommand()) {
+    e << YAML::Key << "previous_command" << YAML::Value;
+    emitList(e, g.options().previous_command_edges);
+  }
   e << YAML::Key << "cells" << YAML::Value << g.cells();
   e << YAML::Key << "actions" << YAML::Value << YAML::BeginSeq;
   for (const auto& a : p.table.actions()) emitList(e, {a[0], a[1]});
@@ -131,7 +177,8 @@ std::string headerYaml(const Policy& p) {
 std::string encodePolicy(const Policy& p) {
   const std::string header = headerYaml(p);
   std::string out(kMagic, 8);
-  putU32(out, kPolicyFormatVersion);
+  const bool v2 = p.table.grid().interpolates() || p.table.grid().hasPreviousCommand();
+  putU32(out, v2 ? kPolicyFormatVersion : 1);
   putU32(out, static_cast<uint32_t>(header.size()));
   out += header;
   const auto& v = p.table.values();
@@ -153,7 +200,7 @@ Policy decodePolicy(const std::string& s, const std::string& source) {
     fail("not a biped policy file (no BQTABLE signature; expected a policy.qtable written by biped train)");
   if (s.size() < 16) fail("truncated policy file (" + std::to_string(s.size()) + " bytes)");
   const uint32_t version = getU32(s, 8);
-  if (version != kPolicyFormatVersion)
+  if (version != 1 && version != kPolicyFormatVersion)
     fail("policy format version " + std::to_string(version) + " is not readable by this build (reads " +
          std::to_string(kPolicyFormatVersion) + ")");
   const uint32_t hlen = getU32(s, 12);
@@ -206,9 +253,17 @@ Policy decodePolicy(const std::string& s, const std::string& source) {
       transforms.push_back(T);
     }
   }
+  GridOptions options;
+  if (version >= 2) {
+    if (r.has("interpolation")) {
+      if (r.string("interpolation") != "multilinear") r.fail("interpolation", "expected 'multilinear'");
+      options.interpolate = true;
+    }
+    options.previous_command_edges = r.numbers("previous_command", std::vector<double>{});
+  }
   StateGrid grid;
   try {
-    grid = StateGrid(coords, edges, mass_edges, transforms);
+    grid = StateGrid(coords, edges, mass_edges, transforms, options);
   } catch (const std::invalid_argument& e) {
     r.fail("edges", e.what());
   }

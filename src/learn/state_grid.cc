@@ -146,8 +146,9 @@ std::vector<double> MassAxisSpec::centers() const {
 }
 
 StateGrid::StateGrid(Coordinates c, std::array<std::vector<double>, 4> edges,
-                     std::vector<double> mass_edges, std::vector<Eigen::Matrix4d> transforms)
-    : coords_(c) {
+                     std::vector<double> mass_edges, std::vector<Eigen::Matrix4d> transforms,
+                     GridOptions options)
+    : coords_(c), options_(std::move(options)) {
   if (c == Coordinates::kEigen) {
     const size_t want = mass_edges.size() + 1;
     if (transforms.size() != 1 && transforms.size() != want)
@@ -156,16 +157,130 @@ StateGrid::StateGrid(Coordinates c, std::array<std::vector<double>, 4> edges,
     for (const auto& t : transforms)
       if (!t.allFinite()) throw std::invalid_argument("eigen transform is not finite");
     transforms_ = std::move(transforms);
+    for (const auto& t : transforms_) {
+      Eigen::FullPivLU<Eigen::Matrix4d> lu(t);
+      if (!lu.isInvertible()) throw std::invalid_argument("eigen transform is singular");
+      inverses_.push_back(lu.inverse());
+    }
   }
   for (int i = 0; i < 4; ++i) edges_[i] = std::move(edges[i]);
   edges_[4] = std::move(mass_edges);
+  checkAscending(options_.previous_command_edges);
   cells_ = 1;
-  for (int i = 0; i < 5; ++i) {
-    checkAscending(edges_[i]);
+  for (int i = 0; i < 6; ++i) {
+    if (i < 5) checkAscending(edges_[i]);
+    size_t n;
+    if (i < 4 && options_.interpolate) {
+      if (edges_[i].size() == 1)
+        throw std::invalid_argument("interpolation needs 0 or at least 2 edges per axis (axis " +
+                                    std::to_string(i + 1) + " has 1)");
+      n = std::max<size_t>(1, edges_[i].size());
+    } else if (i < 5) {
+      n = edges_[i].size() + 1;
+    } else {
+      n = options_.previous_command_edges.size() + 1;
+    }
+    extent_[i] = n;
     stride_[i] = cells_;
-    cells_ *= edges_[i].size() + 1;
-    if (cells_ > (size_t{1} << 32)) throw std::invalid_argument("grid has more than 2^32 cells");
+    cells_ *= n;
+    if (cells_ > (size_t{1} << 31)) throw std::invalid_argument("grid has more than 2^31 rows");
   }
+}
+
+size_t StateGrid::previousBin(double previous_tau) const {
+  const auto& e = options_.previous_command_edges;
+  return static_cast<size_t>(std::upper_bound(e.begin(), e.end(), previous_tau) - e.begin());
+}
+
+void StateGrid::features(const State4& x, double trunk_mass, double previous_tau, Features& f) const {
+  if (!options_.interpolate) {
+    f.count = 1;
+    f.row[0] = static_cast<uint32_t>(cell(x, trunk_mass, previous_tau));
+    f.weight[0] = 1.0f;
+    return;
+  }
+  const auto c = coordinates(x, trunk_mass);
+  size_t base = 0;
+  if (!edges_[4].empty()) base += stride_[4] * massBin(trunk_mass);
+  if (hasPreviousCommand()) base += stride_[5] * previousBin(previous_tau);
+  // Per axis: the lower node and the weight of the upper one.
+  size_t lower[4];
+  double w_up[4];
+  int axes[4], k = 0;
+  for (int i = 0; i < 4; ++i) {
+    const auto& p = edges_[i];
+    if (p.size() < 2) {
+      lower[i] = 0;
+      w_up[i] = 0.0;
+      continue;
+    }
+    const double v = std::clamp(c[i], p.front(), p.back());
+    size_t j = static_cast<size_t>(std::upper_bound(p.begin(), p.end(), v) - p.begin());
+    j = std::clamp<size_t>(j, 1, p.size() - 1) - 1;
+    lower[i] = j;
+    w_up[i] = (v - p[j]) / (p[j + 1] - p[j]);
+    base += stride_[i] * j;
+    axes[k++] = i;
+  }
+  f.count = 1 << k;
+  for (int m = 0; m < f.count; ++m) {
+    size_t row = base;
+    double w = 1.0;
+    for (int b = 0; b < k; ++b) {
+      const int i = axes[b];
+      if (m & (1 << b)) {
+        row += stride_[i];
+        w *= w_up[i];
+      } else {
+        w *= 1.0 - w_up[i];
+      }
+    }
+    f.row[m] = static_cast<uint32_t>(row);
+    f.weight[m] = static_cast<float>(w);
+  }
+  (void)lower;
+}
+
+namespace {
+// The centre of bin b of an axis cut at `e` (outer bins half a neighbouring width out).
+double binCentre(const std::vector<double>& e, size_t b) {
+  if (e.empty()) return 0.0;
+  if (e.size() == 1) return b == 0 ? e[0] - 0.5 : e[0] + 0.5;
+  if (b == 0) return e[0] - 0.5 * (e[1] - e[0]);
+  if (b == e.size()) return e.back() + 0.5 * (e.back() - e[e.size() - 2]);
+  return 0.5 * (e[b - 1] + e[b]);
+}
+}  // namespace
+
+std::array<double, 4> StateGrid::rowCoordinates(size_t row) const {
+  const auto b = bins(row);
+  std::array<double, 4> z{};
+  for (int i = 0; i < 4; ++i) {
+    const auto& e = edges_[i];
+    if (options_.interpolate) z[i] = e.empty() ? 0.0 : e[b[i]];
+    else z[i] = binCentre(e, b[i]);
+  }
+  return z;
+}
+
+double StateGrid::rowPreviousCommand(size_t row) const {
+  if (!hasPreviousCommand()) return 0.0;
+  const auto& e = options_.previous_command_edges;
+  const size_t b = bins(row)[5];
+  // Interior bins: their middle; outer bins: the edge pushed out by half a neighbour.
+  return binCentre(e, b);
+}
+
+State4 StateGrid::stateOf(const std::array<double, 4>& z, double trunk_mass) const {
+  switch (coords_) {
+    case Coordinates::kAngles: return State4(z[0], z[1], z[2], z[3]);
+    case Coordinates::kModal: return State4(z[0] + z[1], z[0] - z[1], z[2] + z[3], z[2] - z[3]);
+    case Coordinates::kEigen: {
+      const Eigen::Matrix4d& Ti = inverses_.size() == 1 ? inverses_[0] : inverses_[massBin(trunk_mass)];
+      return Ti * Eigen::Vector4d(z[0], z[1], z[2], z[3]);
+    }
+  }
+  return State4(z[0], z[1], z[2], z[3]);
 }
 
 size_t StateGrid::massBin(double trunk_mass) const {
@@ -187,7 +302,7 @@ std::array<double, 4> StateGrid::coordinates(const State4& x, double trunk_mass)
   return {x[0], x[1], x[2], x[3]};
 }
 
-size_t StateGrid::cell(const State4& x, double trunk_mass) const {
+size_t StateGrid::cell(const State4& x, double trunk_mass, double previous_tau) const {
   const auto c = coordinates(x, trunk_mass);
   size_t idx = 0;
   for (int i = 0; i < 4; ++i) {
@@ -195,14 +310,15 @@ size_t StateGrid::cell(const State4& x, double trunk_mass) const {
     idx += stride_[i] * static_cast<size_t>(std::upper_bound(e.begin(), e.end(), c[i]) - e.begin());
   }
   if (!edges_[4].empty()) idx += stride_[4] * massBin(trunk_mass);
+  if (hasPreviousCommand()) idx += stride_[5] * previousBin(previous_tau);
   return idx;
 }
 
-std::array<size_t, 5> StateGrid::bins(size_t cell) const {
-  std::array<size_t, 5> b{};
-  for (int i = 0; i < 5; ++i) {
-    b[i] = cell % (edges_[i].size() + 1);
-    cell /= edges_[i].size() + 1;
+std::array<size_t, 6> StateGrid::bins(size_t cell) const {
+  std::array<size_t, 6> b{};
+  for (int i = 0; i < 6; ++i) {
+    b[i] = cell % extent_[i];
+    cell /= extent_[i];
   }
   return b;
 }
@@ -211,6 +327,8 @@ std::string StateGrid::shape() const {
   std::string s;
   for (int i = 0; i < 4; ++i) s += (i ? "x" : "") + std::to_string(binsOf(i));
   if (hasMassAxis()) s += " x" + std::to_string(binsOf(4)) + " mass";
+  if (hasPreviousCommand()) s += " x" + std::to_string(extent_[5]) + " previous command";
+  if (options_.interpolate) s += " (multilinear, " + std::to_string(cells_) + " rows)";
   return s;
 }
 

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -9,6 +10,7 @@
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
 #include "io/yaml_fields.h"
+#include "learn/randomize_yaml.h"
 
 namespace biped::learn {
 
@@ -172,6 +174,26 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
       m.fail(m.has("edges") ? "edges" : "bins", e.what());
     }
     m.finish();
+    c.interpolate = s.choice("interpolation", {"none", "multilinear"},
+                             base.interpolate ? "multilinear" : "none") == "multilinear";
+    if (s.has("previous_command")) {
+      YAML::Node pc = s.raw("previous_command");
+      if (pc.IsScalar() && pc.Scalar() == "none") {
+        c.previous_command_edges.clear();
+      } else if (pc.IsScalar() && pc.Scalar() == "levels") {
+        c.previous_command_edges = {std::nan("")};  // resolved below, once the levels are read
+      } else {
+        FieldReader pr = s.child("previous_command");
+        c.previous_command_edges = pr.numbers("edges");
+        if (c.previous_command_edges.empty()) pr.fail("edges", "give at least one edge (or use 'none')");
+        for (size_t i = 1; i < c.previous_command_edges.size(); ++i)
+          if (!(c.previous_command_edges[i] > c.previous_command_edges[i - 1]))
+            pr.fail("edges", "edges must be strictly ascending");
+        pr.finish();
+      }
+    } else {
+      c.previous_command_edges = base.previous_command_edges;
+    }
     c.eigen_masses = s.numbers("eigen_masses", base.eigen_masses);
     for (double m : c.eigen_masses)
       if (!(m > 0)) s.fail("eigen_masses", "every mass must be > 0 kg");
@@ -190,6 +212,14 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
       a.fail("ankle", "more than 1024 actions");
     a.finish();
   }
+  if (c.previous_command_edges.size() == 1 && std::isnan(c.previous_command_edges[0])) {
+    // previous_command: levels: one bin per ankle level, cut midway between them.
+    std::vector<double> lv = c.ankle_levels;
+    std::sort(lv.begin(), lv.end());
+    lv.erase(std::unique(lv.begin(), lv.end()), lv.end());
+    c.previous_command_edges.clear();
+    for (size_t i = 1; i < lv.size(); ++i) c.previous_command_edges.push_back(0.5 * (lv[i - 1] + lv[i]));
+  }
   {
     FieldReader l = r.child("learning", true);
     c.alpha = readSchedule(l.child("alpha", true), base.alpha);
@@ -200,6 +230,7 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
     c.gamma = l.number("gamma", base.gamma, 0.0, 1.0);
     c.lambda = l.number("lambda", base.lambda, 0.0, 1.0);
     c.q_init = l.number("q_init", base.q_init);
+    c.prior = l.choice("prior", {"none", "lqr"}, base.prior);
     l.finish();
   }
   {
@@ -209,6 +240,7 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
     c.reward.angle_cost = w.number("angle_cost", base.reward.angle_cost, 0.0);
     c.reward.rate_cost = w.number("rate_cost", base.reward.rate_cost, 0.0);
     c.reward.torque_cost = w.number("torque_cost", base.reward.torque_cost, 0.0);
+    c.reward.torque_rate_cost = w.number("torque_rate_cost", base.reward.torque_rate_cost, 0.0);
     w.finish();
   }
   {
@@ -239,8 +271,20 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
     for (double m : c.check.masses)
       if (!(m > 0)) k.fail("masses", "every mass must be > 0 kg");
     c.check.keep_best = k.boolean("keep_best", base.check.keep_best);
+    c.check.randomized = k.integer("randomized", base.check.randomized, 0);
     if (c.check.keep_best && c.check.every == 0) k.fail("keep_best", "needs check.every > 0");
     k.finish();
+  }
+  c.randomize = readRandomize(r.child("randomize", true), base.randomize);
+  {
+    FieldReader e = r.child("estimator", true);
+    c.estimator.kind = e.choice("kind", {"none", "kalman"}, base.estimator.kind);
+    c.estimator.sigma_theta = e.number("sigma_theta", base.estimator.sigma_theta, 0.0);
+    c.estimator.sigma_omega = e.number("sigma_omega", base.estimator.sigma_omega, 0.0);
+    c.estimator.sigma_torque = e.number("sigma_torque", base.estimator.sigma_torque, 0.0);
+    if (c.estimator.active() && !(c.estimator.sigma_theta > 0 || c.estimator.sigma_omega > 0))
+      e.fail("sigma_theta", "the filter needs a sensor noise > 0 on angles or rates");
+    e.finish();
   }
   c.progress_every = r.integer("progress_every", base.progress_every, 1);
   c.checkpoint_every = r.integer("checkpoint_every", base.checkpoint_every, 0);
@@ -292,6 +336,11 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
   else if (!c.mass_axis.edges.empty())
     o << "  mass: {edges: " << list(c.mass_axis.edges) << "}\n";
   if (!c.eigen_masses.empty()) o << "  eigen_masses: " << list(c.eigen_masses) << "   # kg\n";
+  o << "  interpolation: " << (c.interpolate ? "multilinear" : "none") << "   # none | multilinear\n";
+  if (c.previous_command_edges.empty())
+    o << "  previous_command: none\n";
+  else
+    o << "  previous_command: {edges: " << list(c.previous_command_edges) << "}   # N m\n";
   o << "actions:                 # N m; the action set is ankle x knee\n";
   o << "  ankle: " << list(c.ankle_levels) << "\n";
   o << "  knee: " << list(c.knee_levels) << "\n";
@@ -305,9 +354,11 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
   o << "  gamma: " << f(c.gamma) << "\n";
   o << "  lambda: " << f(c.lambda) << "            # Watkins Q(lambda); 0: one-step Q-learning\n";
   o << "  q_init: " << f(c.q_init) << "\n";
+  o << "  prior: " << c.prior << "             # none | lqr\n";
   o << "reward: {failure: " << f(c.reward.failure) << ", step: " << f(c.reward.step)
     << ", angle_cost: " << f(c.reward.angle_cost) << ", rate_cost: " << f(c.reward.rate_cost)
-    << ", torque_cost: " << f(c.reward.torque_cost) << "}\n";
+    << ", torque_cost: " << f(c.reward.torque_cost) << ", torque_rate_cost: " << f(c.reward.torque_rate_cost)
+    << "}\n";
   o << "failure: {theta1: " << f(c.failure.theta1) << ", theta2: " << f(c.failure.theta2)
     << "}   # rad\n";
   o << "initial: {theta1: " << f(c.initial[0]) << ", theta2: " << f(c.initial[1])
@@ -317,6 +368,10 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
     << ", max: " << f(c.mass_max) << "}   # kg per episode\n";
   o << "check: {every: " << c.check.every << ", episodes: " << c.check.episodes
     << ", masses: " << list(c.check.masses) << ", keep_best: " << (c.check.keep_best ? "true" : "false")
+    << ", randomized: " << c.check.randomized << "}\n";
+  o << "randomize:\n" << randomizeToYaml(c.randomize, "  ");
+  o << "estimator: {kind: " << c.estimator.kind << ", sigma_theta: " << f(c.estimator.sigma_theta)
+    << ", sigma_omega: " << f(c.estimator.sigma_omega) << ", sigma_torque: " << f(c.estimator.sigma_torque)
     << "}\n";
   o << "progress_every: " << c.progress_every << "\n";
   o << "checkpoint_every: " << c.checkpoint_every << "\n";

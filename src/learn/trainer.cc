@@ -3,19 +3,21 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <exception>
-#include <mutex>
+#include <filesystem>
+#include <map>
 #include <sstream>
-#include <thread>
 
 #include "biped/io/atomic_file.h"
+#include "io/parallel.h"
+#include "learn/training_env.h"
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
 #include "io/yaml_fields.h"
 #include "biped/learn/q_policy.h"
+#include "biped/plant/linearize.h"
 #include "biped/model/mass_schedule.h"
 #include "biped/model/model_yaml.h"
 
@@ -42,7 +44,14 @@ StateGrid gridOf(const TrainConfig& c, const BipedModel& model) {
     }
     for (double m : masses) transforms.push_back(eigenTransform(model, m));
   }
-  return StateGrid(c.coordinates, edges, c.mass_axis.resolve(), transforms);
+  GridOptions options;
+  options.interpolate = c.interpolate;
+  options.previous_command_edges = c.previous_command_edges;
+  try {
+    return StateGrid(c.coordinates, edges, c.mass_axis.resolve(), transforms, options);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("training config: state: ") + e.what());
+  }
 }
 
 }  // namespace
@@ -50,29 +59,90 @@ StateGrid gridOf(const TrainConfig& c, const BipedModel& model) {
 Trainer::Trainer(const TrainConfig& config, const BipedModel& model)
     : config_(config), model_(model), model_hash_(modelHashHex(model)) {
   dt_ = config_.dt > 0 ? config_.dt : model_.control_dt;
-  plant_ = makePlant(config_.plant, model_, config_.plant_options);
+  env_ = std::make_unique<TrainingEnv>(model_, config_.plant, config_.plant_options, dt_);
+  if (config_.estimator.active()) estimator_ = std::make_unique<StateEstimator>(model_, dt_, config_.estimator);
+  nominal_draw_.plant_model = model_;
   table_ = QTable(gridOf(config_, model_), makeActions(config_.ankle_levels, config_.knee_levels),
                   static_cast<float>(config_.q_init));
   if (config_.failure.violated(State4::Zero()))
     throw InputError("training config: the failure bounds exclude the upright state");
+  if (config_.prior == "lqr") applyPrior();
 }
 
 Trainer::~Trainer() = default;
 
-size_t Trainer::select(size_t cell, Rng& rng, double epsilon, bool* exploratory) {
-  const size_t greedy = table_.greedy(cell);
+void Trainer::applyPrior() {
+  // Discounted LQR of the reward's quadratic costs (on the state after the step):
+  // V(x) = −xᵀPx, P = AᵀSA − AᵀSB (R + BᵀSB)⁻¹ BᵀSA with S = Q + γP, and the prior
+  // Q0(x, a) = −[(Ax + Ba)ᵀ S (Ax + Ba) + R a² + R_Δ (a − a_prev)²] at each row's state.
+  const RewardSpec& w = config_.reward;
+  const Eigen::Matrix4d Qw = Eigen::Vector4d(w.angle_cost, w.angle_cost, w.rate_cost, w.rate_cost).asDiagonal();
+  const double R = w.torque_cost + w.torque_rate_cost + 1e-6;
+  const double gamma = config_.gamma;
+  const StateGrid& g = table_.grid();
+  std::map<long, std::pair<DiscreteModel, Eigen::Matrix4d>> by_mass;  // mass (g) → (model, S)
+  auto design = [&](double mass) -> const std::pair<DiscreteModel, Eigen::Matrix4d>& {
+    const long key = std::lround(mass * 1000.0);
+    auto it = by_mass.find(key);
+    if (it != by_mass.end()) return it->second;
+    BipedModel m = model_;
+    m.trunk.mass = mass;
+    m.phase.schedule = ScheduleKind::kConstant;
+    m.ankle.coulomb = m.knee.coulomb = 0.0;
+    auto plant = makePlant("analytic", m);
+    plant->reset(0.0, State4::Zero());
+    const DiscreteModel d = discretizeZoh(linearize(*plant), dt_);
+    const Eigen::Vector4d B = d.Bd.col(0);
+    Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
+    for (int it2 = 0; it2 < 100000; ++it2) {
+      const Eigen::Matrix4d S = Qw + gamma * P;
+      const double den = R + B.dot(S * B);
+      const Eigen::Vector4d sb = S * B;
+      const Eigen::Matrix4d Pn = d.Ad.transpose() * (S - sb * sb.transpose() / den) * d.Ad;
+      const double change = (Pn - P).norm();
+      P = 0.5 * (Pn + Pn.transpose());
+      if (change <= 1e-13 * std::max(1e-300, P.norm())) break;
+    }
+    return by_mass.emplace(key, std::make_pair(d, Eigen::Matrix4d(Qw + gamma * P))).first->second;
+  };
+  std::vector<double> mass_centres = config_.mass_axis.centers();
+  const double mid = config_.random_mass ? 0.5 * (config_.mass_min + config_.mass_max) : model_.initialTrunkMass();
+  const auto& actions = table_.actions();
+  for (size_t row = 0; row < g.cells(); ++row) {
+    const auto b = g.bins(row);
+    const double mass = g.hasMassAxis() && b[4] < mass_centres.size() ? mass_centres[b[4]] : mid;
+    const auto& [d, S] = design(mass);
+    const State4 x = g.stateOf(g.rowCoordinates(row), mass);
+    const double prev = g.rowPreviousCommand(row);
+    float* q = table_.row(row);
+    for (size_t a = 0; a < actions.size(); ++a) {
+      const State4 xn = d.Ad * x + d.Bd * actions[a];
+      const double du = actions[a][0] - prev;
+      q[a] = static_cast<float>(config_.q_init - (xn.dot(S * xn) + (w.torque_cost + 1e-6) * actions[a][0] * actions[a][0] +
+                                                 w.torque_rate_cost * du * du));
+    }
+  }
+}
+
+size_t Trainer::select(const Features& f, Rng& rng, double epsilon, bool* exploratory) {
+  const size_t greedy = table_.greedy(f);
   if (epsilon > 0 && rng.uniform() < epsilon) {
     const size_t a = rng.below(static_cast<uint32_t>(table_.actionCount()));
-    *exploratory = table_.row(cell)[a] < table_.row(cell)[greedy];
+    *exploratory = table_.value(f, a) < table_.value(f, greedy);
     return a;
   }
   *exploratory = false;
   return greedy;
 }
 
+State4 Trainer::observe(const State4& y, double told_mass) {
+  return estimator_ ? estimator_->update(y, told_mass) : y;
+}
+
 EpisodeStats Trainer::step() {
   const long e = episode_;
-  Rng rng = Rng::stream(static_cast<uint64_t>(config_.seed), kTrainEpisode, static_cast<uint64_t>(e));
+  const uint64_t seed = static_cast<uint64_t>(config_.seed);
+  Rng rng = Rng::stream(seed, kTrainEpisode, static_cast<uint64_t>(e));
   const double progress = static_cast<double>(e) / static_cast<double>(config_.episodes);
   const float alpha = static_cast<float>(config_.alpha.at(progress));
   const double epsilon = config_.epsilon.at(progress);
@@ -84,11 +154,20 @@ EpisodeStats Trainer::step() {
   const size_t na = table_.actionCount();
   float* q = table_.values().data();
 
-  if (config_.random_mass)
-    plant_->setSchedule(MassSchedule::constant(rng.uniform(config_.mass_min, config_.mass_max)));
+  // The told trunk mass (what the robot knows of its phase), then the initial state,
+  // from the episode's own stream as before randomization existed (same bytes when the
+  // randomize: section is empty).
+  double told = model_.initialTrunkMass();
+  if (config_.random_mass) told = rng.uniform(config_.mass_min, config_.mass_max);
   State4 x;
   for (int k = 0; k < 4; ++k) x[k] = rng.uniform(-config_.initial[k], config_.initial[k]);
-  plant_->reset(0.0, x);
+  EpisodeDraw draw = nominal_draw_;
+  if (config_.randomize.active()) {
+    Rng dr = Rng::stream(seed, kRandomizeDraw, static_cast<uint64_t>(e));
+    draw = drawEpisode(config_.randomize, model_, dr, progress);
+  }
+  env_->begin(draw, told, x, Rng::stream(seed, kRandomizeNoise, static_cast<uint64_t>(e)));
+  if (estimator_) estimator_->reset();
   trace_.clear();
 
   EpisodeStats st;
@@ -96,43 +175,50 @@ EpisodeStats Trainer::step() {
     st.failed = true;
   } else {
     const StateGrid& grid = table_.grid();
-    size_t s = grid.cell(x, plant_->schedule().massAt(0.0, x[0], x[1]));
+    double prev = 0.0;  // the previous ankle command (none before the first step)
+    Features f, f2;
+    grid.features(observe(env_->measure(), told), told, prev, f);
     bool exploratory = false;
-    size_t a = select(s, rng, epsilon, &exploratory);
+    size_t a = select(f, rng, epsilon, &exploratory);
     for (long k = 0; k < config_.max_steps; ++k) {
       bool failed = false;
-      Torque2 applied = actions[a];
+      const Torque2 command = actions[a];
+      if (estimator_) estimator_->commanded(env_->plant().clampTorque(command));
       try {
-        applied = plant_->step(actions[a], dt_);
-        x = plant_->state();
+        env_->step(command);
+        x = env_->state();
         failed = config_.failure.violated(x);
       } catch (const SimulationError&) {
         failed = true;
       }
       double r;
       float target;
-      size_t s2 = 0, a2 = 0;
+      size_t a2 = 0;
       bool exploratory2 = false;
       if (failed) {
         r = rw.failure;
         target = static_cast<float>(r);
       } else {
+        const double du = command[0] - prev;
         r = rw.step - rw.angle_cost * (x[0] * x[0] + x[1] * x[1]) -
-            rw.rate_cost * (x[2] * x[2] + x[3] * x[3]) - rw.torque_cost * applied[0] * applied[0];
-        s2 = grid.cell(x, plant_->schedule().massAt(plant_->time(), x[0], x[1]));
-        a2 = select(s2, rng, epsilon, &exploratory2);
-        target = static_cast<float>(r) + gamma * table_.maxValue(s2);
+            rw.rate_cost * (x[2] * x[2] + x[3] * x[3]) - rw.torque_cost * command[0] * command[0] -
+            rw.torque_rate_cost * du * du;
+        grid.features(observe(env_->measure(), told), told, command[0], f2);
+        a2 = select(f2, rng, epsilon, &exploratory2);
+        target = static_cast<float>(r) + gamma * table_.maxValue(f2);
       }
-      const size_t idx = s * na + a;
-      const float delta = target - q[idx];
+      const float delta = target - table_.value(f, a);
       if (!traces) {
-        q[idx] += alpha * delta;
+        for (int c = 0; c < f.count; ++c) q[f.row[c] * na + a] += alpha * delta * f.weight[c];
       } else {
-        // Watkins Q(λ), replacing traces.
-        bool found = false;
-        for (auto& t : trace_)
-          if (t.first == idx) { t.second = 1.0f; found = true; break; }
-        if (!found) trace_.emplace_back(idx, 1.0f);
+        // Watkins Q(λ), replacing traces (feature weights as the eligibility).
+        for (int c = 0; c < f.count; ++c) {
+          const size_t idx = f.row[c] * na + a;
+          bool found = false;
+          for (auto& t : trace_)
+            if (t.first == idx) { t.second = std::max(t.second, f.weight[c]); found = true; break; }
+          if (!found) trace_.emplace_back(idx, f.weight[c]);
+        }
         size_t keep = 0;
         for (size_t i = 0; i < trace_.size(); ++i) {
           auto t = trace_[i];
@@ -149,7 +235,8 @@ EpisodeStats Trainer::step() {
         st.failed = true;
         break;
       }
-      s = s2;
+      prev = command[0];
+      f = f2;
       a = a2;
     }
   }
@@ -199,22 +286,74 @@ EvalSpec Trainer::checkSpec(double mass) const {
   return spec;
 }
 
+long Trainer::greedyEpisode(const EpisodeDraw& draw, double told, const State4& x0, const Rng& noise) {
+  env_->begin(draw, told, x0, noise);
+  if (estimator_) estimator_->reset();
+  if (config_.failure.violated(x0)) return 0;
+  const StateGrid& grid = table_.grid();
+  double prev = 0.0;
+  Features f;
+  for (long k = 0; k < config_.max_steps; ++k) {
+    grid.features(observe(env_->measure(), told), told, prev, f);
+    const Torque2 command = table_.actions()[table_.greedy(f)];
+    if (estimator_) estimator_->commanded(env_->plant().clampTorque(command));
+    try {
+      env_->step(command);
+    } catch (const SimulationError&) {
+      return k + 1;  // steps taken, the failing one included (as the evaluator counts)
+    }
+    if (config_.failure.violated(env_->state())) return k + 1;
+    prev = command[0];
+  }
+  return config_.max_steps;
+}
+
 void Trainer::greedyCheck() {
-  // A non-owning view of the live table.
-  std::shared_ptr<const QTable> view(&table_, [](const QTable*) {});
   CheckRow row;
   row.episode = episode_;
   std::vector<double> masses = config_.check.masses;
   if (masses.empty()) masses.push_back(0.0);
+  const uint64_t seed = static_cast<uint64_t>(config_.seed);
   double success = 0, fraction = 0;
+  int sets = 0;
   for (double m : masses) {
-    EvalResult r = evaluateController(
-        model_, QPolicyController(view), checkSpec(m));
-    row.success.push_back(r.success_rate);
-    success += r.success_rate;
-    fraction += r.mean_balance_time / (config_.max_steps * dt_);
+    // The nominal plant from the evaluation's initial states (stream kGreedyCheck).
+    const EvalSpec spec = checkSpec(m);
+    const double told = m > 0 ? m : model_.initialTrunkMass();
+    long ok = 0, steps = 0;
+    for (long i = 0; i < spec.episodes; ++i) {
+      const long s = greedyEpisode(nominal_draw_, told, evaluationStart(spec, i),
+                                   Rng::stream(seed, kCheckNoise, static_cast<uint64_t>(i)));
+      ok += s >= config_.max_steps;
+      steps += s;
+    }
+    const double rate = static_cast<double>(ok) / spec.episodes;
+    row.success.push_back(rate);
+    success += rate;
+    fraction += static_cast<double>(steps) / (spec.episodes * config_.max_steps);
+    ++sets;
   }
-  row.score = success / masses.size() + 1e-3 * fraction / masses.size();
+  if (config_.check.randomized > 0 && config_.randomize.active()) {
+    // Randomized plants at full width, from validation streams apart from training's.
+    long ok = 0, steps = 0;
+    EvalSpec spec = checkSpec(0.0);
+    for (long i = 0; i < config_.check.randomized; ++i) {
+      Rng dr = Rng::stream(seed, kCheckDraw, static_cast<uint64_t>(i));
+      const double told = config_.random_mass ? dr.uniform(config_.mass_min, config_.mass_max)
+                                              : model_.initialTrunkMass();
+      const EpisodeDraw draw = drawEpisode(config_.randomize, model_, dr, 1.0);
+      const long s = greedyEpisode(draw, told, evaluationStart(spec, 100000 + i),
+                                   Rng::stream(seed, kCheckNoise, static_cast<uint64_t>(100000 + i)));
+      ok += s >= config_.max_steps;
+      steps += s;
+    }
+    const double rate = static_cast<double>(ok) / config_.check.randomized;
+    row.success.push_back(rate);
+    success += rate;
+    fraction += static_cast<double>(steps) / (config_.check.randomized * config_.max_steps);
+    ++sets;
+  }
+  row.score = success / sets + 1e-3 * fraction / sets;
   checks_.push_back(row);
   if (config_.check.keep_best && row.score >= best_score_) {
     best_score_ = row.score;
@@ -386,24 +525,16 @@ std::vector<std::unique_ptr<Trainer>> trainSeeds(const TrainConfig& config, cons
     c.seed = seeds[i];
     trainers[i] = std::make_unique<Trainer>(c, model);
   }
-  std::atomic<size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto work = [&] {
-    for (size_t i = next++; i < trainers.size(); i = next++) {
-      try {
+  io::parallelFor(
+      static_cast<long>(trainers.size()), std::max(1, options.threads), [] { return 0; },
+      [&](long index, int&) {
+        const size_t i = static_cast<size_t>(index);
         Trainer& t = *trainers[i];
         const std::string ck = options.checkpoint_path ? options.checkpoint_path(i) : std::string();
-        if (options.resume && !ck.empty()) {
-          std::string bytes;
-          bool exists = true;
-          try {
-            bytes = io::readFile(ck);
-          } catch (const InputError&) {
-            exists = false;
-          }
-          if (exists) t.restore(bytes, ck);
-        }
+        // A checkpoint that exists is continued or refused, never silently replaced.
+        std::error_code ec;
+        if (options.resume && !ck.empty() && std::filesystem::exists(ck, ec))
+          t.restore(io::readFile(ck), ck);
         const long every = t.config().checkpoint_every;
         const long chunk = std::max<long>(1, std::min(t.config().progress_every,
                                                       every > 0 ? every : t.config().progress_every));
@@ -417,22 +548,7 @@ std::vector<std::unique_ptr<Trainer>> trainSeeds(const TrainConfig& config, cons
             io::writeFileAtomic(ck, t.checkpoint());
           if (options.on_progress) options.on_progress(i, t.episode());
         }
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next = trainers.size();
-      }
-    }
-  };
-  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(seeds.size())));
-  if (threads == 1) {
-    work();
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
-    for (auto& t : pool) t.join();
-  }
-  if (error) std::rethrow_exception(error);
+      });
   return trainers;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// The greedy controller of a Q-table: the cell of the measured state (and carried
-// trunk mass), its best action. Shares the table, so copies are cheap and one table
-// can drive several plants on several threads.
+// The greedy controller of a Q-table: the cell (or, interpolating, the nodes) of the
+// measured state, carried trunk mass and previous command, its best action. Shares
+// the table, so clones are cheap and one table drives several plants on several
+// threads; the previous command is per-controller state, reset per episode.
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,18 +18,30 @@ class QPolicyController final : public Controller {
   explicit QPolicyController(std::shared_ptr<const QTable> table, std::string label = "q-policy")
       : table_(std::move(table)), label_(std::move(label)) {}
   Torque2 act(const Observation& obs) override {
-    return table_->actions()[table_->greedy(table_->grid().cell(obs.x, obs.trunk_mass))];
+    Features f;
+    table_->grid().features(obs.x, obs.trunk_mass, previous_, f);
+    const Torque2 u = table_->actions()[table_->greedy(f)];
+    previous_ = u[0];
+    return u;
   }
+  void reset() override { previous_ = 0.0; }
   std::string name() const override { return label_; }
   std::unique_ptr<Controller> clone() const override {
     return std::make_unique<QPolicyController>(table_, label_);
   }
   const QTable& table() const { return *table_; }
+  std::shared_ptr<const QTable> sharedTable() const { return table_; }
 
  private:
   std::shared_ptr<const QTable> table_;
   std::string label_;
+  double previous_ = 0.0;  // N m, the last ankle command (0 before the first)
 };
+
+// The controller a policy file describes: its table, behind the state estimator its
+// training config names (on the policy's own training model), if any.
+std::unique_ptr<Controller> makePolicyController(const Policy& policy, const std::string& source,
+                                                 std::string label = "q-policy");
 
 // What running `policy` on `model` at control period dt_s means. `refusal` non-empty:
 // the policy cannot run there (dt differs, knee torques on a passive knee); warnings:

@@ -39,6 +39,15 @@ class QTable {
   size_t greedy(size_t cell) const;
   float maxValue(size_t cell) const;
 
+  // The same through features (multilinear or box): Q(x, a) = Σ w_i Q[row_i, a].
+  float value(const Features& f, size_t action) const;
+  // Every action's value into q (actionCount() floats).
+  void values(const Features& f, float* q) const;
+  size_t greedy(const Features& f) const;
+  float maxValue(const Features& f) const;
+  // Index of the action with the smallest |τ1| + |τ2| (ties: the lower index).
+  size_t gentlest() const { return preference_.empty() ? 0 : preference_[0]; }
+
  private:
   StateGrid grid_;
   std::vector<Torque2> actions_;
@@ -62,7 +71,9 @@ struct Policy {
   PolicyInfo info;
 };
 
-constexpr uint32_t kPolicyFormatVersion = 1;
+// Version 1: box grids. Version 2 adds multilinear interpolation and the previous-
+// command axis (written only when a table uses them, so version-1 tables keep their bytes).
+constexpr uint32_t kPolicyFormatVersion = 2;
 
 std::string encodePolicy(const Policy& p);
 // Throws InputError naming `source` on a file that is not a policy, is truncated,

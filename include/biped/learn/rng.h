@@ -12,6 +12,10 @@ enum RngPurpose : uint64_t {
   kTrainEpisode = 1,   // initial state, trunk mass, exploration of one training episode
   kEvalEpisode = 2,    // initial state of one evaluation episode
   kGreedyCheck = 3,    // initial states of the periodic greedy checks during training
+  kRandomizeDraw = 4,  // the randomized plant, noise levels, delay, lag, push of one training episode
+  kRandomizeNoise = 5, // per-step sensor and torque noise of one training episode
+  kCheckDraw = 6,      // the randomized plants of the greedy checks (validation, apart from training)
+  kCheckNoise = 7,     // their per-step noise
 };
 
 }  // namespace biped::learn

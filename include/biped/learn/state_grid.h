@@ -63,36 +63,81 @@ struct MassAxisSpec {
 Eigen::Matrix4d eigenTransform(const BipedModel& model, double trunk_mass,
                                std::vector<double>* eigenvalues = nullptr);
 
+// The table rows a state reads, with their weights: one row of weight 1 for a box
+// grid, the 2^k corners of the surrounding grid box with multilinear weights (summing
+// to 1) when interpolating.
+struct Features {
+  std::array<uint32_t, 16> row{};
+  std::array<float, 16> weight{};
+  int count = 0;
+};
+
+// Optional parts of a grid beyond the four box axes and the mass axis.
+struct GridOptions {
+  // Multilinear interpolation: the table holds values at the grid's nodes (each axis's
+  // edges; an axis without edges is one node) instead of one value per box, and a
+  // state reads the 2^4 nodes around it. Outside the outermost nodes the value is
+  // held (clamped).
+  bool interpolate = false;
+  // A table dimension for the previous ankle command (N m): bins cut at these edges
+  // (empty: none). With an actuation delay the plant is Markov in (x, u_prev).
+  std::vector<double> previous_command_edges;
+};
+
 class StateGrid {
  public:
   StateGrid() = default;
   // `transforms`: the eigen coordinates' T, one per mass bin or a single one (ignored
   // for angles and modal, which have fixed transforms).
   StateGrid(Coordinates c, std::array<std::vector<double>, 4> edges,
-            std::vector<double> mass_edges = {}, std::vector<Eigen::Matrix4d> transforms = {});
+            std::vector<double> mass_edges = {}, std::vector<Eigen::Matrix4d> transforms = {},
+            GridOptions options = {});
 
   // The four grid coordinates of a state (carried with trunk_mass kg).
   std::array<double, 4> coordinates(const State4& x, double trunk_mass = 0.0) const;
   const std::vector<Eigen::Matrix4d>& transforms() const { return transforms_; }
-  // Cell of a state carried with `trunk_mass` kg, in [0, cells()).
-  size_t cell(const State4& x, double trunk_mass) const;
+  // Cell of a state carried with `trunk_mass` kg after the previous ankle command
+  // `previous_tau` (N m; ignored without that axis), in [0, cells()). Box grids only.
+  size_t cell(const State4& x, double trunk_mass, double previous_tau = 0.0) const;
+  // The rows (and weights) a state reads: one cell for a box grid, the surrounding
+  // nodes when interpolating.
+  void features(const State4& x, double trunk_mass, double previous_tau, Features& f) const;
+  // Table rows: cells of a box grid, nodes × mass bins × previous-command bins when
+  // interpolating.
   size_t cells() const { return cells_; }
+  bool interpolates() const { return options_.interpolate; }
+  bool hasPreviousCommand() const { return !options_.previous_command_edges.empty(); }
+  const GridOptions& options() const { return options_; }
+  // The grid coordinates at the centre of a row (box grids: the box centre, outer
+  // boxes half a neighbouring width outside; interpolating: the node), and the
+  // representative previous command of its bin.
+  std::array<double, 4> rowCoordinates(size_t row) const;
+  double rowPreviousCommand(size_t row) const;
+  // The state whose coordinates are `z` (inverse of coordinates()).
+  State4 stateOf(const std::array<double, 4>& z, double trunk_mass = 0.0) const;
   size_t binsOf(int axis) const { return edges_[axis].size() + 1; }  // axis 4: mass
+  // Rows along axis 0..3 (bins, or nodes when interpolating), 4 mass, 5 previous command.
+  size_t extent(int axis) const { return extent_[axis]; }
   Coordinates coordinateKind() const { return coords_; }
   const std::vector<double>& edges(int axis) const { return edges_[axis]; }  // 0..3, 4 = mass
   bool hasMassAxis() const { return !edges_[4].empty(); }
-  // Per-axis bin indices of a cell (inverse of the mixed radix).
-  std::array<size_t, 5> bins(size_t cell) const;
+  // Per-axis indices of a row (inverse of the mixed radix): 0..3 bins or nodes, 4 the
+  // mass bin, 5 the previous-command bin.
+  std::array<size_t, 6> bins(size_t cell) const;
   // "16x16x16x10" (+ "x3 mass").
   std::string shape() const;
 
  private:
   Coordinates coords_ = Coordinates::kModal;
   std::array<std::vector<double>, 5> edges_;
-  std::array<size_t, 5> stride_{};
+  GridOptions options_;
+  std::array<size_t, 6> stride_{}, extent_{};
   size_t cells_ = 1;
   std::vector<Eigen::Matrix4d> transforms_;  // eigen only
+  std::vector<Eigen::Matrix4d> inverses_;    // eigen only
+ public:
   size_t massBin(double trunk_mass) const;
+  size_t previousBin(double previous_tau) const;
 };
 
 }  // namespace biped::learn

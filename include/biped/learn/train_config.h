@@ -2,13 +2,16 @@
 // Everything that defines one tabular Q-learning run, as a plain struct with one
 // reader (YAML through io::FieldReader: unknown keys refused, errors name file, line
 // and key) and one writer (the fully resolved YAML that train writes to config.yaml).
-// The defaults of the struct are the project's best working configuration; the file
-// models/training/default.yaml spells them out and a test keeps the two equal.
+// TrainConfig::defaults() is the project's default configuration (the struct's own
+// member initializers are neutral: no episodes, no randomization); the file
+// models/training/default.yaml spells the defaults out and a test keeps the two equal.
 #include <array>
 #include <string>
 #include <vector>
 
 #include "biped/control/metrics.h"
+#include "biped/learn/estimator.h"
+#include "biped/learn/randomize.h"
 #include "biped/learn/state_grid.h"
 #include "biped/plant/plant.h"
 
@@ -25,25 +28,31 @@ struct Schedule {
 };
 
 // r per step: `step` − angle_cost (θ1² + θ2²) − rate_cost (ω1² + ω2²) − torque_cost τ1²
-// (state after the step); `failure` instead on the step that leaves the bounds.
-// The paper: failure −1, everything else 0.
+// − torque_rate_cost (τ1 − τ1,prev)² (true state after the step, commanded torques);
+// `failure` instead on the step that leaves the bounds. The paper: failure −1,
+// everything else 0.
 struct RewardSpec {
   double failure = -1.0;
   double step = 0.0;
   double angle_cost = 0.0;   // 1/rad² per step
   double rate_cost = 0.0;    // s²/rad² per step
   double torque_cost = 0.0;  // 1/(N m)² per step
+  double torque_rate_cost = 0.0;  // 1/(N m)² per step, on the change of the command
 };
 
 // Greedy checks of the table during training, on the training plant: `episodes`
 // episodes of `max_steps` from the initial box at each mass. With keep_best the
 // written policy is the checked table with the highest mean success (validation,
 // with random streams apart from training and from evaluate's).
+// `randomized` > 0 adds that many episodes on randomized plants (the randomize:
+// section at full width, drawn from validation streams apart from training's), so the
+// kept table is the one that balances the varied plants best, not only the nominal one.
 struct CheckSpec {
   long every = 0;  // episodes between checks; 0: none
   long episodes = 50;
   std::vector<double> masses;  // kg; empty: the model's schedule
   bool keep_best = false;
+  long randomized = 0;
 };
 
 struct TrainConfig {
@@ -56,6 +65,10 @@ struct TrainConfig {
 
   Coordinates coordinates = Coordinates::kModal;
   std::array<GridAxisSpec, 4> axes;
+  bool interpolate = false;  // multilinear Q between the grid's nodes (state_grid.h)
+  // Previous ankle command as a table dimension: bins cut at these torques (N m);
+  // empty: none. `previous_command: levels` in YAML cuts midway between the levels.
+  std::vector<double> previous_command_edges;
   MassAxisSpec mass_axis;  // optional table dimension: the carried trunk mass
   // Eigen coordinates: the trunk masses (kg) the linearization is taken at, one per
   // mass bin or a single one; empty: the mass-bin centres, or without a mass axis the
@@ -69,6 +82,10 @@ struct TrainConfig {
   double gamma = 0.95;
   double lambda = 0.0;  // Watkins Q(λ) trace decay; 0: the paper's one-step update
   double q_init = 0.0;  // initial value of every Q entry
+  // "lqr": initial values from the discounted LQR of the reward's own quadratic costs on
+  // the controller's model, Q0(x, a) = r(x, a) + γ V(x'), added to q_init (a prior the
+  // learning then corrects); "none": q_init everywhere.
+  std::string prior = "none";
 
   RewardSpec reward;
   FailureBounds failure;
@@ -78,6 +95,12 @@ struct TrainConfig {
   // else the model's own schedule.
   bool random_mass = false;
   double mass_min = 4.0, mass_max = 8.5;
+
+  // Per-episode variation of the training plant (randomize.h); the controller's model
+  // (the one the table's coordinates and the estimator use) stays the given one.
+  RandomizeSpec randomize;
+  // A state estimator in front of the table, in training and wherever the policy runs.
+  EstimatorSpec estimator;
 
   CheckSpec check;
   long progress_every = 100;   // episodes per progress.csv row

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "biped/learn/estimator.h"
 #include "biped/learn/evaluator.h"
 #include "biped/learn/q_table.h"
 #include "biped/learn/rng.h"
@@ -20,6 +21,8 @@
 #include "biped/model/biped_model.h"
 
 namespace biped::learn {
+
+class TrainingEnv;  // learn/training_env.h (internal)
 
 // One progress.csv row: a block of progress_every episodes.
 struct ProgressRow {
@@ -81,15 +84,25 @@ class Trainer {
   // The evaluation spec of the greedy checks (for reuse by reports).
   EvalSpec checkSpec(double mass) const;
 
+  // One greedy episode of the current table on the training environment: `draw` (the
+  // nominal plant, or a randomized one), the told trunk mass, the start x0, the noise
+  // stream. Returns the steps survived (max_steps: all).
+  long greedyEpisode(const EpisodeDraw& draw, double told_mass, const State4& x0, const Rng& noise);
+
  private:
   void greedyCheck();
-  size_t select(size_t cell, Rng& rng, double epsilon, bool* exploratory);
+  size_t select(const Features& f, Rng& rng, double epsilon, bool* exploratory);
+  void applyPrior();
+  // The estimate (or the measurement) the table sees.
+  State4 observe(const State4& y, double told_mass);
 
   TrainConfig config_;
   BipedModel model_;
   std::string model_hash_;
   double dt_;
-  std::unique_ptr<Plant> plant_;
+  std::unique_ptr<TrainingEnv> env_;
+  std::unique_ptr<StateEstimator> estimator_;
+  EpisodeDraw nominal_draw_;
   QTable table_;
   long episode_ = 0;
   long env_steps_ = 0;

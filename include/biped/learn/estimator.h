@@ -1,0 +1,74 @@
+#pragma once
+// A model-based state estimator in front of a controller: a steady-state Kalman filter
+// on the controller's own model, linearized at upright at the trunk mass the robot is
+// told it carries. It predicts the state one control step ahead from the last estimate
+// and the last command, and corrects it with the measurement:
+//   x̂⁻ = Ad(m) x̂ + Bd(m) u,   x̂ = x̂⁻ + L(m) (y − x̂⁻),
+// with L(m) from the filter Riccati equation for process noise σ_τ on the ankle torque
+// and sensor noise σ_θ, σ_ω. With clean angles and noisy rates it recovers the rates
+// from the angles' motion. The same estimator serves the Q-table and LQR, so tables
+// can show where a gain comes from.
+#include <map>
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "biped/control/controller.h"
+#include "biped/model/biped_model.h"
+
+namespace biped::learn {
+
+struct EstimatorSpec {
+  std::string kind = "none";   // none | kalman
+  double sigma_theta = 0.002;  // rad, assumed sensor noise on θ1, θ2
+  double sigma_omega = 0.05;   // rad/s, on ω1, ω2
+  double sigma_torque = 0.5;   // N m, assumed process noise, as an ankle torque per step
+  bool active() const { return kind != "none"; }
+};
+
+class StateEstimator {
+ public:
+  StateEstimator(const BipedModel& model, double dt, const EstimatorSpec& spec);
+  void reset();
+  // The estimate after measuring y while carrying told_mass kg.
+  State4 update(const State4& y, double told_mass);
+  // The command just sent (after the joint limits): the next prediction uses it.
+  void commanded(const Torque2& u) { u_ = u; }
+
+ private:
+  struct Gains {
+    Eigen::Matrix4d Ad, L;
+    Eigen::Matrix<double, 4, 2> Bd;
+  };
+  const Gains& gains(double mass);
+
+  BipedModel model_;
+  double dt_;
+  EstimatorSpec spec_;
+  std::map<long, Gains> cache_;  // by mass in 1/100 kg (deterministic, per instance)
+  State4 x_ = State4::Zero();
+  Torque2 u_ = Torque2::Zero();
+  double last_mass_ = 0.0;
+  bool first_ = true;
+};
+
+// A controller seen through an estimator: act() estimates, then asks `inner`.
+class EstimatingController final : public Controller {
+ public:
+  EstimatingController(std::unique_ptr<Controller> inner, const BipedModel& model, double dt,
+                       const EstimatorSpec& spec);
+  Torque2 act(const Observation& obs) override;
+  void reset() override;
+  std::string name() const override;
+  std::unique_ptr<Controller> clone() const override;
+
+ private:
+  std::unique_ptr<Controller> inner_;
+  BipedModel model_;
+  double dt_;
+  EstimatorSpec spec_;
+  StateEstimator est_;
+};
+
+}  // namespace biped::learn

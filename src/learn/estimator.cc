@@ -1,0 +1,104 @@
+// The steady-state Kalman filter in front of a controller (learn/estimator.h).
+#include "biped/learn/estimator.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <stdexcept>
+
+#include "biped/model/mass_schedule.h"
+#include "biped/plant/analytic_plant.h"
+#include "biped/plant/linearize.h"
+
+namespace biped::learn {
+
+StateEstimator::StateEstimator(const BipedModel& model, double dt, const EstimatorSpec& spec)
+    : model_(model), dt_(dt), spec_(spec) {
+  if (spec_.kind != "none" && spec_.kind != "kalman")
+    throw std::invalid_argument("estimator kind '" + spec_.kind + "' (expected none or kalman)");
+}
+
+void StateEstimator::reset() {
+  first_ = true;
+  x_.setZero();
+  u_.setZero();
+}
+
+const StateEstimator::Gains& StateEstimator::gains(double mass) {
+  const long key = std::lround(mass * 100.0);
+  auto it = cache_.find(key);
+  if (it != cache_.end()) return it->second;
+  BipedModel m = model_;
+  m.trunk.mass = key / 100.0;
+  m.phase.schedule = ScheduleKind::kConstant;
+  m.ankle.coulomb = m.knee.coulomb = 0.0;  // as LQR: the smoothed friction is no damping to count on
+  AnalyticPlant p(m);
+  p.reset(0.0, State4::Zero());
+  const DiscreteModel d = discretizeZoh(linearize(p), dt_);
+  Gains g;
+  g.Ad = d.Ad;
+  g.Bd = d.Bd;
+  const Eigen::Vector4d b = d.Bd.col(0);
+  const Eigen::Matrix4d W = b * b.transpose() * (spec_.sigma_torque * spec_.sigma_torque) +
+                            Eigen::Matrix4d::Identity() * 1e-12;
+  const double st = spec_.sigma_theta * spec_.sigma_theta, so = spec_.sigma_omega * spec_.sigma_omega;
+  const Eigen::Matrix4d R = Eigen::Vector4d(st, st, so, so).asDiagonal();
+  Eigen::Matrix4d P = W;
+  g.L = Eigen::Matrix4d::Identity();
+  // The filter Riccati iteration; the gain converges geometrically (a few hundred
+  // iterations to 1e-10).
+  int iterations = 0;
+  for (; iterations < 20000; ++iterations) {
+    const Eigen::Matrix4d Pm = d.Ad * P * d.Ad.transpose() + W;
+    const Eigen::Matrix4d L = Pm * (Pm + R).inverse();
+    const Eigen::Matrix4d Pn = (Eigen::Matrix4d::Identity() - L) * Pm;
+    const double change = (L - g.L).norm();
+    g.L = L;
+    P = 0.5 * (Pn + Pn.transpose());
+    if (change <= 1e-10 * std::max(1.0, L.norm())) break;
+  }
+  if (iterations >= 20000) throw std::runtime_error("state estimator: the filter Riccati iteration did not converge");
+  return cache_.emplace(key, g).first->second;
+}
+
+State4 StateEstimator::update(const State4& y, double told_mass) {
+  if (first_) {
+    // No history yet: take the measurement.
+    first_ = false;
+    x_ = y;
+    last_mass_ = told_mass;
+    return x_;
+  }
+  const Gains& g = gains(last_mass_);
+  const State4 pred = g.Ad * x_ + g.Bd * u_;
+  const Gains& h = gains(told_mass);
+  x_ = pred + h.L * (y - pred);
+  last_mass_ = told_mass;
+  return x_;
+}
+
+EstimatingController::EstimatingController(std::unique_ptr<Controller> inner, const BipedModel& model,
+                                           double dt, const EstimatorSpec& spec)
+    : inner_(std::move(inner)), model_(model), dt_(dt), spec_(spec), est_(model, dt, spec) {}
+
+Torque2 EstimatingController::act(const Observation& obs) {
+  Observation o = obs;
+  o.x = est_.update(obs.x, obs.trunk_mass);
+  Torque2 u = inner_->act(o);
+  const double l1 = model_.ankle.torque_limit, l2 = model_.knee.torque_limit;
+  u = Torque2(std::clamp(u[0], -l1, l1), std::clamp(u[1], -l2, l2));
+  est_.commanded(u);
+  return u;
+}
+
+void EstimatingController::reset() {
+  est_.reset();
+  inner_->reset();
+}
+
+std::string EstimatingController::name() const { return inner_->name() + "+" + spec_.kind; }
+
+std::unique_ptr<Controller> EstimatingController::clone() const {
+  return std::make_unique<EstimatingController>(inner_->clone(), model_, dt_, spec_);
+}
+
+}  // namespace biped::learn

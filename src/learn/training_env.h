@@ -1,0 +1,49 @@
+#pragma once
+// The plant one training episode runs on: a plant built from the episode's drawn model
+// (learn/randomize.h), driven through the drawn actuation delay and first-order lag
+// (plant/actuator.h, the scenario runner's mechanism), with torque noise on the joint,
+// an optional push on the body, and sensor noise on what the learner sees. So a policy
+// trained here meets the same plant in `biped scenario` and `biped robustness`.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "biped/learn/randomize.h"
+#include "biped/learn/rng.h"
+#include "biped/plant/actuator.h"
+#include "biped/plant/plant.h"
+
+namespace biped::learn {
+
+class TrainingEnv {
+ public:
+  TrainingEnv(const BipedModel& nominal, std::string plant_kind, PlantOptions options, double dt);
+
+  // Starts an episode at x0 with `draw` and the told trunk mass `told_mass` (kg; the
+  // plant carries told_mass × draw.trunk_scale). `noise` seeds the per-step noise.
+  void begin(const EpisodeDraw& draw, double told_mass, const State4& x0, const Rng& noise);
+  // The true state, and its measurement (sensor noise drawn once per call).
+  State4 state() const { return plant_->state(); }
+  State4 measure();
+  double time() const { return plant_->time(); }
+  // One control step of `command` (clamped at the joint limits): through delay, lag,
+  // torque noise and the push. Returns the mean applied torque over the step. Throws
+  // SimulationError like Plant::step.
+  Torque2 step(const Torque2& command);
+  const Plant& plant() const { return *plant_; }
+
+ private:
+  BipedModel nominal_;
+  std::string kind_;
+  PlantOptions options_;
+  double dt_;
+  std::unique_ptr<Plant> plant_;
+  bool plant_is_nominal_ = false;
+  EpisodeDraw draw_;
+  Actuator act_;
+  bool actuated_ = false;
+  std::vector<double> cuts_;
+  Rng noise_{0};
+};
+
+}  // namespace biped::learn
