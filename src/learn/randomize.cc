@@ -76,18 +76,38 @@ Interval readInterval(io::FieldReader& r, const std::string& key, double lo_boun
 
 std::string interval(const Interval& iv) { return "[" + formatDouble(iv.lo) + ", " + formatDouble(iv.hi) + "]"; }
 
-// Lower Cholesky factor of a symmetric positive semi-definite matrix (LDLᵀ with the
-// pivots clipped at 0), so a covariance with an exact zero or a perfect correlation
-// still draws.
-Eigen::MatrixXd psdFactor(const Eigen::MatrixXd& S) {
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
-  Eigen::MatrixXd L = ldlt.matrixL();
-  Eigen::VectorXd d = ldlt.vectorD().cwiseMax(0.0).cwiseSqrt();
-  Eigen::MatrixXd F = ldlt.transpositionsP().transpose() * L * d.asDiagonal();
-  return F;
-}
-
 }  // namespace
+
+bool Uncertainty::factorize() {
+  // Cholesky without pivoting; a (numerically) zero pivot of a positive semi-definite
+  // matrix has a zero column below it, so its column of F is zero: a perfectly
+  // correlated or fixed parameter still draws.
+  const size_t n = parameters.size();
+  factor.assign(n * n, 0.0);
+  for (size_t j = 0; j < n; ++j) {
+    double d = covariance[j][j];
+    for (size_t k = 0; k < j; ++k) d -= factor[j * n + k] * factor[j * n + k];
+    const double scale = std::max(1e-300, std::fabs(covariance[j][j]));
+    if (d <= 1e-12 * scale) continue;
+    const double r = std::sqrt(d);
+    factor[j * n + j] = r;
+    for (size_t i = j + 1; i < n; ++i) {
+      double v = covariance[i][j];
+      for (size_t k = 0; k < j; ++k) v -= factor[i * n + k] * factor[j * n + k];
+      factor[i * n + j] = v / r;
+    }
+  }
+  // Check F Fᵀ = Σ (a matrix with a negative direction leaves a residual).
+  double worst = 0.0, big = 1e-300;
+  for (size_t i = 0; i < n; ++i)
+    for (size_t k = 0; k < n; ++k) {
+      double v = 0.0;
+      for (size_t m = 0; m <= std::min(i, k); ++m) v += factor[i * n + m] * factor[k * n + m];
+      worst = std::max(worst, std::fabs(v - covariance[i][k]));
+      big = std::max(big, std::fabs(covariance[i][k]));
+    }
+  return worst <= 1e-6 * big;
+}
 
 Uncertainty readUncertainty(const std::string& path, const BipedModel& model, double scale) {
   if (!(scale >= 0) || !std::isfinite(scale))
@@ -191,8 +211,8 @@ Uncertainty readUncertainty(const std::string& path, const BipedModel& model, do
   u.covariance.assign(keep.size(), std::vector<double>(keep.size()));
   for (size_t a = 0; a < keep.size(); ++a)
     for (size_t b = 0; b < keep.size(); ++b) u.covariance[a][b] = C(keep[a], keep[b]);
-  // Held parameters still have a value the plant should carry: keep them as a fixed
-  // value range so the training plant is the calibrated one there too.
+  if (u.parameters.size() > 64) fail("parameters", "more than 64 parameters");
+  if (!u.factorize()) fail(j.has("covariance") ? "covariance.matrix" : "correlation", "not positive semi-definite");
   return u;
 }
 
@@ -209,19 +229,16 @@ EpisodeDraw drawEpisode(const RandomizeSpec& s, const BipedModel& nominal, Rng& 
   }
   const Uncertainty& u = s.uncertainty;
   if (u.active()) {
+    // value + K c F z, z standard normal (F: the factor of Σ), clipped at the bounds.
     const size_t n = u.parameters.size();
-    Eigen::MatrixXd S(n, n);
-    for (size_t i = 0; i < n; ++i)
-      for (size_t k = 0; k < n; ++k) S(i, k) = u.covariance[i][k];
-    const Eigen::MatrixXd F = psdFactor(S);
-    Eigen::VectorXd z(n);
-    for (size_t i = 0; i < n; ++i) z[i] = rng.normal();
-    const Eigen::VectorXd dx = F * z * (u.scale * c);
-    d.drawn.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-      const double v = std::max(u.mean[i] + dx[i], physicalLowerBound(u.parameters[i]));
+    constexpr size_t kMax = 64;
+    double z[kMax];
+    for (size_t i = 0; i < n && i < kMax; ++i) z[i] = rng.normal();
+    for (size_t i = 0; i < n && i < kMax; ++i) {
+      double dx = 0.0;
+      for (size_t k = 0; k <= i; ++k) dx += u.factor[i * n + k] * z[k];
+      const double v = std::max(u.mean[i] + u.scale * c * dx, physicalLowerBound(u.parameters[i]));
       *findField(d.plant_model, u.parameters[i]) = v;
-      d.drawn[i] = v;
     }
   }
   const double st = drawIn(s.sensor_theta, 0.0, c, rng), so = drawIn(s.sensor_omega, 0.0, c, rng);
@@ -317,6 +334,8 @@ RandomizeSpec readRandomize(io::FieldReader r, const RandomizeSpec& base) {
       if (u.has("held")) {
         for (const auto& h : u.raw("held")) x.held.push_back(h.as<std::string>());
       }
+      if (n > 64) u.fail("parameters", "more than 64 parameters");
+      if (!x.factorize()) u.fail("covariance", "not positive semi-definite");
     }
     u.finish();
   }

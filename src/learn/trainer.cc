@@ -157,16 +157,15 @@ EpisodeStats Trainer::step() {
   // The told trunk mass (what the robot knows of its phase), then the initial state,
   // from the episode's own stream as before randomization existed (same bytes when the
   // randomize: section is empty).
-  double told = model_.initialTrunkMass();
-  if (config_.random_mass) told = rng.uniform(config_.mass_min, config_.mass_max);
+  const double told = config_.random_mass ? rng.uniform(config_.mass_min, config_.mass_max) : 0.0;
   State4 x;
   for (int k = 0; k < 4; ++k) x[k] = rng.uniform(-config_.initial[k], config_.initial[k]);
-  EpisodeDraw draw = nominal_draw_;
   if (config_.randomize.active()) {
     Rng dr = Rng::stream(seed, kRandomizeDraw, static_cast<uint64_t>(e));
-    draw = drawEpisode(config_.randomize, model_, dr, progress);
+    episode_draw_ = drawEpisode(config_.randomize, model_, dr, progress);
   }
-  env_->begin(draw, told, x, Rng::stream(seed, kRandomizeNoise, static_cast<uint64_t>(e)));
+  env_->begin(config_.randomize.active() ? episode_draw_ : nominal_draw_, told, x,
+              Rng::stream(seed, kRandomizeNoise, static_cast<uint64_t>(e)));
   if (estimator_) estimator_->reset();
   trace_.clear();
 
@@ -177,7 +176,8 @@ EpisodeStats Trainer::step() {
     const StateGrid& grid = table_.grid();
     double prev = 0.0;  // the previous ankle command (none before the first step)
     Features f, f2;
-    grid.features(observe(env_->measure(), told), told, prev, f);
+    State4 y = env_->measure();
+    grid.features(observe(y, env_->toldMass(y)), env_->toldMass(y), prev, f);
     bool exploratory = false;
     size_t a = select(f, rng, epsilon, &exploratory);
     for (long k = 0; k < config_.max_steps; ++k) {
@@ -203,7 +203,9 @@ EpisodeStats Trainer::step() {
         r = rw.step - rw.angle_cost * (x[0] * x[0] + x[1] * x[1]) -
             rw.rate_cost * (x[2] * x[2] + x[3] * x[3]) - rw.torque_cost * command[0] * command[0] -
             rw.torque_rate_cost * du * du;
-        grid.features(observe(env_->measure(), told), told, command[0], f2);
+        y = env_->measure();
+        const double m = env_->toldMass(y);
+        grid.features(observe(y, m), m, command[0], f2);
         a2 = select(f2, rng, epsilon, &exploratory2);
         target = static_cast<float>(r) + gamma * table_.maxValue(f2);
       }
@@ -294,7 +296,9 @@ long Trainer::greedyEpisode(const EpisodeDraw& draw, double told, const State4& 
   double prev = 0.0;
   Features f;
   for (long k = 0; k < config_.max_steps; ++k) {
-    grid.features(observe(env_->measure(), told), told, prev, f);
+    const State4 y = env_->measure();
+    const double m = env_->toldMass(y);
+    grid.features(observe(y, m), m, prev, f);
     const Torque2 command = table_.actions()[table_.greedy(f)];
     if (estimator_) estimator_->commanded(env_->plant().clampTorque(command));
     try {
@@ -319,7 +323,7 @@ void Trainer::greedyCheck() {
   for (double m : masses) {
     // The nominal plant from the evaluation's initial states (stream kGreedyCheck).
     const EvalSpec spec = checkSpec(m);
-    const double told = m > 0 ? m : model_.initialTrunkMass();
+    const double told = m;  // 0: the model's schedule
     long ok = 0, steps = 0;
     for (long i = 0; i < spec.episodes; ++i) {
       const long s = greedyEpisode(nominal_draw_, told, evaluationStart(spec, i),
@@ -339,8 +343,7 @@ void Trainer::greedyCheck() {
     EvalSpec spec = checkSpec(0.0);
     for (long i = 0; i < config_.check.randomized; ++i) {
       Rng dr = Rng::stream(seed, kCheckDraw, static_cast<uint64_t>(i));
-      const double told = config_.random_mass ? dr.uniform(config_.mass_min, config_.mass_max)
-                                              : model_.initialTrunkMass();
+      const double told = config_.random_mass ? dr.uniform(config_.mass_min, config_.mass_max) : 0.0;
       const EpisodeDraw draw = drawEpisode(config_.randomize, model_, dr, 1.0);
       const long s = greedyEpisode(draw, told, evaluationStart(spec, 100000 + i),
                                    Rng::stream(seed, kCheckNoise, static_cast<uint64_t>(100000 + i)));

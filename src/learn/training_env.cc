@@ -17,23 +17,40 @@ void TrainingEnv::begin(const EpisodeDraw& draw, double told_mass, const State4&
     plant_ = makePlant(kind_, draw.model_varied ? draw.plant_model : nominal_, options_);
     plant_is_nominal_ = !draw.model_varied;
   }
-  draw_ = draw;
-  plant_->setSchedule(MassSchedule::constant(told_mass * draw.trunk_scale));
+  sensor_sigma_ = draw.sensor_sigma;
+  torque_sigma_ = draw.torque_sigma;
+  push_ = draw.push;
+  push_start_ = draw.push_time;
+  push_end_ = draw.push_time + draw.push_duration;
+  push_force_ = draw.push_force;
+  told_constant_ = told_mass;
+  if (told_mass > 0) {
+    plant_->setSchedule(MassSchedule::constant(told_mass * draw.trunk_scale));
+  } else {
+    told_schedule_ = MassSchedule::fromModel(nominal_);
+    BipedModel scaled = draw.model_varied ? draw.plant_model : nominal_;
+    scaled.trunk.mass *= draw.trunk_scale;
+    scaled.phase.trunk_mass_double_support *= draw.trunk_scale;
+    scaled.phase.trunk_mass_single_support *= draw.trunk_scale;
+    plant_->setSchedule(MassSchedule::fromModel(scaled));
+  }
   plant_->setBodyForce(0.0);
   plant_->reset(0.0, x0);
-  ActuationParams ap;
-  ap.delay = {draw.delay, draw.delay};
-  ap.lag = draw.lag;
-  act_ = Actuator(ap);
+  // A new actuator only when its parameters change (its construction allocates).
+  if (draw.delay != params_.delay[0] || draw.lag != params_.lag) {
+    params_.delay = {draw.delay, draw.delay};
+    params_.lag = draw.lag;
+    act_ = Actuator(params_);
+  }
   act_.reset();
-  actuated_ = ap.any();
+  actuated_ = params_.any();
   noise_ = noise;
 }
 
 State4 TrainingEnv::measure() {
   State4 y = plant_->state();
   for (int i = 0; i < 4; ++i)
-    if (draw_.sensor_sigma[i] > 0) y[i] += draw_.sensor_sigma[i] * noise_.normal();
+    if (sensor_sigma_[i] > 0) y[i] += sensor_sigma_[i] * noise_.normal();
   return y;
 }
 
@@ -41,17 +58,17 @@ Torque2 TrainingEnv::step(const Torque2& command) {
   const double t = plant_->time();
   const Torque2 u = plant_->clampTorque(command);
   Torque2 noise = Torque2::Zero();
-  if (draw_.torque_sigma > 0) noise[0] = draw_.torque_sigma * noise_.normal();
-  if (!actuated_ && !draw_.push) return plant_->step(u + noise, dt_);  // the common case
+  if (torque_sigma_ > 0) noise[0] = torque_sigma_ * noise_.normal();
+  if (!actuated_ && !push_) return plant_->step(u + noise, dt_);  // the common case
   act_.command(t, u);
   cuts_.clear();
-  const double p0 = draw_.push_time, p1 = draw_.push_time + draw_.push_duration;
-  if (draw_.push)
+  const double p0 = push_start_, p1 = push_end_;
+  if (push_)
     for (double e : {p0, p1})
       if (e > t && e < t + dt_) cuts_.push_back(e);
   const Torque2 applied = act_.advance(*plant_, dt_, cuts_, [&](double a, double b) {
     const double mid = 0.5 * (a + b);
-    plant_->setBodyForce(draw_.push && mid >= p0 && mid < p1 ? draw_.push_force : 0.0);
+    plant_->setBodyForce(push_ && mid >= p0 && mid < p1 ? push_force_ : 0.0);
     return noise;
   });
   plant_->setBodyForce(0.0);

@@ -4,12 +4,14 @@
 // (plant/actuator.h, the scenario runner's mechanism), with torque noise on the joint,
 // an optional push on the body, and sensor noise on what the learner sees. So a policy
 // trained here meets the same plant in `biped scenario` and `biped robustness`.
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "biped/learn/randomize.h"
 #include "biped/learn/rng.h"
+#include "biped/model/mass_schedule.h"
 #include "biped/plant/actuator.h"
 #include "biped/plant/plant.h"
 
@@ -19,9 +21,15 @@ class TrainingEnv {
  public:
   TrainingEnv(const BipedModel& nominal, std::string plant_kind, PlantOptions options, double dt);
 
-  // Starts an episode at x0 with `draw` and the told trunk mass `told_mass` (kg; the
-  // plant carries told_mass × draw.trunk_scale). `noise` seeds the per-step noise.
+  // Starts an episode at x0 with `draw`. The robot is told it carries `told_mass` kg
+  // throughout (the plant carries told_mass × draw.trunk_scale), or, with told_mass
+  // <= 0, the mass of its model's phase schedule (the plant: its own model's, with the
+  // phase masses scaled by draw.trunk_scale). `noise` seeds the per-step noise.
   void begin(const EpisodeDraw& draw, double told_mass, const State4& x0, const Rng& noise);
+  // The trunk mass the robot is told it carries now, from the measured state y.
+  double toldMass(const State4& y) const {
+    return told_constant_ > 0 ? told_constant_ : told_schedule_.massAt(plant_->time(), y[0], y[1]);
+  }
   // The true state, and its measurement (sensor noise drawn once per call).
   State4 state() const { return plant_->state(); }
   State4 measure();
@@ -39,7 +47,15 @@ class TrainingEnv {
   double dt_;
   std::unique_ptr<Plant> plant_;
   bool plant_is_nominal_ = false;
-  EpisodeDraw draw_;
+  // What the episode's draw sets (no model copy: begin() is allocation-free for the
+  // nominal plant).
+  std::array<double, 4> sensor_sigma_{};
+  double torque_sigma_ = 0.0;
+  bool push_ = false;
+  double push_start_ = 0.0, push_end_ = 0.0, push_force_ = 0.0;
+  double told_constant_ = 0.0;
+  MassSchedule told_schedule_;
+  ActuationParams params_;
   Actuator act_;
   bool actuated_ = false;
   std::vector<double> cuts_;

@@ -45,6 +45,11 @@ struct Uncertainty {
   std::vector<std::vector<double>> covariance;  // Σ, parameters × parameters
   std::vector<std::string> held;     // parameters without an error bar: kept at their value
   bool active() const { return !parameters.empty(); }
+  // F with F Fᵀ = Σ (lower triangular, row-major; Σ positive semi-definite), set by
+  // factorize() from `covariance`: draws are value + K F z, z standard normal.
+  std::vector<double> factor;
+  // False when Σ is not positive semi-definite (F Fᵀ then differs from Σ).
+  bool factorize();
 };
 
 // Reads `path` (identify.json of biped identify): "parameters" {name: {value,
@@ -96,7 +101,6 @@ struct EpisodeDraw {
   double delay = 0.0, lag = 0.0;
   bool push = false;
   double push_time = 0.0, push_duration = 0.0, push_force = 0.0;  // s, s, N
-  std::vector<double> drawn;  // the uncertainty's parameters as drawn (same order)
 };
 
 // The draw of one episode. `progress` in [0, 1] sets the curriculum factor.

@@ -85,8 +85,9 @@ class Trainer {
   EvalSpec checkSpec(double mass) const;
 
   // One greedy episode of the current table on the training environment: `draw` (the
-  // nominal plant, or a randomized one), the told trunk mass, the start x0, the noise
-  // stream. Returns the steps survived (max_steps: all).
+  // nominal plant, or a randomized one), the told trunk mass (kg; <= 0: the model's
+  // schedule), the start x0, the noise stream. Returns the steps taken, the failing one
+  // included (max_steps: all survived).
   long greedyEpisode(const EpisodeDraw& draw, double told_mass, const State4& x0, const Rng& noise);
 
  private:
@@ -102,7 +103,7 @@ class Trainer {
   double dt_;
   std::unique_ptr<TrainingEnv> env_;
   std::unique_ptr<StateEstimator> estimator_;
-  EpisodeDraw nominal_draw_;
+  EpisodeDraw nominal_draw_, episode_draw_;
   QTable table_;
   long episode_ = 0;
   long env_steps_ = 0;
