@@ -1,8 +1,9 @@
 // biped train: tabular Q-learning of a balance policy on a plant (learn/trainer.h),
-// written as DIR/policy.qtable with progress.csv, checks.csv, config.yaml and
-// summary.json. --set overrides go to the model when their first key is a model
-// section (gravity, control_dt, shank, trunk, ankle, knee, phase) or starts with
-// "model.", and to the training config otherwise (or with "config.").
+// written by the output layer (report/train_output.h) as DIR/policy.qtable with
+// progress.csv, checks.csv, config.yaml and summary.json: parse, train, write.
+// --set overrides go to the model when their first key is a model section (gravity,
+// control_dt, shank, trunk, ankle, knee, phase) or starts with "model.", and to the
+// training config otherwise (or with "config.").
 #include <unistd.h>
 
 #include <chrono>
@@ -18,6 +19,7 @@
 #include "biped/learn/randomize.h"
 #include "biped/learn/trainer.h"
 #include "biped/model/model_yaml.h"
+#include "biped/report/train_output.h"
 
 namespace biped::cli {
 namespace {
@@ -50,41 +52,6 @@ void splitSets(const std::vector<std::string>& sets, std::vector<std::string>& m
     else if (isModelKey(s.substr(0, s.find_first_of(".=")))) model.push_back(s);
     else config.push_back(s);
   }
-}
-
-void writeOutputs(const learn::Trainer& t, const std::string& dir, const std::string& header) {
-  io::ensureDirectory(dir);
-  learn::writePolicy(io::joinPath(dir, "policy.qtable"), t.policy());
-  io::CsvWriter p(learn::progressColumns());
-  p.addComment(header);
-  for (const auto& r : t.progress())
-    p.addRow({double(r.episode), r.steps, r.ret, r.epsilon, r.alpha, r.balance_time, double(r.env_steps)});
-  p.write(io::joinPath(dir, "progress.csv"));
-  if (!t.checks().empty()) {
-    std::vector<std::string> cols = {"episode", "score"};
-    const auto& masses = t.config().check.masses;
-    if (masses.empty()) cols.push_back("success");
-    for (double m : masses) cols.push_back("success_mass_" + io::formatDouble(m));
-    io::CsvWriter c(cols);
-    c.addComment(header + "; greedy checks on the training plant, " +
-                 std::to_string(t.config().check.episodes) + " episodes per mass");
-    for (const auto& r : t.checks()) {
-      std::vector<double> row = {double(r.episode), r.score};
-      row.insert(row.end(), r.success.begin(), r.success.end());
-      c.addRow(row);
-    }
-    c.write(io::joinPath(dir, "checks.csv"));
-  }
-}
-
-long visitedCells(const learn::QTable& t, float init) {
-  long n = 0;
-  for (size_t c = 0; c < t.cells(); ++c) {
-    const float* q = t.row(c);
-    for (size_t a = 0; a < t.actionCount(); ++a)
-      if (q[a] != init) { ++n; break; }
-  }
-  return n;
 }
 
 void run(const Args& a) {
@@ -150,86 +117,18 @@ void run(const Args& a) {
     return;
   }
 
-  // Pick the seed with the best greedy check (ties: the lower seed).
-  auto score = [](const learn::Trainer& t) {
-    if (t.checks().empty()) return -1.0;
-    return t.config().check.keep_best ? t.bestScore() : t.checks().back().score;
-  };
-  size_t best = 0;
-  for (size_t i = 1; i < trainers.size(); ++i)
-    if (score(*trainers[i]) > score(*trainers[best])) best = i;
-  long total_steps = 0;
-  for (size_t i = 0; i < trainers.size(); ++i) {
-    total_steps += trainers[i]->envSteps();
-    const std::string header = "biped train: seed " + std::to_string(seeds[i]) + ", model " +
-                               a.model.path + " (hash " + modelHashHex(model) + ")";
-    writeOutputs(*trainers[i], seedDir(i), header);
-    if (a.seeds > 1 && i == best) writeOutputs(*trainers[i], a.out, header + ", selected");
-  }
-  const learn::Trainer& t = *trainers[best];
-  const learn::Policy policy = t.policy();
-  learn::TrainConfig resolved = t.config();
-  io::writeFileAtomic(io::joinPath(a.out, "config.yaml"),
-                      learn::trainConfigToYaml(resolved, "biped train: fully resolved training config "
-                                                         "(model " + a.model.path + ", hash " +
-                                                         modelHashHex(model) + ")"));
-  io::Json s = io::Json::object();
-  s.set("seed", resolved.seed);
-  s.set("seeds", io::Json::arrayOf(seeds));
-  s.set("episodes", resolved.episodes);
-  s.set("env_steps", t.envSteps());
-  s.set("env_steps_all_seeds", total_steps);
-  s.set("policy_episode", policy.info.episodes);
-  s.set("policy_env_steps", policy.info.env_steps);
-  s.set("wall_time_s", wall);
-  s.set("threads", threads);
-  s.set("steps_per_second", wall > 0 ? total_steps / wall : 0.0);
-  s.set("plant", resolved.plant);
-  s.set("dt", t.dt());
-  s.set("grid", t.table().grid().shape());
-  s.set("cells", static_cast<long>(t.table().cells()));
-  s.set("actions", static_cast<long>(t.table().actionCount()));
-  s.set("cells_visited", visitedCells(policy.table, static_cast<float>(resolved.q_init)));
-  s.set("longest_episode_steps", t.longestEpisode());
-  if (!t.progress().empty()) {
-    s.set("last_block_mean_steps", t.progress().back().steps);
-    s.set("last_block_mean_return", t.progress().back().ret);
-  }
-  if (!t.checks().empty()) {
-    s.set("best_check_episode", t.bestEpisode());
-    s.set("best_check_score", t.bestScore());
-    io::Json per = io::Json::object();
-    const auto& masses = resolved.check.masses;
-    const learn::CheckRow* chosen = &t.checks().back();
-    for (const auto& c : t.checks())
-      if (c.episode == t.bestEpisode()) chosen = &c;
-    for (size_t m = 0; m < chosen->success.size(); ++m)
-      per.set(masses.empty() ? "model" : io::formatDouble(masses[m]), chosen->success[m]);
-    s.set("check_success_by_mass", per);
-    io::Json all = io::Json::array();
-    for (const auto& tr : trainers) all.push(score(*tr));
-    s.set("best_check_score_by_seed", all);
-  }
-  s.set("model", a.model.path);
-  s.set("model_hash", modelHashHex(model));
-  io::writeFileAtomic(io::joinPath(a.out, "summary.json"), s.dump() + "\n");
-
-  std::printf("trained %ld episodes (%ld environment steps, %s plant, %s grid, %zu actions) in %.1f s",
-              resolved.episodes, total_steps, resolved.plant.c_str(), t.table().grid().shape().c_str(),
-              t.table().actionCount(), wall);
-  if (a.seeds > 1) std::printf(" over %d seeds on %d threads; kept seed %ld", a.seeds, threads, resolved.seed);
-  std::printf("\n");
-  if (!t.checks().empty()) {
-    std::printf("greedy check on the %s plant (best at episode %ld):", resolved.plant.c_str(), t.bestEpisode());
-    const learn::CheckRow* chosen = &t.checks().back();
-    for (const auto& c : t.checks())
-      if (c.episode == t.bestEpisode()) chosen = &c;
-    for (size_t m = 0; m < chosen->success.size(); ++m)
-      std::printf(" %s kg %.2f", resolved.check.masses.empty() ? "model" : io::formatDouble(resolved.check.masses[m]).c_str(),
-                  chosen->success[m]);
-    std::printf("\n");
-  }
-  std::printf("wrote %s/{policy.qtable, progress.csv, config.yaml, summary.json}\n", a.out.c_str());
+  const size_t best = learn::bestTrainer(trainers);
+  report::TrainRunInfo info;
+  info.model = a.model.path;
+  info.model_hash = modelHashHex(model);
+  info.uncertainty = a.uncertainty;
+  info.seeds = seeds;
+  info.threads = threads;
+  info.wall_time_s = wall;
+  std::vector<std::string> dirs;
+  for (size_t i = 0; i < seeds.size(); ++i) dirs.push_back(seedDir(i));
+  report::writeTrainRun(a.out, dirs, trainers, best, info);
+  std::printf("%s", report::trainSummaryText(trainers, best, info, a.out).c_str());
 }
 
 void setup(CLI::App& root) {

@@ -66,12 +66,18 @@ Trainer::Trainer(const TrainConfig& config, const BipedModel& model)
                   static_cast<float>(config_.q_init));
   if (config_.failure.violated(State4::Zero()))
     throw InputError("training config: the failure bounds exclude the upright state");
-  if (config_.prior == "lqr") applyPrior();
+  if (config_.prior == "lqr") applyPrior(table_);
+}
+
+QTable Trainer::initialTable() const {
+  QTable t(table_.grid(), table_.actions(), static_cast<float>(config_.q_init));
+  if (config_.prior == "lqr") applyPrior(t);
+  return t;
 }
 
 Trainer::~Trainer() = default;
 
-void Trainer::applyPrior() {
+void Trainer::applyPrior(QTable& table) const {
   // Discounted LQR of the reward's quadratic costs (on the state after the step):
   // V(x) = −xᵀPx, P = AᵀSA − AᵀSB (R + BᵀSB)⁻¹ BᵀSA with S = Q + γP, and the prior
   // Q0(x, a) = −[(Ax + Ba)ᵀ S (Ax + Ba) + R a² + R_Δ (a − a_prev)²] at each row's state.
@@ -79,7 +85,7 @@ void Trainer::applyPrior() {
   const Eigen::Matrix4d Qw = Eigen::Vector4d(w.angle_cost, w.angle_cost, w.rate_cost, w.rate_cost).asDiagonal();
   const double R = w.torque_cost + w.torque_rate_cost + 1e-6;
   const double gamma = config_.gamma;
-  const StateGrid& g = table_.grid();
+  const StateGrid& g = table.grid();
   std::map<long, std::pair<DiscreteModel, Eigen::Matrix4d>> by_mass;  // mass (g) → (model, S)
   auto design = [&](double mass) -> const std::pair<DiscreteModel, Eigen::Matrix4d>& {
     const long key = std::lround(mass * 1000.0);
@@ -107,14 +113,14 @@ void Trainer::applyPrior() {
   };
   std::vector<double> mass_centres = config_.mass_axis.centers();
   const double mid = config_.random_mass ? 0.5 * (config_.mass_min + config_.mass_max) : model_.initialTrunkMass();
-  const auto& actions = table_.actions();
+  const auto& actions = table.actions();
   for (size_t row = 0; row < g.cells(); ++row) {
     const auto b = g.bins(row);
     const double mass = g.hasMassAxis() && b[4] < mass_centres.size() ? mass_centres[b[4]] : mid;
     const auto& [d, S] = design(mass);
     const State4 x = g.stateOf(g.rowCoordinates(row), mass);
     const double prev = g.rowPreviousCommand(row);
-    float* q = table_.row(row);
+    float* q = table.row(row);
     for (size_t a = 0; a < actions.size(); ++a) {
       const State4 xn = d.Ad * x + d.Bd * actions[a];
       const double du = actions[a][0] - prev;
@@ -553,6 +559,18 @@ std::vector<std::unique_ptr<Trainer>> trainSeeds(const TrainConfig& config, cons
         }
       });
   return trainers;
+}
+
+double checkScore(const Trainer& t) {
+  if (t.checks().empty()) return -1.0;
+  return t.config().check.keep_best ? t.bestScore() : t.checks().back().score;
+}
+
+size_t bestTrainer(const std::vector<std::unique_ptr<Trainer>>& trainers) {
+  size_t best = 0;
+  for (size_t i = 1; i < trainers.size(); ++i)
+    if (checkScore(*trainers[i]) > checkScore(*trainers[best])) best = i;
+  return best;
 }
 
 }  // namespace biped::learn

@@ -75,6 +75,8 @@ class Trainer {
   // The policy train writes: the best checked table with check.keep_best, else the
   // current one.
   Policy policy() const;
+  // The table as it was before the first episode (q_init, or the prior).
+  QTable initialTable() const;
 
   // Checkpoint bytes (everything needed to continue) and their restore; restore
   // refuses a checkpoint of another config or model (InputError naming `source`).
@@ -93,7 +95,7 @@ class Trainer {
  private:
   void greedyCheck();
   size_t select(const Features& f, Rng& rng, double epsilon, bool* exploratory);
-  void applyPrior();
+  void applyPrior(QTable& table) const;
   // The estimate (or the measurement) the table sees.
   State4 observe(const State4& y, double told_mass);
 
@@ -136,5 +138,10 @@ struct MultiTrainOptions {
 std::vector<std::unique_ptr<Trainer>> trainSeeds(const TrainConfig& config, const BipedModel& model,
                                                  const std::vector<long>& seeds,
                                                  const MultiTrainOptions& options);
+
+// The greedy-check score a trainer's written policy has (-1 without checks), and the
+// index of the trainer with the best one (ties: the first).
+double checkScore(const Trainer& t);
+size_t bestTrainer(const std::vector<std::unique_ptr<Trainer>>& trainers);
 
 }  // namespace biped::learn
