@@ -5,9 +5,11 @@
 #include <cstdio>
 
 #include "cli/command.h"
+#include "cli/progress.h"
 #include "biped/control/lqr.h"
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
+#include "biped/io/format.h"
 #include "biped/io/error.h"
 #include "biped/io/json.h"
 #include "biped/learn/evaluator.h"
@@ -60,7 +62,10 @@ void run(const Args& a) {
   spec.plant = a.plant.kind;
   spec.plant_options = a.plant.options;
   spec.threads = a.threads;
+  ProgressBar bar("evaluate", spec.episodes);
+  spec.on_episode = [&](long done, long) { bar.update(done); };
   const learn::EvalResult r = learn::evaluateController(model, *proto, spec);
+  bar.finish();
 
   const std::string ctl_name = a.controller.policy.empty() ? a.controller.spec : a.controller.policy;
   report::EvaluationInfo info;
@@ -70,7 +75,7 @@ void run(const Args& a) {
   info.trunk_mass = model.initialTrunkMass();
   io::writeFileAtomic(a.json, report::evaluationJson(r, spec, info).dump() + "\n");
 
-  auto amp = [](double v) { return std::isfinite(v) ? io::formatDouble(std::round(v * 1e4) / 1e4) : std::string("-"); };
+  auto amp = [](double v) { return io::formatGeneral(v, 4); };
   std::printf("%s on the %s plant, trunk mass %s kg, %ld episodes of %s s from |x| <= %s (seed %ld):\n",
               ctl_name.c_str(), spec.plant.c_str(), io::formatDouble(model.initialTrunkMass()).c_str(),
               r.episodes, io::formatDouble(spec.duration).c_str(), a.initial.c_str(), a.seed);
@@ -111,7 +116,7 @@ void setup(CLI::App& root) {
   cmd->add_option("--initial", args->initial,
                   "Initial states uniform in +-R per component, or R1,R2,R3,R4 (rad, rad/s)")
       ->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Worker threads")->capture_default_str();
+  addThreadsOption(cmd, args->threads, "Parallel episodes");
   cmd->add_option("--json", args->json, "Result JSON to write")->required();
   cmd->add_option("--plots", args->plots, "Also write phase portraits of the best episode here");
   cmd->callback([args, ctl] {

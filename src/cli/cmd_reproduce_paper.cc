@@ -1,12 +1,15 @@
 // biped reproduce-paper: the paper's Q-learning configuration next to the project's
 // working configuration and LQR, with the physical reason the paper's setting fails
 // (learn/reproduce.h).
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 
 #include "cli/command.h"
 #include "biped/io/error.h"
+#include "biped/io/format.h"
 #include "biped/learn/reproduce.h"
 #include "biped/report/paper_output.h"
 #include "biped/model/model_yaml.h"
@@ -30,21 +33,10 @@ struct Args {
   bool quick = false;
 };
 
-bool isModelKey(const std::string& key) {
-  static const char* keys[] = {"gravity", "control_dt", "shank", "trunk", "ankle", "knee", "phase"};
-  for (const char* k : keys)
-    if (key == k) return true;
-  return false;
-}
-
 void run(const Args& a, const std::string& command_line) {
-  std::vector<std::string> model_sets, config_sets;
-  for (const auto& s : a.sets) {
-    if (s.rfind("model.", 0) == 0) model_sets.push_back(s.substr(6));
-    else if (s.rfind("config.", 0) == 0) config_sets.push_back(s.substr(7));
-    else if (isModelKey(s.substr(0, s.find_first_of(".=")))) model_sets.push_back(s);
-    else config_sets.push_back(s);
-  }
+  auto routed = routeSets(a.sets, {"config"}, "config");
+  const std::vector<std::string>& model_sets = routed["model"];
+  const std::vector<std::string>& config_sets = routed["config"];
   learn::ReproduceOptions o;
   o.model = loadModel(a.model, model_sets);
   o.model_label = a.model;
@@ -67,7 +59,8 @@ void run(const Args& a, const std::string& command_line) {
   if (o.eval_episodes < 1) throw InputError("--eval-episodes must be >= 1");
   o.command_line = command_line;
   const auto t0 = std::chrono::steady_clock::now();
-  o.log = [t0](const std::string& s) {
+  // Progress lines on a terminal only (logs and pipes stay clean).
+  if (::isatty(STDERR_FILENO)) o.log = [t0](const std::string& s) {
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(stderr, "[%6.1f s] %s\n", el, s.c_str());
   };
@@ -77,11 +70,10 @@ void run(const Args& a, const std::string& command_line) {
   std::printf("%-8s %5s %5s %6s %5s %8s %8s %8s %9s %9s\n", "config", "alpha", "gamma", "mass", "seeds",
               "success", "balance", "longest", "amp1", "amp2");
   for (const auto& r : rows)
-    std::printf("%-8s %5s %5s %6.2f %5d %8.3f %8.2f %8ld %9.4f %9.4f\n", r.config.c_str(),
-                std::isfinite(r.alpha) ? std::to_string(r.alpha).substr(0, 4).c_str() : "-",
-                std::isfinite(r.gamma) ? std::to_string(r.gamma).substr(0, 4).c_str() : "-", r.trunk_mass,
-                r.seeds, r.success_rate, r.mean_balance_time, r.longest_episode_steps, r.amplitude_theta1,
-                r.amplitude_theta2);
+    std::printf("%-8s %5s %5s %6.2f %5d %8.3f %8.2f %8ld %9s %9s\n", r.config.c_str(),
+                io::formatGeneral(r.alpha, 3).c_str(), io::formatGeneral(r.gamma, 3).c_str(), r.trunk_mass,
+                r.seeds, r.success_rate, r.mean_balance_time, r.longest_episode_steps,
+                io::formatFixed(r.amplitude_theta1, 4).c_str(), io::formatFixed(r.amplitude_theta2, 4).c_str());
   std::printf("wrote %s/{results.csv, results.md, README.md, fig_m*_theta*.svg, phase/, policies/}\n",
               a.out.c_str());
 }
@@ -112,7 +104,7 @@ void setup(CLI::App& root) {
   cmd->add_option("--eval-episodes", args->eval_episodes, "Evaluation episodes per row and seed")
       ->capture_default_str();
   cmd->add_option("--eval-seed", args->eval_seed, "Evaluation seed")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Worker threads")->capture_default_str();
+  addThreadsOption(cmd, args->threads, "Worker threads");
   cmd->add_flag("--quick", args->quick,
                 "A few minutes: working config 40000 episodes and 1 seed, 50 evaluation episodes");
   cmd->callback([args, cmd] {

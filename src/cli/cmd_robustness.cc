@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "cli/command.h"
+#include "cli/progress.h"
 #include "biped/io/atomic_file.h"
 #include "biped/io/error.h"
 #include "biped/report/robustness_output.h"
@@ -29,13 +30,10 @@ void run(const Args& a) {
   if (a.controller.policy.empty() && a.controller.spec != "lqr")
     throw InputError("give --policy P (LQR is always included) or --controller lqr");
   ModelArgs margs = a.model;
-  std::vector<std::string> scen_sets, cfg_sets;
-  margs.sets.clear();
-  for (const auto& s : a.model.sets) {
-    if (s.rfind("scenario.", 0) == 0) scen_sets.push_back(s.substr(9));
-    else if (s.rfind("config.", 0) == 0) cfg_sets.push_back(s.substr(7));
-    else margs.sets.push_back(s);
-  }
+  auto routed = routeSets(a.model.sets, {"scenario", "config"});
+  margs.sets = routed["model"];
+  const std::vector<std::string>& scen_sets = routed["scenario"];
+  const std::vector<std::string>& cfg_sets = routed["config"];
   const BipedModel model = margs.load();
   const scenario::ScenarioSpec base = scenario::loadScenario(a.scenario, scen_sets);
   scenario::RobustnessConfig cfg = scenario::loadRobustnessConfig(a.config, cfg_sets);
@@ -62,7 +60,12 @@ void run(const Args& a) {
     const auto proto = makeController(c, model, dt);
     const std::string name = c.spec == "lqr" ? "lqr" : "policy";
     const auto t0 = std::chrono::steady_clock::now();
-    results.push_back(scenario::runRobustness(base, model, *proto, name, cfg, a.threads, opt));
+    {
+      ProgressBar bar("robustness " + name, 0);
+      scenario::RunOptions o = opt;
+      o.on_run = [&](long done, long total) { bar.update(done, total); };
+      results.push_back(scenario::runRobustness(base, model, *proto, name, cfg, a.threads, o));
+    }
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(stderr, "robustness: %s, %zu runs in %.1f s\n", name.c_str(),
@@ -111,9 +114,7 @@ void setup(CLI::App& root) {
   cmd->add_option("--levels", args->levels, "Levels per category (default 21)")->check(CLI::Range(2, 1000));
   cmd->add_flag("--quick", args->quick, "5 levels per category (for tests and a first look)");
   cmd->add_option("--out", args->out, "Write the tables and figures to this directory");
-  cmd->add_option("--threads", args->threads, "Parallel runs (results do not depend on it)")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
+  addThreadsOption(cmd, args->threads);
   cmd->callback([args] { run(*args); });
 }
 

@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "cli/command.h"
+#include "cli/progress.h"
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
@@ -28,26 +29,17 @@ struct Args {
   int threads = 2;
 };
 
-// --set paths starting with "scenario." go to the scenario file, "plant." to the
-// plant's model only, the rest to --model (and so to the plant too when there is no
-// --plant-model).
-void splitSets(const std::vector<std::string>& all, std::vector<std::string>& model,
-               std::vector<std::string>& scen, std::vector<std::string>& plant) {
-  for (const auto& s : all) {
-    if (s.rfind("scenario.", 0) == 0) scen.push_back(s.substr(9));
-    else if (s.rfind("plant.", 0) == 0) plant.push_back(s.substr(6));
-    else model.push_back(s);
-  }
-}
-
 void run(const Args& a) {
   if (a.controller.policy.empty() && a.controller.spec.empty())
     throw InputError("give --policy P or --controller lqr");
   if (a.runs < 0) throw InputError("--runs must be >= 1");
+  // --set: "scenario." to the scenario file, "plant." to the plant's model only, the
+  // rest to --model (and so to the plant too when there is no --plant-model).
   ModelArgs margs = a.model;
-  std::vector<std::string> scen_sets, plant_sets;
-  margs.sets.clear();
-  splitSets(a.model.sets, margs.sets, scen_sets, plant_sets);
+  auto routed = routeSets(a.model.sets, {"scenario", "plant"});
+  margs.sets = routed["model"];
+  const std::vector<std::string>& scen_sets = routed["scenario"];
+  const std::vector<std::string>& plant_sets = routed["plant"];
   const BipedModel model = margs.load();
   std::vector<std::string> robot_sets = a.plant_model.empty() ? margs.sets : std::vector<std::string>{};
   robot_sets.insert(robot_sets.end(), plant_sets.begin(), plant_sets.end());
@@ -65,6 +57,8 @@ void run(const Args& a) {
   std::vector<scenario::RunResult> results;
   const uint64_t seed = static_cast<uint64_t>(a.seed);
   if (a.runs >= 1) {
+    ProgressBar bar("scenario", a.runs);
+    opt.on_run = [&](long done, long) { bar.update(done); };
     results = scenario::runBatch(spec, model, robot, *proto, a.runs, seed, a.threads, opt);
   } else {
     auto ctl = proto->clone();
@@ -127,9 +121,7 @@ void setup(CLI::App& root) {
   cmd->add_option("--runs", args->runs,
                   "Repeat N times with randomized initial state, noise and push timing");
   cmd->add_option("--seed", args->seed, "Seed of the noise and randomization")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Parallel runs (results do not depend on it)")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
+  addThreadsOption(cmd, args->threads);
   cmd->callback([args] { run(*args); });
 }
 
