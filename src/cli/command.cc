@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "biped/control/lqr.h"
+#include "biped/learn/estimator.h"
 #include "biped/io/error.h"
 #include "biped/model/model_yaml.h"
 
@@ -58,7 +59,38 @@ void addLqrOptions(CLI::App* cmd, ControllerArgs& args) {
   cmd->add_option("--lqr-mass", args.lqr_mass,
                   "Trunk mass (kg) the LQR is designed at (default: midway between the model's "
                   "double- and single-support masses)");
+  cmd->add_option("--lqr-estimator", args.lqr_estimator,
+                  "Run the LQR behind a state estimator: kalman, or kalman:SIGMA_THETA,SIGMA_OMEGA,"
+                  "SIGMA_TORQUE (rad, rad/s, N m; the filter's assumed noise), as a policy trained "
+                  "with estimator: kalman runs (docs/learn.md)");
 }
+
+namespace {
+// "kalman" or "kalman:a,b,c" → the estimator spec.
+learn::EstimatorSpec parseEstimator(const std::string& text) {
+  learn::EstimatorSpec e;
+  const std::string kind = text.substr(0, text.find(':'));
+  if (kind != "kalman")
+    throw InputError("--lqr-estimator '" + text + "': expected kalman or kalman:SIGMA_THETA,SIGMA_OMEGA,SIGMA_TORQUE");
+  e.kind = kind;
+  if (text.size() > kind.size()) {
+    std::vector<double> v;
+    std::stringstream ss(text.substr(kind.size() + 1));
+    std::string cell;
+    while (std::getline(ss, cell, ',')) {
+      char* end = nullptr;
+      v.push_back(std::strtod(cell.c_str(), &end));
+      if (cell.empty() || *end != '\0' || !std::isfinite(v.back()) || v.back() < 0)
+        throw InputError("--lqr-estimator '" + text + "': '" + cell + "' is not a number >= 0");
+    }
+    if (v.size() != 3) throw InputError("--lqr-estimator '" + text + "': expected three noise levels");
+    e.sigma_theta = v[0];
+    e.sigma_omega = v[1];
+    e.sigma_torque = v[2];
+  }
+  return e;
+}
+}  // namespace
 
 double defaultLqrMass(const BipedModel& m) {
   return 0.5 * (m.phase.trunk_mass_double_support + m.phase.trunk_mass_single_support);
@@ -70,7 +102,10 @@ std::unique_ptr<Controller> makeController(const ControllerArgs& args, const Bip
   if (spec == "none") return std::make_unique<ZeroController>();
   if (spec == "lqr") {
     const double mass = args.lqr_mass > 0 ? args.lqr_mass : defaultLqrMass(model);
-    return std::make_unique<LqrController>(LqrController::design(model, mass, dt));
+    auto lqr = std::make_unique<LqrController>(LqrController::design(model, mass, dt));
+    if (args.lqr_estimator.empty()) return lqr;
+    return std::make_unique<learn::EstimatingController>(std::move(lqr), model, dt,
+                                                         parseEstimator(args.lqr_estimator));
   }
   return makePolicyController(spec, model, dt);
 }

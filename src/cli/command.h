@@ -46,6 +46,11 @@ struct ControllerArgs {
   std::string spec = "none";
   double lqr_mass = 0.0;  // 0: the midpoint of the model's phase masses
   std::string policy;     // --policy P (same as --controller P)
+  // --lqr-estimator: LQR seen through the state estimator a policy can use
+  // (learn/estimator.h): "" none, "kalman" (default noise levels) or
+  // "kalman:SIGMA_THETA,SIGMA_OMEGA,SIGMA_TORQUE"; for tables that show where a gain
+  // comes from.
+  std::string lqr_estimator;
 };
 void addLqrOptions(CLI::App* cmd, ControllerArgs& args);
 // Builds the controller named by args for `model` at control period dt.
