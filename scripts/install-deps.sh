@@ -3,7 +3,7 @@
 # Safe to run repeatedly; does nothing (and needs no network) once all are present.
 set -euo pipefail
 pkgs=(cmake g++ make clang libclang-rt-14-dev libsimbody-dev libceres-dev libeigen3-dev libyaml-cpp-dev
-      libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev)
+      libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

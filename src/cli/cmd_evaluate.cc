@@ -105,7 +105,12 @@ void run(const Args& a) {
     report::SvgPlot p2("Phase portrait, link 2 (" + what + ")", "theta2 [rad]", "omega2 [rad/s]");
     p2.add({"theta2", tr.column(2), tr.column(4)});
     p2.write(io::joinPath(a.plots, "phase_theta2.svg"));
-    tr.writeCsv(io::joinPath(a.plots, "trajectory.csv"), "biped evaluate: " + what);
+    tr.writeCsv(io::joinPath(a.plots, "trajectory.csv"));
+    io::Json meta = io::Json::object();
+    meta.set("command", "biped evaluate");
+    meta.set("controller", ctl_name);
+    meta.set("episode", r.best_episode);
+    io::writeFileAtomic(io::joinPath(a.plots, "trajectory.meta.json"), meta.dump());
     std::printf("plots of the best episode in %s/\n", a.plots.c_str());
   }
 }

@@ -4,7 +4,9 @@
 
 #include "cli/command.h"
 #include "biped/identify/recorder.h"
+#include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
+#include "biped/io/json.h"
 #include "biped/model/model_yaml.h"
 
 namespace biped::cli {
@@ -27,17 +29,26 @@ void run(Args& a) {
   a.rec.lqr_mass = a.controller.lqr_mass > 0 ? a.controller.lqr_mass : defaultLqrMass(model);
   const identify::RecordResult r = identify::record(model, a.rec);
   const auto& ex = a.rec.excitation;
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "biped record: plant %s, LQR at %g kg, %g Hz, excitation %s %g N m over %g-%g Hz, "
-                "noise %g rad / %g rad/s, %zu outlier rows, seed %llu, model %s (hash %s)",
-                a.rec.plant.c_str(), a.rec.lqr_mass, a.rec.rate_hz, ex.kind.c_str(), ex.amplitude,
-                ex.f_min, ex.f_max, a.rec.noise, r.velocity_noise, r.outliers,
-                static_cast<unsigned long long>(a.rec.seed), a.model.path.c_str(),
-                modelHashHex(model).c_str());
-  std::string comment = buf;
-  for (const auto& s : a.model.sets) comment += " --set " + s;
-  r.measured.writeCsv(a.out, comment);
+  r.measured.writeCsv(a.out);
+  io::Json meta = io::Json::object();
+  meta.set("command", "biped record");
+  meta.set("plant", a.rec.plant);
+  meta.set("lqr_mass", a.rec.lqr_mass);
+  meta.set("rate_hz", a.rec.rate_hz);
+  io::Json exj = io::Json::object();
+  exj.set("kind", ex.kind);
+  exj.set("amplitude", ex.amplitude);
+  exj.set("f_min", ex.f_min);
+  exj.set("f_max", ex.f_max);
+  meta.set("excitation", exj);
+  meta.set("noise", a.rec.noise);
+  meta.set("velocity_noise", r.velocity_noise);
+  meta.set("outlier_rows", static_cast<long>(r.outliers));
+  meta.set("seed", std::to_string(a.rec.seed));
+  meta.set("model", a.model.path);
+  meta.set("model_hash", modelHashHex(model));
+  meta.set("sets", io::Json::arrayOf(a.model.sets));
+  io::writeFileAtomic(io::metadataPath(a.out), meta.dump());
   std::printf("wrote %s: %zu rows over %.3f s at %g Hz (torque held between rows)\n", a.out.c_str(),
               r.measured.samples.size(), r.measured.samples.back().t, a.rec.rate_hz);
   std::printf("max |theta1| = %.4f rad, max |theta2| = %.4f rad, max |tau1| = %.3f N m, "

@@ -82,11 +82,8 @@ void run(const Args& a) {
   metrics.set("model_hash", modelHashHex(model));
   metrics.set("plant_model_hash", modelHashHex(plant_model));
   const auto& first = results.front();
-  first.trajectory.writeCsv(
-      io::joinPath(a.out, "trajectory.csv"),
-      "biped scenario " + name + ": controller " + ctl_name + ", plant " + a.plant.kind + ", dt " +
-          io::formatDouble(dt) + " s, seed " + std::to_string(first.metrics.seed) +
-          (a.runs >= 1 ? " (run 0 of " + std::to_string(a.runs) + ")" : ""));
+  metrics.set("dt", dt);  // trajectory.csv is run 0 (trajectory_run), its metadata is here
+  first.trajectory.writeCsv(io::joinPath(a.out, "trajectory.csv"));
   scenario::writeRunPlots(first, spec, plant_model, a.out, what);
   io::writeFileAtomic(io::joinPath(a.out, "scenario.yaml"),
                       scenario::resolvedScenarioYaml(a.scenario, scen_sets));

@@ -8,6 +8,7 @@
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
+#include "biped/io/json.h"
 #include "biped/model/model_yaml.h"
 #include "biped/report/svg_plot.h"
 
@@ -81,8 +82,15 @@ void run(const Args& a) {
   else ctl = makeController(a.controller, model, dt);
   const Trajectory tr = rollout(*plant, *ctl, x0, a.duration, dt);
   const std::string what = "plant " + plant->name() + ", controller " + ctl->name();
-  tr.writeCsv(a.out, "biped simulate: " + what + ", dt " + io::formatDouble(dt) + " s, model " +
-                         a.model.path + " (hash " + modelHashHex(model) + ")");
+  tr.writeCsv(a.out);
+  io::Json meta = io::Json::object();
+  meta.set("command", "biped simulate");
+  meta.set("plant", plant->name());
+  meta.set("controller", ctl->name());
+  meta.set("dt", dt);
+  meta.set("model", a.model.path);
+  meta.set("model_hash", modelHashHex(model));
+  io::writeFileAtomic(io::metadataPath(a.out), meta.dump());
   double max1 = 0, max2 = 0;
   for (auto& s : tr.samples) {
     max1 = std::max(max1, std::fabs(s.x[0]));

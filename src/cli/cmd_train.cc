@@ -49,11 +49,12 @@ void splitSets(const std::vector<std::string>& sets, std::vector<std::string>& m
   }
 }
 
-void writeOutputs(const learn::Trainer& t, const std::string& dir, const std::string& header) {
+// CSVs start with their header row; seed, model and config are in summary.json and
+// config.yaml beside them.
+void writeOutputs(const learn::Trainer& t, const std::string& dir) {
   io::ensureDirectory(dir);
   learn::writePolicy(io::joinPath(dir, "policy.qtable"), t.policy());
   io::CsvWriter p(learn::progressColumns());
-  p.addComment(header);
   for (const auto& r : t.progress())
     p.addRow({double(r.episode), r.steps, r.ret, r.epsilon, r.alpha, r.balance_time, double(r.env_steps)});
   p.write(io::joinPath(dir, "progress.csv"));
@@ -63,8 +64,6 @@ void writeOutputs(const learn::Trainer& t, const std::string& dir, const std::st
     if (masses.empty()) cols.push_back("success");
     for (double m : masses) cols.push_back("success_mass_" + io::formatDouble(m));
     io::CsvWriter c(cols);
-    c.addComment(header + "; greedy checks on the training plant, " +
-                 std::to_string(t.config().check.episodes) + " episodes per mass");
     for (const auto& r : t.checks()) {
       std::vector<double> row = {double(r.episode), r.score};
       row.insert(row.end(), r.success.begin(), r.success.end());
@@ -146,10 +145,8 @@ void run(const Args& a) {
   long total_steps = 0;
   for (size_t i = 0; i < trainers.size(); ++i) {
     total_steps += trainers[i]->envSteps();
-    const std::string header = "biped train: seed " + std::to_string(seeds[i]) + ", model " +
-                               a.model.path + " (hash " + modelHashHex(model) + ")";
-    writeOutputs(*trainers[i], seedDir(i), header);
-    if (a.seeds > 1 && i == best) writeOutputs(*trainers[i], a.out, header + ", selected");
+    writeOutputs(*trainers[i], seedDir(i));
+    if (a.seeds > 1 && i == best) writeOutputs(*trainers[i], a.out);
   }
   const learn::Trainer& t = *trainers[best];
   const learn::Policy policy = t.policy();

@@ -13,9 +13,8 @@ const std::vector<std::string>& trajectoryColumns() {
   return cols;
 }
 
-void Trajectory::writeCsv(const std::string& path, const std::string& comment) const {
+void Trajectory::writeCsv(const std::string& path) const {
   io::CsvWriter w(trajectoryColumns());
-  if (!comment.empty()) w.addComment(comment);
   for (const auto& s : samples)
     w.addRow({s.t, s.x[0], s.x[1], s.x[2], s.x[3], s.tau[0], s.tau[1], s.trunk_mass});
   w.write(path);

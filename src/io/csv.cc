@@ -1,10 +1,16 @@
+// CSV tables: one pass over the text with std::from_chars on input, std::to_chars
+// (shortest round trip) on output. Hours of 1 kHz logs are normal input, so neither
+// direction goes through streams or allocates per cell.
 #include "biped/io/csv.h"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <set>
-#include <sstream>
+#include <string_view>
 
 #include "biped/io/atomic_file.h"
 #include "biped/io/error.h"
@@ -12,20 +18,90 @@
 namespace biped::io {
 namespace {
 
-std::string trim(const std::string& s) {
-  size_t b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  size_t e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
+bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+// [b, e) without leading and trailing blanks.
+void trim(const char*& b, const char*& e) {
+  while (b < e && isBlank(*b)) ++b;
+  while (e > b && isBlank(e[-1])) --e;
 }
 
-std::vector<std::string> splitCommas(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream ss(line);
-  while (std::getline(ss, cell, ',')) out.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
+// Writes formatDouble(v) into buf (at least 32 bytes) and returns the end.
+char* formatInto(char* buf, double v) {
+  if (std::isnan(v)) {
+    const char* s = std::signbit(v) ? "-nan" : "nan";
+    const size_t n = std::strlen(s);
+    std::memcpy(buf, s, n);
+    return buf + n;
+  }
+  if (std::isinf(v)) {
+    const char* s = v < 0 ? "-inf" : "inf";
+    const size_t n = std::strlen(s);
+    std::memcpy(buf, s, n);
+    return buf + n;
+  }
+  if (v == 0) {
+    char* p = buf;
+    if (std::signbit(v)) *p++ = '-';
+    *p++ = '0';
+    return p;
+  }
+  // The shortest round-trip digits d1.d2d3…e±X, then laid out as %.Pg would with
+  // P = max(6, digits): scientific when X < -4 or X >= P, else plain decimal.
+  // Subnormals carry fewer than 6 significant digits, where %.6g's rounding differs
+  // from the shortest digits padded with zeros: keep the printf loop for them (rare).
+  if (std::fabs(v) < 2.2250738585072014e-308) {
+    for (int prec = 6; prec <= 17; ++prec) {
+      const int n = std::snprintf(buf, 32, "%.*g", prec, v);
+      if (std::strtod(buf, nullptr) == v || prec == 17) return buf + n;
+    }
+  }
+  char sci[40];
+  char* end = std::to_chars(sci, sci + sizeof sci - 1, v, std::chars_format::scientific).ptr;
+  *end = '\0';
+  const char* p = sci;
+  const bool negative = *p == '-';
+  if (negative) ++p;
+  char digits[24];
+  int d = 0;
+  for (; p < end && *p != 'e'; ++p)
+    if (*p != '.') digits[d++] = *p;
+  const int exponent = std::atoi(p + 1);  // "e+05" -> 5
+  const int precision = std::max(6, d);
+  if (exponent < -4 || exponent >= precision) {
+    const size_t n = static_cast<size_t>(end - sci);
+    std::memcpy(buf, sci, n);
+    return buf + n;
+  }
+  char* o = buf;
+  if (negative) *o++ = '-';
+  if (exponent >= 0) {
+    for (int i = 0; i <= exponent; ++i) *o++ = i < d ? digits[i] : '0';
+    if (d > exponent + 1) {
+      *o++ = '.';
+      for (int i = exponent + 1; i < d; ++i) *o++ = digits[i];
+    }
+  } else {
+    *o++ = '0';
+    *o++ = '.';
+    for (int i = 0; i < -exponent - 1; ++i) *o++ = '0';
+    for (int i = 0; i < d; ++i) *o++ = digits[i];
+  }
+  return o;
+}
+
+// One number cell [b, e) (already trimmed): a leading '+' is allowed as strtod allowed
+// it; the value must fill the cell. Returns false if the text is not a number.
+bool parseNumber(const char* b, const char* e, double& v) {
+  if (b < e && *b == '+' && b + 1 < e && b[1] != '-' && b[1] != '+') ++b;
+  if (b == e) return false;
+  const auto r = std::from_chars(b, e, v, std::chars_format::general);
+  if (r.ec == std::errc::result_out_of_range && r.ptr == e) {
+    // Overflow or underflow: let strtod decide (±inf, refused below, or a tiny value).
+    v = std::strtod(std::string(b, e).c_str(), nullptr);
+    return true;
+  }
+  return r.ec == std::errc() && r.ptr == e;
 }
 
 }  // namespace
@@ -33,42 +109,69 @@ std::vector<std::string> splitCommas(const std::string& line) {
 CsvTable CsvTable::parse(const std::string& text, const std::string& source) {
   CsvTable t;
   t.source_ = source;
-  std::istringstream in(text);
-  std::string raw;
+  const char* p = text.data();
+  const char* const end = p + text.size();
+  if (text.size() >= 3 && std::memcmp(p, "\xEF\xBB\xBF", 3) == 0) p += 3;
   int lineno = 0;
   bool have_header = false;
-  while (std::getline(in, raw)) {
+  size_t ncols = 0;
+  auto where = [&] { return source + ":" + std::to_string(lineno); };
+  while (p < end) {
+    const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
+    if (!eol) eol = end;
     ++lineno;
-    const std::string line = trim(raw);
-    if (line.empty() || line[0] == '#') continue;
-    auto cells = splitCommas(line);
-    const std::string where = source + ":" + std::to_string(lineno);
+    const char* b = p;
+    const char* e = eol;
+    p = eol < end ? eol + 1 : end;
+    trim(b, e);
+    if (b == e || *b == '#') continue;
     if (!have_header) {
       std::set<std::string> seen;
-      for (auto& name : cells) {
-        if (name.empty()) throw InputError(where + ": header has an empty column name");
+      for (const char* c = b;;) {
+        const char* comma = static_cast<const char*>(std::memchr(c, ',', static_cast<size_t>(e - c)));
+        const char* ce = comma ? comma : e;
+        const char* cb = c;
+        trim(cb, ce);
+        std::string name(cb, ce);
+        if (name.empty()) throw InputError(where() + ": header has an empty column name");
         if (!seen.insert(name).second)
-          throw InputError(where + ": column '" + name + "' appears twice in the header");
+          throw InputError(where() + ": column '" + name + "' appears twice in the header");
+        t.names_.push_back(std::move(name));
+        if (!comma) break;
+        c = comma + 1;
       }
-      t.names_ = cells;
-      t.columns_.assign(cells.size(), {});
+      ncols = t.names_.size();
+      t.columns_.assign(ncols, {});
+      // Reserve for the rows still to come: one per remaining line at most, and a row
+      // takes at least 2 bytes per cell.
+      const size_t lines_left = std::min(static_cast<size_t>(std::count(p, end, '\n')) + 1,
+                                         static_cast<size_t>(end - p) / (2 * ncols) + 1);
+      for (auto& c : t.columns_) c.reserve(lines_left);
+      t.line_.reserve(lines_left);
       have_header = true;
       continue;
     }
-    if (cells.size() != t.names_.size())
-      throw InputError(where + ": row has " + std::to_string(cells.size()) +
-                       " cells, header has " + std::to_string(t.names_.size()));
-    for (size_t c = 0; c < cells.size(); ++c) {
-      const std::string& cell = cells[c];
-      char* end = nullptr;
-      double v = cell.empty() ? 0.0 : std::strtod(cell.c_str(), &end);
-      if (cell.empty() || end != cell.c_str() + cell.size())
-        throw InputError(where + ": column '" + t.names_[c] + "': expected a number, got '" +
-                         cell + "'");
+    const long cells = std::count(b, e, ',') + 1;
+    if (cells != static_cast<long>(ncols))
+      throw InputError(where() + ": row has " + std::to_string(cells) + " cells, header has " +
+                       std::to_string(ncols));
+    const char* c = b;
+    for (size_t col = 0; col < ncols; ++col) {
+      const char* comma =
+          col + 1 < ncols ? static_cast<const char*>(std::memchr(c, ',', static_cast<size_t>(e - c)))
+                          : nullptr;
+      const char* cb = c;
+      const char* ce = comma ? comma : e;
+      trim(cb, ce);
+      double v = 0;
+      if (!parseNumber(cb, ce, v))
+        throw InputError(where() + ": column '" + t.names_[col] + "': expected a number, got '" +
+                         std::string(cb, ce) + "'");
       if (!std::isfinite(v))
-        throw InputError(where + ": column '" + t.names_[c] + "': value is " + cell +
-                         " (must be finite)");
-      t.columns_[c].push_back(v);
+        throw InputError(where() + ": column '" + t.names_[col] + "': value is " +
+                         std::string(cb, ce) + " (must be finite)");
+      t.columns_[col].push_back(v);
+      if (comma) c = comma + 1;
     }
     t.line_.push_back(lineno);
   }
@@ -93,31 +196,56 @@ const std::vector<double>& CsvTable::column(const std::string& name) const {
 
 CsvWriter::CsvWriter(std::vector<std::string> names) : names_(std::move(names)) {}
 
-void CsvWriter::addComment(const std::string& comment) { comments_ += "# " + comment + "\n"; }
-
-void CsvWriter::addRow(const std::vector<double>& values) {
-  for (size_t i = 0; i < values.size(); ++i) {
-    if (i) body_ += ',';
-    body_ += formatDouble(values[i]);
+void CsvWriter::addRow(const double* values, size_t n) {
+  char buf[40 * 16];
+  char* o = buf;
+  for (size_t i = 0; i < n; ++i) {
+    if (o - buf > static_cast<long>(sizeof buf) - 48) {
+      body_.append(buf, static_cast<size_t>(o - buf));
+      o = buf;
+    }
+    if (i) *o++ = ',';
+    if (!std::isnan(values[i])) o = formatInto(o, values[i]);  // NaN: an empty cell
   }
-  body_ += '\n';
+  *o++ = '\n';
+  body_.append(buf, static_cast<size_t>(o - buf));
 }
+
+void CsvWriter::addRow(const std::vector<double>& values) { addRow(values.data(), values.size()); }
+
+void CsvWriter::addRow(std::initializer_list<double> values) { addRow(values.begin(), values.size()); }
 
 std::string CsvWriter::str() const {
-  std::string header;
-  for (size_t i = 0; i < names_.size(); ++i) header += (i ? "," : "") + names_[i];
-  return comments_ + header + "\n" + body_;
+  std::string out;
+  for (size_t i = 0; i < names_.size(); ++i) out += (i ? "," : "") + names_[i];
+  out += '\n';
+  out.reserve(out.size() + body_.size());
+  out += body_;
+  return out;
 }
 
-void CsvWriter::write(const std::string& path) const { writeFileAtomic(path, str()); }
+void CsvWriter::write(const std::string& path) const {
+  std::string header;
+  for (size_t i = 0; i < names_.size(); ++i) header += (i ? "," : "") + names_[i];
+  header += '\n';
+  writeFileAtomic(path, {header, body_});
+}
 
 std::string formatDouble(double v) {
-  char buf[32];
-  for (int prec = 6; prec <= 17; ++prec) {
-    std::snprintf(buf, sizeof buf, "%.*g", prec, v);
-    if (std::strtod(buf, nullptr) == v) return buf;
-  }
-  return buf;
+  char buf[40];
+  return std::string(buf, formatInto(buf, v));
+}
+
+void appendDouble(std::string& out, double v) {
+  char buf[40];
+  out.append(buf, formatInto(buf, v));
+}
+
+std::string metadataPath(const std::string& csv_path) {
+  const std::string ext = ".csv";
+  if (csv_path.size() > ext.size() && csv_path.compare(csv_path.size() - ext.size(), ext.size(), ext) == 0)
+    return csv_path.substr(0, csv_path.size() - ext.size()) + ".meta.json";
+  return csv_path + ".meta.json";
 }
 
 }  // namespace biped::io

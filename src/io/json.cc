@@ -1,9 +1,13 @@
+// io::Json on nlohmann/json: the value tree keeps the project's small API, parsing is
+// nlohmann's strict SAX parser, strings are escaped by its serializer, numbers are
+// written as formatDouble() text (shortest round trip).
 #include "biped/io/json.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
+#include <unordered_set>
 
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
@@ -52,27 +56,13 @@ const std::string& Json::string() const {
 }
 
 namespace {
+
+// A JSON string literal for `s`: nlohmann's escaping (quotes, backslash, control
+// characters); bytes that are not UTF-8 become U+FFFD instead of failing the write.
 void escapeTo(std::string& out, const std::string& s) {
-  out += '"';
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  out += '"';
+  out += nlohmann::json(s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
+
 }  // namespace
 
 void Json::dumpTo(std::string& out, int indent, int level) const {
@@ -86,11 +76,12 @@ void Json::dumpTo(std::string& out, int indent, int level) const {
       if (!std::isfinite(number_)) out += "null";
       else if (number_ == std::floor(number_) && std::fabs(number_) < 1e15)
         out += std::to_string(static_cast<long long>(number_));
-      else out += formatDouble(number_);
+      else appendDouble(out, number_);
       break;
     case Type::kString: escapeTo(out, string_); break;
     case Type::kArray: {
       if (array_.empty()) { out += "[]"; break; }
+      // Arrays of scalars stay on one line ([0.05, 0.05, 0.05, 0.05]).
       bool scalars = true;
       for (auto& v : array_) scalars = scalars && !(v.isArray() || v.isObject());
       out += '[';
@@ -126,99 +117,99 @@ std::string Json::dump(int indent) const {
   return out;
 }
 
-namespace {
-struct Parser {
-  const std::string& s;
-  const std::string& source;
-  size_t i = 0;
-  [[noreturn]] void fail(const std::string& what) {
-    throw InputError(source + ": invalid JSON at byte " + std::to_string(i) + ": " + what);
-  }
-  void ws() { while (i < s.size() && (s[i] == ' ' || s[i] == '\n' || s[i] == '\t' || s[i] == '\r')) ++i; }
-  bool eat(char c) { ws(); if (i < s.size() && s[i] == c) { ++i; return true; } return false; }
-  void expect(char c) { if (!eat(c)) fail(std::string("expected '") + c + "'"); }
-  bool word(const char* w) {
-    size_t n = std::char_traits<char>::length(w);
-    if (s.compare(i, n, w) == 0) { i += n; return true; }
-    return false;
-  }
-  std::string str() {
-    expect('"');
-    std::string out;
-    while (i < s.size() && s[i] != '"') {
-      char c = s[i++];
-      if (c == '\\') {
-        if (i >= s.size()) fail("unterminated escape");
-        char e = s[i++];
-        switch (e) {
-          case 'n': out += '\n'; break;
-          case 't': out += '\t'; break;
-          case 'r': out += '\r'; break;
-          case 'b': out += '\b'; break;
-          case 'f': out += '\f'; break;
-          case 'u': {
-            if (i + 4 > s.size()) fail("short \\u escape");
-            unsigned code = static_cast<unsigned>(std::strtoul(s.substr(i, 4).c_str(), nullptr, 16));
-            i += 4;
-            if (code < 0x80) out += static_cast<char>(code);
-            else out += '?';
-            break;
-          }
-          default: out += e;
-        }
-      } else {
-        out += c;
-      }
-    }
-    if (i >= s.size()) fail("unterminated string");
-    ++i;
-    return out;
-  }
-  Json value(int depth) {
-    if (depth > 64) fail("nested too deeply");
-    ws();
-    if (i >= s.size()) fail("unexpected end");
-    char c = s[i];
-    if (c == '{') {
-      ++i;
-      Json o = Json::object();
-      if (eat('}')) return o;
-      do {
-        ws();
-        std::string k = str();
-        expect(':');
-        o.set(k, value(depth + 1));
-      } while (eat(','));
-      expect('}');
-      return o;
-    }
-    if (c == '[') {
-      ++i;
-      Json a = Json::array();
-      if (eat(']')) return a;
-      do { a.push(value(depth + 1)); } while (eat(','));
-      expect(']');
-      return a;
-    }
-    if (c == '"') return Json(str());
-    if (word("true")) return Json(true);
-    if (word("false")) return Json(false);
-    if (word("null")) return Json();
-    char* end = nullptr;
-    double d = std::strtod(s.c_str() + i, &end);
-    if (end == s.c_str() + i) fail("unexpected character");
-    i = static_cast<size_t>(end - s.c_str());
-    return Json(d);
+// Appends to an open container without Json::set's search for an existing key: the
+// parser has checked the key is new (keeps parsing linear in the number of keys).
+struct JsonAccess {
+  static void append(Json& container, std::string key, Json v) {
+    if (container.type_ == Json::Type::kObject) container.object_.emplace_back(std::move(key), std::move(v));
+    else container.array_.push_back(std::move(v));
   }
 };
+
+namespace {
+
+constexpr size_t kMaxDepth = 100;
+
+// Builds the Json tree from nlohmann's SAX events. Open containers live on a stack
+// of values (not pointers into their parents, which move as the parents grow).
+class Builder final : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  explicit Builder(const std::string& source) : source_(source) {}
+
+  Json take() { return std::move(root_); }
+
+  bool null() override { return add(Json()); }
+  bool boolean(bool v) override { return add(Json(v)); }
+  bool number_integer(number_integer_t v) override { return add(Json(static_cast<double>(v))); }
+  bool number_unsigned(number_unsigned_t v) override { return add(Json(static_cast<double>(v))); }
+  bool number_float(number_float_t v, const string_t& text) override {
+    if (!std::isfinite(v)) fail("number " + text + " is out of range for a double");
+    return add(Json(v));
+  }
+  bool string(string_t& v) override { return add(Json(std::move(v))); }
+  bool binary(binary_t&) override { fail("binary values are not JSON"); }
+  bool start_object(std::size_t) override { return open(Json::object()); }
+  bool key(string_t& k) override {
+    if (!keys_seen_.back().insert(k).second) fail("key '" + k + "' appears twice");
+    keys_.back() = std::move(k);
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(Json::array()); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t position, const std::string&,
+                   const nlohmann::detail::exception& ex) override {
+    // "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error
+    // while parsing value - invalid literal; last read: 'inf'": keep what follows the
+    // position, which is the part a user can act on.
+    std::string what = ex.what();
+    const size_t colon = what.find(": ");
+    if (colon != std::string::npos) what = what.substr(colon + 2);
+    throw InputError(source_ + ": invalid JSON at byte " + std::to_string(position) + ": " + what);
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) {
+    throw InputError(source_ + ": invalid JSON: " + what);
+  }
+  bool add(Json v) {
+    if (stack_.empty()) {
+      root_ = std::move(v);
+    } else {
+      JsonAccess::append(stack_.back(), std::move(keys_.back()), std::move(v));
+    }
+    return true;
+  }
+  bool open(Json container) {
+    if (stack_.size() >= kMaxDepth)
+      fail("nested deeper than " + std::to_string(kMaxDepth) + " levels");
+    stack_.push_back(std::move(container));
+    keys_.emplace_back();
+    keys_seen_.emplace_back();
+    return true;
+  }
+  bool close() {
+    Json done = std::move(stack_.back());
+    stack_.pop_back();
+    keys_.pop_back();
+    keys_seen_.pop_back();
+    return add(std::move(done));
+  }
+
+  const std::string& source_;
+  Json root_;
+  std::vector<Json> stack_;
+  std::vector<std::string> keys_;
+  std::vector<std::unordered_set<std::string>> keys_seen_;
+};
+
 }  // namespace
 
 Json Json::parse(const std::string& text, const std::string& source) {
-  Parser p{text, source};
-  Json v = p.value(0);
-  p.ws();
-  if (p.i != text.size()) p.fail("trailing characters");
-  return v;
+  Builder b(source);
+  nlohmann::json::sax_parse(text, &b, nlohmann::json::input_format_t::json, /*strict=*/true,
+                            /*ignore_comments=*/false);
+  return b.take();
 }
 
 }  // namespace biped::io

@@ -141,8 +141,9 @@ std::string collect(const std::string& dir) {
     throw InputError(dir + ": cells not done yet: " + missing + " (run them with --index)");
   const size_t n_seeds = spec.seeds.size();
   const size_t n_evals = spec.eval_masses.empty() ? 1 : spec.eval_masses.size();
+  // Header row first (no comment line); an empty cell is a missing value: trunk_mass
+  // empty means the model's own schedule, an amplitude empty means no successes.
   std::string csv =
-      "# mean and sample standard deviation over seeds; trunk_mass empty: the model's schedule\n"
       "config,trunk_mass,seeds,success_rate_mean,success_rate_std,mean_balance_time_mean,"
       "mean_balance_time_std,amplitude_theta1_mean,amplitude_theta2_mean,"
       "longest_episode_steps_max,env_steps_mean\n";
@@ -164,7 +165,7 @@ std::string collect(const std::string& dir) {
       }
       const double mass = spec.eval_masses.empty() ? NAN : spec.eval_masses[e];
       const std::string& name = spec.configs[c].name;
-      auto num = [](double v) { return std::isfinite(v) ? io::formatDouble(v) : std::string("nan"); };
+      auto num = [](double v) { return std::isfinite(v) ? io::formatDouble(v) : std::string(); };
       csv += name + "," + (std::isfinite(mass) ? num(mass) : "") + "," + std::to_string(n_seeds) + "," +
              num(sr.mean()) + "," + num(sr.spread()) + "," + num(bt.mean()) + "," + num(bt.spread()) +
              "," + num(a1.mean()) + "," + num(a2.mean()) + "," + num(longest.max()) + "," +

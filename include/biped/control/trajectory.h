@@ -18,7 +18,8 @@ struct Sample {
 
 struct Trajectory {
   std::vector<Sample> samples;
-  void writeCsv(const std::string& path, const std::string& comment = "") const;
+  // Header row first, no comment lines (metadata belongs in a JSON file beside it).
+  void writeCsv(const std::string& path) const;
   std::vector<double> column(int which) const;  // 0 t, 1..4 x, 5..6 tau, 7 mass
 };
 

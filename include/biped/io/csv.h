@@ -1,6 +1,9 @@
 #pragma once
 // Comma-separated numeric tables: a header row of column names, one row per sample,
-// '#' lines and blank lines ignored. Every cell must be a finite number.
+// '#' lines and blank lines ignored on input. Every cell read must be a finite number.
+// Written files start with their header row (no comment lines, so any CSV reader takes
+// them as they are); a missing value (NaN) is written as an empty cell.
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -13,6 +16,7 @@ class CsvTable {
   // Parses `text`; `source` names the file in error messages. Throws InputError
   // ("file:line: column 'x': ...") on a malformed header, a short or long row, a cell
   // that is not a number, NaN/Inf, or a duplicated column name; and on an empty table.
+  // A UTF-8 byte-order mark before the header is skipped.
   static CsvTable parse(const std::string& text, const std::string& source);
   static CsvTable read(const std::string& path);
 
@@ -33,21 +37,32 @@ class CsvTable {
 };
 
 // Builds a CSV file in memory: set the header, add rows, then write atomically.
+// Cells are formatted as formatDouble() does; NaN becomes an empty cell.
 class CsvWriter {
  public:
   explicit CsvWriter(std::vector<std::string> names);
-  void addComment(const std::string& comment);  // written as "# comment" above the header
   void addRow(const std::vector<double>& values);
+  void addRow(std::initializer_list<double> values);  // no allocation per row
+  void addRow(const double* values, size_t n);
   std::string str() const;
   void write(const std::string& path) const;
 
  private:
   std::vector<std::string> names_;
-  std::string comments_;
   std::string body_;
 };
 
-// Shortest text that reads back as the same double ("%.17g" trimmed).
+// Shortest text that reads back as the same double, in printf's %g style with at
+// least 6 significant digits (what "%.Ng" gives for the smallest N >= 6 that reads
+// back exactly). Model hashes are taken over text written with it, so its output
+// must never change. "nan", "inf", "-inf" for non-finite values.
 std::string formatDouble(double v);
+
+// Appends formatDouble(v) to `out` without a temporary string.
+void appendDouble(std::string& out, double v);
+
+// Where the metadata of a CSV the project writes goes (a JSON file beside it):
+// "dir/run.csv" -> "dir/run.meta.json"; other names get ".meta.json" appended.
+std::string metadataPath(const std::string& csv_path);
 
 }  // namespace biped::io

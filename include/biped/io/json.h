@@ -1,6 +1,9 @@
 #pragma once
 // A small JSON value (null, bool, number, string, array, object with insertion
 // order kept) for the machine-readable outputs, with a writer and a strict parser.
+// Parsing and string escaping go through nlohmann/json (RFC 8259, strict); numbers
+// are written as the shortest text that reads back exactly, NaN/Inf as null (the
+// project's missing value in JSON).
 #include <map>
 #include <memory>
 #include <string>
@@ -57,10 +60,14 @@ class Json {
   // Writes with `indent` spaces per level (0: one line). Non-finite numbers are
   // written as null: JSON has no NaN.
   std::string dump(int indent = 2) const;
-  // Strict parser; throws InputError naming `source` and the offset on bad text.
+  // Strict RFC 8259 parser; throws InputError naming `source` and the byte offset on
+  // bad text: unknown escapes (\q), bad \u escapes or lone surrogates, inf/NaN or
+  // numbers out of double range, invalid UTF-8, trailing text, duplicate keys,
+  // nesting deeper than 100.
   static Json parse(const std::string& text, const std::string& source);
 
  private:
+  friend struct JsonAccess;  // the parser (json.cc)
   void dumpTo(std::string& out, int indent, int level) const;
   Type type_ = Type::kNull;
   bool bool_ = false;
