@@ -38,17 +38,18 @@ void addPlantOptions(CLI::App* cmd, PlantArgs& args, const std::string& default_
       ->check(CLI::IsMember({"simbody", "analytic"}))
       ->capture_default_str();
   cmd->add_option("--integrator", args.options.integrator,
-                  "Simbody integrator: rkm, rkf, rk3, rk2")
-      ->check(CLI::IsMember({"rkm", "rkf", "rk3", "rk2"}))
+                  "vern7 (Verner 7(6), error-controlled, both plants) or, as before it, Simbody's "
+                  "rkm, rkf, rk3, rk2 (the twin then uses RK4 at --substep)")
+      ->check(CLI::IsMember({"vern7", "rkm", "rkf", "rk3", "rk2"}))
       ->capture_default_str();
-  cmd->add_option("--accuracy", args.options.accuracy, "Simbody integrator relative accuracy")
+  cmd->add_option("--accuracy", args.options.accuracy, "Integrator error tolerance (vern7 and Simbody's)")
       ->check(CLI::Range(1e-14, 0.5))
       ->capture_default_str();
   cmd->add_option("--fixed-step", args.options.fixed_step,
                   "Simbody fixed step in s (0: error-controlled)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_option("--substep", args.options.substep, "Analytic twin RK4 substep in s")
+  cmd->add_option("--substep", args.options.substep, "Analytic twin's largest step in s (RK4's fixed step; vern7 takes at least dt/substep)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
 }

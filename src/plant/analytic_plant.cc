@@ -3,12 +3,25 @@
 #include <cmath>
 #include <string>
 
+#include "biped/io/csv.h"
 #include "biped/io/error.h"
+#include "plant/fast_trig.h"
+#include "plant/verner7.h"
 
 namespace biped {
 
 AnalyticPlant::AnalyticPlant(const BipedModel& model, const PlantOptions& options)
-    : model_(model), substep_(options.substep) {
+    : model_(model),
+      substep_(options.substep),
+      vern7_(options.integrator == "vern7"),
+      tolerance_(options.accuracy) {
+  // ceil(dt / substep) below needs a finite, positive substep (0 would be undefined).
+  if (!(substep_ > 0) || !std::isfinite(substep_))
+    throw InputError("analytic plant: substep must be a positive number of seconds, got " +
+                     io::formatDouble(substep_));
+  if (vern7_ && (!(tolerance_ > 0) || !std::isfinite(tolerance_)))
+    throw InputError("analytic plant: accuracy must be a positive number, got " +
+                     io::formatDouble(tolerance_));
   schedule_ = MassSchedule::fromModel(model_);
   inertial_ = dynamics::inertialOf<double>(model_, model_.initialTrunkMass());
   ankle_ = dynamics::jointOf<double>(model_.ankle);
@@ -19,6 +32,7 @@ AnalyticPlant::AnalyticPlant(const BipedModel& model, const PlantOptions& option
 void AnalyticPlant::reset(double t_s, const State4& x) {
   t_ = t_s;
   x_ = x;
+  substeps_ = 1;
   inertial_.m2 = schedule_.massAt(t_, x_[0], x_[1]);
   updateCoefficients();
 }
@@ -39,8 +53,9 @@ void AnalyticPlant::updateCoefficients() {
 // the trigonometry of θ1 − θ2 from that of θ1 and θ2: two sincos per call instead of
 // four transcendental functions. The tests hold the two to 1e-9 of each other.
 State4 AnalyticPlant::f(const State4& x, const Torque2& tau) const {
-  const double s1 = std::sin(x[0]), c1 = std::cos(x[0]);
-  const double s2 = std::sin(x[1]), c2 = std::cos(x[1]);
+  double s1, c1, s2, c2;
+  trig::sinCos(x[0], &s1, &c1);
+  trig::sinCos(x[1], &s2, &c2);
   const double s12 = s1 * c2 - c1 * s2, c12 = c1 * c2 + s1 * s2;
   const double w1 = x[2], w2 = x[3];
   const double phi = x[1] - x[0], phid = w2 - w1;
@@ -69,21 +84,46 @@ State4 AnalyticPlant::derivative(const State4& x, const Torque2& tau) const {
 }
 
 Torque2 AnalyticPlant::step(const Torque2& tau_in, double dt) {
+  if (!(dt > 0) || !std::isfinite(dt))
+    throw InputError("analytic plant: step dt must be a positive number of seconds, got " +
+                     io::formatDouble(dt));
   const Torque2 tau = clampTorque(tau_in);
   const double mass = schedule_.massAt(t_, x_[0], x_[1]);
   if (mass != inertial_.m2) {
     inertial_.m2 = mass;
     updateCoefficients();
   }
-  const int n = std::max(1, static_cast<int>(std::ceil(dt / substep_ - 1e-9)));
-  const double h = dt / n;
   State4 x = x_;
-  for (int i = 0; i < n; ++i) {
-    const State4 k1 = f(x, tau);
-    const State4 k2 = f(x + 0.5 * h * k1, tau);
-    const State4 k3 = f(x + 0.5 * h * k2, tau);
-    const State4 k4 = f(x + h * k3, tau);
-    x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  if (vern7_) {
+    auto deriv = [this, &tau](const double* y, double* d) {
+      const State4 r = f(State4(y[0], y[1], y[2], y[3]), tau);
+      for (int i = 0; i < 4; ++i) d[i] = r[i];
+    };
+    // At least ceil(dt / substep) substeps: `substep` is the largest step either way.
+    const double at_least = std::ceil(dt / substep_ - 1e-9);
+    if (at_least > 4096)
+      throw InputError("analytic plant: step of " + io::formatDouble(dt) + " s at substep " +
+                       io::formatDouble(substep_) + " s needs more than 4096 substeps");
+    long evaluations = 0;
+    if (!verner7::integrate<4>(deriv, x.data(), dt, tolerance_, &substeps_,
+                               std::max(1, static_cast<int>(at_least)), 4096, &evaluations))
+      throw SimulationError("analytic plant: integrator could not meet accuracy " +
+                            io::formatDouble(tolerance_) + " at t = " + std::to_string(t_) +
+                            " s (state non-finite or too fast)");
+  } else {
+    const double substeps = std::ceil(dt / substep_ - 1e-9);
+    if (substeps > 1e8)
+      throw InputError("analytic plant: step of " + io::formatDouble(dt) + " s at substep " +
+                       io::formatDouble(substep_) + " s needs more than 1e8 substeps");
+    const int n = std::max(1, static_cast<int>(substeps));
+    const double h = dt / n;
+    for (int i = 0; i < n; ++i) {
+      const State4 k1 = f(x, tau);
+      const State4 k2 = f(x + 0.5 * h * k1, tau);
+      const State4 k3 = f(x + 0.5 * h * k2, tau);
+      const State4 k4 = f(x + h * k3, tau);
+      x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
   }
   if (!x.allFinite())
     throw SimulationError("analytic plant: state became non-finite at t = " +

@@ -58,9 +58,10 @@ TEST(SimulateCli, BadInputGetsOneLineNamingFileAndKey) {
 }
 
 TEST(SimulateCli, DivergenceStopsWithAMessageAndWritesNothing) {
-  // A 1e6 N m/rad knee spring with a 20 ms RK4 substep is numerically unstable.
+  // A 1e6 N m/rad knee spring with a 20 ms RK4 substep (the twin's fixed-step RK4,
+  // --integrator other than vern7) is numerically unstable.
   const std::string dir = testing::tempDir("simdiv");
-  auto r = runBiped("simulate --model models/paper_biped.yaml --plant analytic --substep 0.02 "
+  auto r = runBiped("simulate --model models/paper_biped.yaml --plant analytic --integrator rkm --substep 0.02 "
                     "--set knee.stiffness=1e6 --duration 10 --out " + dir + "/t.csv");
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find("non-finite"), std::string::npos) << r.out;

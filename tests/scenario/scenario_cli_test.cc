@@ -36,7 +36,7 @@ TEST(ScenarioCli, WritesTheSpecOutputs) {
                         "time_series.svg", "scenario.yaml"})
     EXPECT_TRUE(exists(d + "/" + f)) << f;
   const std::string csv = slurp(d + "/trajectory.csv");
-  EXPECT_NE(csv.find("\ntime,theta1,theta2,omega1,omega2,tau1,tau2,trunk_mass\n"), std::string::npos);
+  EXPECT_EQ(csv.rfind("time,theta1,theta2,omega1,omega2,tau1,tau2,trunk_mass\n", 0), 0u);  // header first
   const io::Json m = io::Json::parse(slurp(d + "/metrics.json"), "metrics.json");
   EXPECT_EQ(m.items().front().first, "survived");
   EXPECT_TRUE(m["survived"].boolean());

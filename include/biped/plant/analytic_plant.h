@@ -1,7 +1,9 @@
 #pragma once
-// The closed-form twin: the Lagrange equations of biped_dynamics.h integrated with
-// classical RK4 at a fixed substep. About 50× cheaper than Simbody, so training runs
-// on it; Simbody stays the reference the two are checked against.
+// The closed-form twin: the Lagrange equations of biped_dynamics.h, integrated with
+// Verner's 7(6) pair per control step (integrator "vern7", the default) or, as before,
+// classical RK4 at a fixed substep (any other integrator name). Far cheaper than
+// Simbody, so training runs on it; Simbody stays the reference the two are checked
+// against.
 #include "biped/plant/biped_dynamics.h"
 #include "biped/plant/plant.h"
 
@@ -27,6 +29,9 @@ class AnalyticPlant final : public Plant {
   void updateCoefficients();  // after a trunk-mass change
   BipedModel model_;
   double substep_;
+  bool vern7_ = true;     // else RK4 at substep_
+  double tolerance_;      // vern7's error tolerance (PlantOptions::accuracy)
+  int substeps_ = 1;      // vern7: substeps per control step, adapted, reset per episode
   dynamics::Inertial<double> inertial_;
   dynamics::Joint<double> ankle_, knee_;
   double body_force_ = 0.0;  // N, horizontal, at the trunk's centre of mass

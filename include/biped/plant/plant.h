@@ -18,15 +18,22 @@ using State4 = Eigen::Matrix<double, 4, 1>;
 using Torque2 = Eigen::Matrix<double, 2, 1>;
 
 struct PlantOptions {
-  // Simbody: "rkm" (Runge-Kutta-Merson), "rkf" (Runge-Kutta-Feldberg), "rk3", "rk2".
-  std::string integrator = "rkm";
-  // Simbody error-controlled integrators: relative accuracy. 1e-5 measured 6e-6 rad
-  // error over 10 s of LQR-balanced motion at ~55 µs per control step.
+  // "vern7" (both plants): Verner's 7(6) Runge–Kutta pair, error-controlled, in equal
+  // substeps per control step (one near upright: 10 derivative evaluations). Or, as
+  // before vern7, "rkm" (Runge-Kutta-Merson), "rkf" (Runge-Kutta-Feldberg), "rk3",
+  // "rk2": Simbody's own integrators on the Simbody plant, and the twin's fixed-step
+  // RK4 at `substep` (any of these names) on the analytic plant.
+  // Measured errors and costs: docs/benchmarks.md (tests/bench/bench_plant.cc).
+  std::string integrator = "vern7";
+  // Error tolerance of the error-controlled integrators: vern7's RMS norm of the
+  // estimated local error over tol (1 + |y|) per substep; Simbody's relative accuracy.
   double accuracy = 1e-5;
-  double fixed_step = 0.0;  // s; > 0 makes the Simbody integrator fixed-step
-  // s, the analytic twin's RK4 substep: 2 ms measured 5e-8 rad error over 10 s of
-  // LQR-balanced motion at ~400 k control steps/s (tests/bench/bench_plant.cc).
-  double substep = 0.002;
+  double fixed_step = 0.0;  // s; > 0 makes Simbody's own integrator fixed-step
+  // s, the twin's largest integration step: RK4's fixed step (today's twin: 2 ms,
+  // 4.7e-8 rad over 10 s of LQR-balanced motion at 40 evaluations per 20 ms step);
+  // vern7 takes at least ceil(dt / substep) substeps (20 ms: one, as near upright it
+  // needs no more). Not used by the Simbody plant.
+  double substep = 0.02;
 };
 
 class Plant {

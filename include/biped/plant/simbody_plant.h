@@ -26,8 +26,15 @@ class SimbodyPlant final : public Plant {
   std::string name() const override { return "simbody"; }
   void setBodyForce(double fx_N) override;
 
-  // Mass-property changes so far (each rebuilds Simbody's topology).
+  // Trunk-mass changes applied so far (simbody #685: each needs a system built for the
+  // new mass; vern7 keeps the systems it built and reuses them for masses seen before).
   long massChanges() const;
+  // Simbody systems this plant built (the first one included): massChanges() + 1 with
+  // Simbody's own integrators; with vern7 only those for (model, mass) pairs that no
+  // earlier plant or step of the same thread built (a per-thread pool keeps them).
+  long systemsBuilt() const;
+  // Derivative evaluations of vern7 so far (0 with Simbody's own integrators).
+  long evaluations() const;
 
  private:
   struct Impl;
