@@ -241,6 +241,16 @@ void appendDouble(std::string& out, double v) {
   out.append(buf, formatInto(buf, v));
 }
 
+std::string csvText(const std::string& cell) {
+  if (cell.find_first_of(",\"\r\n") == std::string::npos) return cell;
+  std::string out = "\"";
+  for (char c : cell) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
 std::string metadataPath(const std::string& csv_path) {
   const std::string ext = ".csv";
   if (csv_path.size() > ext.size() && csv_path.compare(csv_path.size() - ext.size(), ext.size(), ext) == 0)

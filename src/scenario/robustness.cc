@@ -264,7 +264,7 @@ void writeRobustness(const std::string& dir, const std::vector<RobustnessResult>
   csv << "category,controller,successes,trials,score\n";
   for (auto& r : results)
     for (auto& s : r.scores)
-      csv << s.category << "," << r.controller << "," << s.successes << "," << s.trials << ","
+      csv << io::csvText(s.category) << "," << io::csvText(r.controller) << "," << s.successes << "," << s.trials << ","
           << io::formatDouble(s.score()) << "\n";
   io::writeFileAtomic(io::joinPath(dir, "robustness.csv"), csv.str());
 
@@ -272,8 +272,9 @@ void writeRobustness(const std::string& dir, const std::vector<RobustnessResult>
   lv << "controller,category,parameter,level,value,unit,survived,balance_time\n";
   for (auto& r : results)
     for (auto& t : r.trials)
-      lv << r.controller << "," << t.category << "," << t.parameter << "," << t.level << ","
-         << io::formatDouble(t.value) << "," << t.unit << "," << (t.survived ? 1 : 0) << ","
+      lv << io::csvText(r.controller) << "," << io::csvText(t.category) << ","
+         << io::csvText(t.parameter) << "," << t.level << "," << io::formatDouble(t.value) << ","
+         << io::csvText(t.unit) << "," << (t.survived ? 1 : 0) << ","
          << io::formatDouble(t.balance_time) << "\n";
   io::writeFileAtomic(io::joinPath(dir, "robustness_levels.csv"), lv.str());
 

@@ -166,7 +166,7 @@ std::string collect(const std::string& dir) {
       const double mass = spec.eval_masses.empty() ? NAN : spec.eval_masses[e];
       const std::string& name = spec.configs[c].name;
       auto num = [](double v) { return std::isfinite(v) ? io::formatDouble(v) : std::string(); };
-      csv += name + "," + (std::isfinite(mass) ? num(mass) : "") + "," + std::to_string(n_seeds) + "," +
+      csv += io::csvText(name) + "," + (std::isfinite(mass) ? num(mass) : "") + "," + std::to_string(n_seeds) + "," +
              num(sr.mean()) + "," + num(sr.spread()) + "," + num(bt.mean()) + "," + num(bt.spread()) +
              "," + num(a1.mean()) + "," + num(a2.mean()) + "," + num(longest.max()) + "," +
              num(steps.mean()) + "\n";

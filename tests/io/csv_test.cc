@@ -153,6 +153,13 @@ TEST(CsvTable, MissingColumnNamesTheFile) {
   }
 }
 
+TEST(CsvText, CellsWithCommasOrQuotesAreQuoted) {
+  EXPECT_EQ(csvText("plain"), "plain");
+  EXPECT_EQ(csvText("omega1, omega2"), "\"omega1, omega2\"");
+  EXPECT_EQ(csvText("say \"hi\""), "\"say \"\"hi\"\"\"");
+  EXPECT_EQ(csvText("two\nlines"), "\"two\nlines\"");
+}
+
 TEST(CsvMetadata, JsonBesideTheCsv) {
   EXPECT_EQ(metadataPath("out/run.csv"), "out/run.meta.json");
   EXPECT_EQ(metadataPath("log"), "log.meta.json");

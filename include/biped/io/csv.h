@@ -61,6 +61,10 @@ std::string formatDouble(double v);
 // Appends formatDouble(v) to `out` without a temporary string.
 void appendDouble(std::string& out, double v);
 
+// A text cell of a CSV row (RFC 4180): as it is, or in double quotes (quotes doubled)
+// when it holds a comma, a quote or a line break, so "omega1, omega2" stays one cell.
+std::string csvText(const std::string& cell);
+
 // Where the metadata of a CSV the project writes goes (a JSON file beside it):
 // "dir/run.csv" -> "dir/run.meta.json"; other names get ".meta.json" appended.
 std::string metadataPath(const std::string& csv_path);
