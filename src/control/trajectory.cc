@@ -14,10 +14,10 @@ const std::vector<std::string>& trajectoryColumns() {
 }
 
 void Trajectory::writeCsv(const std::string& path) const {
-  io::CsvWriter w(trajectoryColumns());
+  io::CsvFileWriter w(path, trajectoryColumns());
   for (const auto& s : samples)
     w.addRow({s.t, s.x[0], s.x[1], s.x[2], s.x[3], s.tau[0], s.tau[1], s.trunk_mass});
-  w.write(path);
+  w.commit();
 }
 
 std::vector<double> Trajectory::column(int which) const {

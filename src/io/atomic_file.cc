@@ -16,43 +16,79 @@
 
 namespace biped::io {
 
-void writeFileAtomic(const std::string& path, std::initializer_list<std::string_view> pieces) {
+AtomicFileWriter::AtomicFileWriter(const std::string& path) : path_(path) {
   static std::atomic<unsigned> counter{0};
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." +
-                          std::to_string(counter.fetch_add(1));
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0)
-    throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
-  auto fail = [&](const char* what) {
-    const std::string why = std::strerror(errno);
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(path + ": " + what + ": " + why);
-  };
-  for (std::string_view piece : pieces) {
-    size_t done = 0;
-    while (done < piece.size()) {
-      ssize_t n = ::write(fd, piece.data() + done, piece.size() - done);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        fail("write failed");
-      }
-      done += static_cast<size_t>(n);
-    }
+  tmp_ = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+  buffer_.reserve(kBlock + (kBlock >> 2));
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
   }
+}
+
+void AtomicFileWriter::fail(const char* what) {
+  const std::string why = std::strerror(errno);
+  ::close(fd_);
+  ::unlink(tmp_.c_str());
+  fd_ = -1;
+  throw std::runtime_error(path_ + ": " + what + ": " + why);
+}
+
+void AtomicFileWriter::write(std::string_view text) {
+  if (buffer_.size() + text.size() <= kBlock) {
+    buffer_.append(text);
+    return;
+  }
+  flush();
+  if (text.size() < kBlock) buffer_.append(text);
+  else writeAll(text.data(), text.size());  // large pieces go straight to the file
+}
+
+void AtomicFileWriter::flush() {
+  writeAll(buffer_.data(), buffer_.size());
+  buffer_.clear();
+}
+
+void AtomicFileWriter::writeAll(const char* data, size_t size) {
+  size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::write(fd_, data + done, size - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("write failed");
+    }
+    done += static_cast<size_t>(n);
+  }
+}
+
+void AtomicFileWriter::commit() {
+  flush();
   // fsync before the rename: after a crash of the machine the target holds either the
   // old or the new content, never a renamed empty file.
-  if (::fsync(fd) != 0) fail("flush failed");
+  if (::fsync(fd_) != 0) fail("flush failed");
+  const int fd = fd_;
+  fd_ = -1;
   if (::close(fd) != 0) {
     const std::string why = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(path + ": flush failed: " + why);
+    ::unlink(tmp_.c_str());
+    throw std::runtime_error(path_ + ": flush failed: " + why);
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
     const std::string why = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(path + ": rename failed: " + why);
+    ::unlink(tmp_.c_str());
+    throw std::runtime_error(path_ + ": rename failed: " + why);
   }
+}
+
+void writeFileAtomic(const std::string& path, std::initializer_list<std::string_view> pieces) {
+  AtomicFileWriter w(path);
+  for (std::string_view piece : pieces) w.write(piece);
+  w.commit();
 }
 
 void writeFileAtomic(const std::string& path, const std::string& content) {

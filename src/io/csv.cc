@@ -66,7 +66,10 @@ char* formatInto(char* buf, double v) {
   int d = 0;
   for (; p < end && *p != 'e'; ++p)
     if (*p != '.') digits[d++] = *p;
-  const int exponent = std::atoi(p + 1);  // "e+05" -> 5
+  // "e+05" -> 5, "e-123" -> -123
+  int exponent = 0;
+  for (const char* e = p + 2; e < end; ++e) exponent = exponent * 10 + (*e - '0');
+  if (p[1] == '-') exponent = -exponent;
   const int precision = std::max(6, d);
   if (exponent < -4 || exponent >= precision) {
     const size_t n = static_cast<size_t>(end - sci);
@@ -196,19 +199,47 @@ const std::vector<double>& CsvTable::column(const std::string& name) const {
 
 CsvWriter::CsvWriter(std::vector<std::string> names) : names_(std::move(names)) {}
 
-void CsvWriter::addRow(const double* values, size_t n) {
+namespace {
+
+// Appends one row of cells (NaN: an empty cell) and its line break to `out`.
+void appendRow(std::string& out, const double* values, size_t n) {
   char buf[40 * 16];
   char* o = buf;
   for (size_t i = 0; i < n; ++i) {
     if (o - buf > static_cast<long>(sizeof buf) - 48) {
-      body_.append(buf, static_cast<size_t>(o - buf));
+      out.append(buf, static_cast<size_t>(o - buf));
       o = buf;
     }
     if (i) *o++ = ',';
-    if (!std::isnan(values[i])) o = formatInto(o, values[i]);  // NaN: an empty cell
+    if (!std::isnan(values[i])) o = formatInto(o, values[i]);
   }
   *o++ = '\n';
-  body_.append(buf, static_cast<size_t>(o - buf));
+  out.append(buf, static_cast<size_t>(o - buf));
+}
+
+std::string headerLine(const std::vector<std::string>& names) {
+  std::string out;
+  for (size_t i = 0; i < names.size(); ++i) out += (i ? "," : "") + names[i];
+  return out + '\n';
+}
+
+}  // namespace
+
+void CsvWriter::addRow(const double* values, size_t n) { appendRow(body_, values, n); }
+
+CsvFileWriter::CsvFileWriter(const std::string& path, const std::vector<std::string>& names)
+    : out_(path) {
+  out_.write(headerLine(names));
+}
+
+void CsvFileWriter::addRow(const double* values, size_t n) {
+  appendRow(out_.buffer(), values, n);
+  out_.flushIfFull();
+}
+
+void CsvWriter::reserveRows(size_t rows) {
+  // 20 bytes a cell covers the shortest round-trip text of most doubles ("-0.1234567890123456,").
+  body_.reserve(body_.size() + rows * (names_.size() * 20 + 1));
 }
 
 void CsvWriter::addRow(const std::vector<double>& values) { addRow(values.data(), values.size()); }
@@ -216,20 +247,13 @@ void CsvWriter::addRow(const std::vector<double>& values) { addRow(values.data()
 void CsvWriter::addRow(std::initializer_list<double> values) { addRow(values.begin(), values.size()); }
 
 std::string CsvWriter::str() const {
-  std::string out;
-  for (size_t i = 0; i < names_.size(); ++i) out += (i ? "," : "") + names_[i];
-  out += '\n';
+  std::string out = headerLine(names_);
   out.reserve(out.size() + body_.size());
   out += body_;
   return out;
 }
 
-void CsvWriter::write(const std::string& path) const {
-  std::string header;
-  for (size_t i = 0; i < names_.size(); ++i) header += (i ? "," : "") + names_[i];
-  header += '\n';
-  writeFileAtomic(path, {header, body_});
-}
+void CsvWriter::write(const std::string& path) const { writeFileAtomic(path, {headerLine(names_), body_}); }
 
 std::string formatDouble(double v) {
   char buf[40];

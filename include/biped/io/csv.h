@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "biped/io/atomic_file.h"
+
 namespace biped::io {
 
 // A numeric table read from a file. Owns its cells column by column and remembers the
@@ -41,6 +43,8 @@ class CsvTable {
 class CsvWriter {
  public:
   explicit CsvWriter(std::vector<std::string> names);
+  // Room for `rows` rows up front (a hint: no copying as the text grows).
+  void reserveRows(size_t rows);
   void addRow(const std::vector<double>& values);
   void addRow(std::initializer_list<double> values);  // no allocation per row
   void addRow(const double* values, size_t n);
@@ -50,6 +54,20 @@ class CsvWriter {
  private:
   std::vector<std::string> names_;
   std::string body_;
+};
+
+// The same rows written to `path` as they come, in blocks (AtomicFileWriter): a
+// table of hours of samples is never held in memory as text. commit() makes the file
+// appear whole; without it (an exception on the way) nothing is left behind.
+class CsvFileWriter {
+ public:
+  CsvFileWriter(const std::string& path, const std::vector<std::string>& names);
+  void addRow(std::initializer_list<double> values) { addRow(values.begin(), values.size()); }
+  void addRow(const double* values, size_t n);
+  void commit() { out_.commit(); }
+
+ private:
+  AtomicFileWriter out_;
 };
 
 // Shortest text that reads back as the same double, in printf's %g style with at
