@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS  ?= 2
 BUILD_TYPE ?= Release
 
-.PHONY: all deps configure build test demo bench fuzz test-sanitize clean
+.PHONY: all deps configure build test demo bench fuzz test-slurm test-sanitize clean
 
 all: build
 
@@ -26,9 +26,18 @@ demo: build
 bench: build
 	@$(BUILD)/biped_bench --benchmark_min_time=0.2
 
-# libFuzzer targets (clang) for a minute each; crashes land in build-fuzz/crashes/.
+# libFuzzer targets (clang); crashes land in build-fuzz/crashes/. The budget per target is
+# FUZZ_SECONDS (default 60), e.g. make fuzz FUZZ_SECONDS=600; executions per reader are
+# printed and written to build-fuzz/fuzz-stats.tsv.
+FUZZ_SECONDS ?= 60
 fuzz: deps
-	@scripts/fuzz.sh 60
+	@scripts/fuzz.sh $(FUZZ_SECONDS)
+
+# A sweep as a Slurm job array on a one-node Slurm started here (Debian's slurm-wlm and
+# munge, installed if missing), merged with --collect and compared byte for byte with
+# the local run. Not part of `make test` (it installs and starts daemons).
+test-slurm: build
+	@bash scripts/test-slurm.sh
 
 # The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer.
 test-sanitize: deps

@@ -3,7 +3,7 @@
 # exactly these values (a test keeps this file and the built-in defaults equal).
 #   biped train --model models/paper_biped.yaml --seed 1 --out runs/default
 plant: analytic              # train on the closed-form twin (about 50x cheaper than Simbody)
-plant_options: {substep: 0.002}      # s, RK4 substep of the twin
+plant_options: {substep: 0.02}       # s, largest step of the twin (vern7: error-controlled, at least dt/substep substeps)
 dt: 0                        # s; 0: the model's control_dt (0.02)
 episodes: 100000
 max_steps: 500               # 10 s episodes; reaching the end is a truncation, not a failure

@@ -30,7 +30,7 @@ TrainConfig TrainConfig::defaults() {
   // trunk mass in [4, 8.5] kg.
   TrainConfig c;
   c.plant = "analytic";
-  c.plant_options.substep = 0.002;
+  c.plant_options.substep = 0.02;  // vern7: one substep per 20 ms step where that meets its tolerance
   c.episodes = 100000;
   c.max_steps = 500;
   c.coordinates = Coordinates::kEigen;
