@@ -29,9 +29,11 @@ bench: build
 # libFuzzer targets (clang); crashes land in build-fuzz/crashes/. The budget per target is
 # FUZZ_SECONDS (default 60), e.g. make fuzz FUZZ_SECONDS=600; executions per reader are
 # printed and written to build-fuzz/fuzz-stats.tsv.
+# FUZZ_RUNS=N stops a target after N executions (make fuzz FUZZ_SECONDS=3600 FUZZ_RUNS=1000000).
 FUZZ_SECONDS ?= 60
+FUZZ_RUNS ?= 0
 fuzz: deps
-	@scripts/fuzz.sh $(FUZZ_SECONDS)
+	@FUZZ_RUNS=$(FUZZ_RUNS) scripts/fuzz.sh $(FUZZ_SECONDS)
 
 # A sweep as a Slurm job array on a one-node Slurm started here (Debian's slurm-wlm and
 # munge, installed if missing), merged with --collect and compared byte for byte with

@@ -32,48 +32,66 @@ namespace biped {
 
 namespace {
 
-// Spring, damper and smoothed Coulomb friction on one pin mobilizer's (q, u).
-class JointPassiveForce : public SimTK::Force::Custom::Implementation {
- public:
-  JointPassiveForce(const SimTK::MobilizedBody& mobod, const JointParams& j)
-      : mobod_(mobod), j_(j) {}
-
-  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&,
-                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const override {
-    const double q = mobod_.getOneQ(s, SimTK::MobilizerQIndex(0));
-    const double u = mobod_.getOneU(s, SimTK::MobilizerUIndex(0));
-    const double tau = -j_.stiffness * q - j_.damping * u -
-                       j_.coulomb * std::tanh(u / j_.coulomb_velocity);
-    mobod_.applyOneMobilityForce(s, SimTK::MobilizerUIndex(0), tau, mobilityForces);
-  }
-  SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
-    const double q = mobod_.getOneQ(s, SimTK::MobilizerQIndex(0));
-    return 0.5 * j_.stiffness * q * q;
-  }
-
- private:
-  SimTK::MobilizedBody mobod_;
-  JointParams j_;
+// Every force on the leg, in one place: gravity on each link's centre of mass, the
+// joints' springs, dampers and smoothed Coulomb friction, the motor torques and the
+// horizontal push on the body. The values that change between control steps (motor
+// torques, push) live in `Drive`, which the plant owns per system; after changing one
+// it invalidates the Dynamics stage. Both ways of evaluating the dynamics use it: as a
+// Simbody force element (realize through Dynamics, Simbody's own integrators,
+// energy) and called directly by the fast derivative (derivativeFast below).
+struct Drive {
+  double tau1 = 0.0, tau2 = 0.0;  // N m, ankle and knee motor torques
+  double body_force = 0.0;        // N, horizontal, at the trunk's centre of mass
 };
 
-// A horizontal force at a station of a body, read from a value its system owns. The
-// plant invalidates the Dynamics stage whenever it changes the value.
-class BodyPointForce : public SimTK::Force::Custom::Implementation {
+class LegForces : public SimTK::Force::Custom::Implementation {
  public:
-  BodyPointForce(const SimTK::MobilizedBody& mobod, double station_y, const double* fx)
-      : mobod_(mobod), station_y_(station_y), fx_(fx) {}
-  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
-    if (*fx_ == 0.0) return;
-    mobod_.applyForceToBodyPoint(s, SimTK::Vec3(0, station_y_, 0), SimTK::Vec3(*fx_, 0, 0),
+  LegForces(const SimTK::MobilizedBody& shank, const SimTK::MobilizedBody& trunk,
+            const BipedModel& m, const Drive* drive)
+      : shank_(shank), trunk_(trunk), ankle_(m.ankle), knee_(m.knee), g_(m.gravity), drive_(drive) {}
+
+  // Adds the leg's forces to the two vectors (Instance stage for the masses, Velocity
+  // for the dampers). Gravity acts at each body's mass centre with its mass as Simbody
+  // holds them (so a trunk-mass change reaches it with the mass properties).
+  void add(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+           SimTK::Vector& mobilityForces) const {
+    using SimTK::MobilizerQIndex;
+    using SimTK::MobilizerUIndex;
+    const double q1 = shank_.getOneQ(s, MobilizerQIndex(0)), u1 = shank_.getOneU(s, MobilizerUIndex(0));
+    const double q2 = trunk_.getOneQ(s, MobilizerQIndex(0)), u2 = trunk_.getOneU(s, MobilizerUIndex(0));
+    shank_.applyOneMobilityForce(s, MobilizerUIndex(0), drive_->tau1 + passive(ankle_, q1, u1),
+                                 mobilityForces);
+    trunk_.applyOneMobilityForce(s, MobilizerUIndex(0), drive_->tau2 + passive(knee_, q2, u2),
+                                 mobilityForces);
+    shank_.applyForceToBodyPoint(s, shank_.getBodyMassCenterStation(s),
+                                 SimTK::Vec3(0, -shank_.getBodyMass(s) * g_, 0), bodyForces);
+    trunk_.applyForceToBodyPoint(s, trunk_.getBodyMassCenterStation(s),
+                                 SimTK::Vec3(drive_->body_force, -trunk_.getBodyMass(s) * g_, 0),
                                  bodyForces);
   }
-  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const override {
+    add(s, bodyForces, mobilityForces);
+  }
+  // Gravity (height of each centre of mass above the ankle) and the springs.
+  SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
+    const double q1 = shank_.getOneQ(s, SimTK::MobilizerQIndex(0));
+    const double q2 = trunk_.getOneQ(s, SimTK::MobilizerQIndex(0));
+    const double y1 = shank_.findMassCenterLocationInGround(s)[1];
+    const double y2 = trunk_.findMassCenterLocationInGround(s)[1];
+    return g_ * (shank_.getBodyMass(s) * y1 + trunk_.getBodyMass(s) * y2) +
+           0.5 * ankle_.stiffness * q1 * q1 + 0.5 * knee_.stiffness * q2 * q2;
+  }
 
  private:
-  SimTK::MobilizedBody mobod_;
-  double station_y_;
-  const double* fx_;
+  static double passive(const JointParams& j, double q, double u) {
+    return -j.stiffness * q - j.damping * u - j.coulomb * std::tanh(u / j.coulomb_velocity);
+  }
+  SimTK::MobilizedBody shank_, trunk_;
+  JointParams ankle_, knee_;
+  double g_;
+  const Drive* drive_;
 };
 
 SimTK::MassProperties linkMassProperties(double mass, double com, double inertia_com,
@@ -100,19 +118,18 @@ struct LegSystem {
   SimTK::GeneralForceSubsystem forces{system};
   SimTK::MobilizedBody::Pin shank, trunk;
   SimTK::MobilizedBody::Pin knee_rotor;  // present only with knee armature
-  SimTK::Force::MobilityDiscreteForce ankle_motor, knee_motor;
   double trunk_mass = 0.0;
   double trunk_com = 0.0, trunk_inertia = 0.0;
-  uint64_t model_key = 0;   // modelHash() of the model it was built from
-  double body_force = 0.0;  // N, read by its BodyPointForce
-  SimTK::State state;       // vern7: the plant's state lives here
+  uint64_t model_key = 0;  // modelHash() of the model it was built from
+  Drive drive;             // motor torques and push, read by `leg_forces`
+  const LegForces* leg_forces = nullptr;  // owned by `forces`
+  SimTK::State state;      // vern7: the plant's state lives here
   // Scratch of the derivative evaluation (no allocation per evaluation).
-  SimTK::Vector udot;
-  SimTK::Vector_<SimTK::SpatialVec> a_gb;
+  SimTK::Vector udot, f_mob, no_udot, residual;
+  SimTK::Vector_<SimTK::SpatialVec> f_body, a_gb;
 
   LegSystem(const BipedModel& m, double mass) : trunk_mass(mass), model_key(modelHash(m)) {
     using namespace SimTK;
-    Force::Gravity(forces, matter, -YAxis, m.gravity);
     // F frame turned π about Y: its z axis is −Z_G, so positive q tips +y toward +x.
     const Transform X_GF(Rotation(Pi, YAxis), Vec3(0));
     Body::Rigid shank_body(
@@ -123,11 +140,9 @@ struct LegSystem {
     Body::Rigid trunk_body(linkMassProperties(trunk_mass, trunk_com, trunk_inertia, 0.0));
     trunk = MobilizedBody::Pin(shank, Transform(Vec3(0, m.shank.length, 0)), trunk_body,
                                Transform());
-    Force::Custom(forces, new JointPassiveForce(shank, m.ankle));
-    Force::Custom(forces, new JointPassiveForce(trunk, m.knee));
-    Force::Custom(forces, new BodyPointForce(trunk, m.trunk.com, &body_force));
-    ankle_motor = Force::MobilityDiscreteForce(forces, shank, 0.0);
-    knee_motor = Force::MobilityDiscreteForce(forces, trunk, 0.0);
+    auto* lf = new LegForces(shank, trunk, m, &drive);
+    leg_forces = lf;
+    Force::Custom(forces, lf);
     if (m.knee.armature > 0) {
       // Reflected rotor inertia on the knee, ½ a (θ̇2 − θ̇1)²: a massless rotor whose
       // angle is tied to the knee angle. It is pinned to Ground, not to the shank: on
@@ -146,6 +161,19 @@ struct LegSystem {
     system.realizeTopology();
     state = system.getDefaultState();
     system.realize(state, Stage::Instance);
+    const int nu = state.getNU();
+    f_mob.resize(nu);
+    no_udot.resize(nu);
+    no_udot = 0;
+    f_body.resize(matter.getNumBodies());
+  }
+
+  // The motor torques and push changed: forces computed before no longer hold.
+  void setDrive(SimTK::State& s, double tau1, double tau2) {
+    if (tau1 == drive.tau1 && tau2 == drive.tau2) return;
+    drive.tau1 = tau1;
+    drive.tau2 = tau2;
+    s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
   }
 
   bool constrained() const { return knee_rotor.isInSubsystem(); }
@@ -171,11 +199,14 @@ struct LegSystem {
     return x;
   }
 
-  // dy/dt at y = (q, u) with the motor torques and body force already in `state`:
-  // Simbody realizes kinematics and forces (through Dynamics) and its forward-dynamics
-  // operator gives u̇ (the same articulated-body recursion realize(Acceleration) runs,
-  // constraints included when the knee has a rotor). Time is not touched: no force
-  // of the leg depends on it, and leaving it keeps the Time stage valid.
+  // dy/dt at y = (q, u) with the drive (motor torques, push) as set. Without
+  // constraints (no knee rotor): Simbody realizes the kinematics through Velocity, the
+  // leg's forces are added directly, and u̇ = M⁻¹ (f − c(q, u)) from Simbody's inverse
+  // dynamics (the Coriolis and gyroscopic terms c) and its O(n) M⁻¹ operator: the same
+  // multibody equations as realize(Acceleration), a quarter cheaper. With the rotor's
+  // constraint: realize through Dynamics and Simbody's constrained forward dynamics.
+  // Time is not touched: no force of the leg depends on it, and leaving it keeps the
+  // Time stage valid.
   template <int N>
   void derivative(const double* y, double* dydt) {
     constexpr int nq = N / 2;
@@ -183,13 +214,21 @@ struct LegSystem {
     for (int i = 0; i < nq; ++i) q[i] = y[i];
     SimTK::Vector& u = state.updU();
     for (int i = 0; i < nq; ++i) u[i] = y[nq + i];
-    system.realize(state, SimTK::Stage::Dynamics);
+    if (N == 4) {
+      system.realize(state, SimTK::Stage::Velocity);
+      f_mob = 0;
+      f_body = SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0));
+      leg_forces->add(state, f_body, f_mob);
+      matter.calcResidualForceIgnoringConstraints(state, f_mob, f_body, no_udot, residual);
+      residual.negateInPlace();
+      matter.multiplyByMInv(state, residual, udot);
+    } else {
+      system.realize(state, SimTK::Stage::Dynamics);
+      matter.calcAcceleration(state, system.getMobilityForces(state, SimTK::Stage::Dynamics),
+                              system.getRigidBodyForces(state, SimTK::Stage::Dynamics), udot, a_gb);
+    }
     const SimTK::Vector& qdot = state.getQDot();
     for (int i = 0; i < nq; ++i) dydt[i] = qdot[i];
-    const SimTK::Vector& f_mob = system.getMobilityForces(state, SimTK::Stage::Dynamics);
-    const auto& f_body = system.getRigidBodyForces(state, SimTK::Stage::Dynamics);
-    if (N == 4) matter.calcAccelerationIgnoringConstraints(state, f_mob, f_body, udot, a_gb);
-    else matter.calcAcceleration(state, f_mob, f_body, udot, a_gb);
     for (int i = 0; i < nq; ++i) dydt[nq + i] = udot[i];
   }
 };
@@ -232,7 +271,6 @@ struct SimbodyPlant::Impl {
   PlantOptions options;
   bool own = true;  // vern7: our stepping over Simbody's accelerations
   double tolerance = 1e-5;
-  Torque2 tau = Torque2::Zero();
   std::unique_ptr<LegSystem> leg;            // the current system
   std::unique_ptr<SimTK::Integrator> integ;  // Simbody's integrators
   int substeps = 1;                          // vern7: substeps per control step
@@ -252,11 +290,9 @@ struct SimbodyPlant::Impl {
       leg = systemPool().take(m, m.initialTrunkMass());
       systems_built += systemPool().built() - before;
       // A system from the pool carries its last user's state: start from the default.
-      leg->body_force = 0.0;
+      leg->drive = Drive();
       leg->state.updTime() = 0.0;
       leg->setQU(leg->state, State4::Zero());
-      leg->ankle_motor.setMobilityForce(leg->state, 0.0);
-      leg->knee_motor.setMobilityForce(leg->state, 0.0);
     } else {
       leg = std::make_unique<LegSystem>(m, m.initialTrunkMass());
       ++systems_built;
@@ -305,7 +341,7 @@ struct SimbodyPlant::Impl {
       next->state.updTime() = old.getTime();
       next->state.updQ() = old.getQ();
       next->state.updU() = old.getU();
-      next->body_force = leg->body_force;
+      next->drive = leg->drive;
       next->state.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
       systemPool().give(std::move(leg));
       leg = std::move(next);
@@ -319,8 +355,6 @@ struct SimbodyPlant::Impl {
     s.setTime(old.getTime());
     s.updQ() = old.getQ();
     s.updU() = old.getU();
-    leg->ankle_motor.setMobilityForce(s, tau[0]);
-    leg->knee_motor.setMobilityForce(s, tau[1]);
     integ->initialize(s);
     leg->trunk_mass = mass;
     ++systems_built;
@@ -390,10 +424,7 @@ Torque2 SimbodyPlant::step(const Torque2& tau_in, double dt) {
   const double t0 = time();
   const State4 x0 = state();
   impl_->setTrunkMass(schedule_.massAt(t0, x0[0], x0[1]));
-  impl_->tau = tau;
-  SimTK::State& s = impl_->advanced();
-  impl_->leg->ankle_motor.setMobilityForce(s, tau[0]);
-  impl_->leg->knee_motor.setMobilityForce(s, tau[1]);
+  impl_->leg->setDrive(impl_->advanced(), tau[0], tau[1]);
   if (impl_->own) {
     if (impl_->leg->constrained()) impl_->stepOwn<6>(dt);
     else impl_->stepOwn<4>(dt);
@@ -419,8 +450,8 @@ Torque2 SimbodyPlant::step(const Torque2& tau_in, double dt) {
 }
 
 void SimbodyPlant::setBodyForce(double fx_N) {
-  if (fx_N == impl_->leg->body_force) return;
-  impl_->leg->body_force = fx_N;
+  if (fx_N == impl_->leg->drive.body_force) return;
+  impl_->leg->drive.body_force = fx_N;
   impl_->advanced().invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
 }
 
@@ -440,14 +471,18 @@ double SimbodyPlant::energy() const {
 State4 SimbodyPlant::derivative(const State4& x, const Torque2& tau_in) const {
   const Torque2 tau = clampTorque(tau_in);
   LegSystem& L = *impl_->leg;
+  // A fresh state (a copy of the current one can carry stale cache entries) and the
+  // drive at `tau`, restored afterwards; realize(Acceleration), Simbody's own path.
   SimTK::State s = L.system.getDefaultState();
   s.setTime(impl_->current().getTime());
   L.setQU(s, x);
-  L.ankle_motor.setMobilityForce(s, tau[0]);
-  L.knee_motor.setMobilityForce(s, tau[1]);
+  const Drive saved = L.drive;
+  L.drive.tau1 = tau[0];
+  L.drive.tau2 = tau[1];
   L.system.realize(s, SimTK::Stage::Position);
   if (L.constrained()) L.system.project(s, 1e-12);
   L.system.realize(s, SimTK::Stage::Acceleration);
+  L.drive = saved;
   const double a1 = L.shank.getOneUDot(s, SimTK::MobilizerUIndex(0));
   const double a2 = L.trunk.getOneUDot(s, SimTK::MobilizerUIndex(0));
   State4 d;

@@ -1,35 +1,70 @@
-// One control step (0.02 s, torque held) of each plant on the paper model, balanced
-// by LQR near upright. Error against a tight reference is printed as a counter.
+// The plants' cost and accuracy, side by side with the settings of before vern7 in the
+// same run (the "today" rows: Simbody's RKM at accuracy 1e-5, the twin's RK4 at 2 ms,
+// both reachable as --integrator rkm [--substep 0.002]).
+// - one 0.02 s control step, LQR-balanced near upright (the old table);
+// - one control step under the default policy (its switching torque), with evaluations
+//   per step and the local error of a control step against a tight reference;
+// - mass-ramp steps apart from constant-mass steps (the topology rebuild, simbody #685);
+// - the two workloads users wait for: `evaluate` of the default policy (200 episodes
+//   of 10 s) and a 100-run walking_cycle batch, one thread, with their results as
+//   counters (unchanged accuracy means unchanged outcomes, within integration error).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <memory>
 
 #include "biped/control/lqr.h"
+#include "biped/learn/evaluator.h"
+#include "biped/learn/q_policy.h"
+#include "biped/learn/q_table.h"
 #include "biped/model/model_yaml.h"
 #include "biped/plant/analytic_plant.h"
 #include "biped/plant/simbody_plant.h"
+#include "biped/scenario/runner.h"
+#include "biped/scenario/scenario_spec.h"
 
 namespace {
 
 using namespace biped;
 
-BipedModel paper() { return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml"); }
+const BipedModel& paper() {
+  static const BipedModel m = loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml");
+  return m;
+}
 
-// Max |θ| error over 10 s of LQR-balanced motion (a push-sized start) against Simbody
-// at accuracy 1e-12.
+const learn::QPolicyController& defaultPolicy() {
+  static const learn::QPolicyController p = [] {
+    learn::Policy pol =
+        learn::readPolicy(std::string(BIPED_SOURCE_DIR) + "/models/training/default_policy.qtable");
+    return learn::QPolicyController(std::make_shared<const learn::QTable>(std::move(pol.table)));
+  }();
+  return p;
+}
+
+PlantOptions options(const std::string& integrator, double accuracy, double substep = 0.02,
+                     double fixed = 0.0) {
+  PlantOptions o;
+  o.integrator = integrator;
+  o.accuracy = accuracy;
+  o.substep = substep;
+  o.fixed_step = fixed;
+  return o;
+}
+
+// The reference: Simbody's RKM at accuracy 1e-12 (as in the table before vern7).
+PlantOptions referenceOptions() { return options("rkm", 1e-12); }
+
+// Max |θ| error over 10 s of LQR-balanced motion (a push-sized start) against the
+// reference, each plant in its own closed loop (the loop is stable, so differences
+// measure integration error rather than the open-loop instability).
 double errorOver10s(Plant& p) {
-  static const BipedModel m = paper();
-  static LqrController lqr = LqrController::design(m, 6.25, 0.02);
-  PlantOptions ref_opt;
-  ref_opt.accuracy = 1e-12;
-  SimbodyPlant ref(m, ref_opt);
+  static LqrController lqr = LqrController::design(paper(), 6.25, 0.02);
+  SimbodyPlant ref(paper(), referenceOptions());
   const State4 x0(0.1, -0.05, 0.5, -0.5);
   p.reset(0, x0);
   ref.reset(0, x0);
   double worst = 0;
   for (int k = 0; k < 500; ++k) {
-    // Each plant in its own closed loop: the loop is stable, so differences measure
-    // integration error rather than the open-loop instability.
     p.step(lqr.act({p.time(), p.state(), p.trunkMass()}), 0.02);
     ref.step(lqr.act({ref.time(), ref.state(), ref.trunkMass()}), 0.02);
     worst = std::max(worst, (p.state().head<2>() - ref.state().head<2>()).cwiseAbs().maxCoeff());
@@ -37,9 +72,39 @@ double errorOver10s(Plant& p) {
   return worst;
 }
 
-void runSteps(benchmark::State& st, Plant& p) {
-  const BipedModel m = paper();
-  LqrController lqr = LqrController::design(m, 6.25, 0.02);
+// The local error of one control step under the default policy at 8.5 kg: the plant
+// runs its own episodes (its step-size memory as in use); each step is repeated from
+// the same state and torque on the reference. Max and RMS over 5 episodes.
+void policyLocalError(Plant& p, double* max_err, double* rms_err) {
+  SimbodyPlant ref(paper(), referenceOptions());
+  p.setSchedule(MassSchedule::constant(8.5));
+  ref.setSchedule(MassSchedule::constant(8.5));
+  learn::EvalSpec spec;
+  spec.seed = 77;  // not the evaluation's seed (1000): these starts only measure error
+  auto ctl = defaultPolicy().clone();
+  double worst = 0, sum2 = 0;
+  long n = 0;
+  for (int e = 0; e < 5; ++e) {
+    p.reset(0, learn::evaluationStart(spec, e));
+    for (int k = 0; k < 500; ++k) {
+      const State4 x = p.state();
+      const Torque2 tau = ctl->act({p.time(), x, 8.5});
+      ref.reset(p.time(), x);
+      p.step(tau, 0.02);
+      ref.step(tau, 0.02);
+      const double d = (p.state().head<2>() - ref.state().head<2>()).cwiseAbs().maxCoeff();
+      worst = std::max(worst, d);
+      sum2 += d * d;
+      ++n;
+    }
+  }
+  *max_err = worst;
+  *rms_err = std::sqrt(sum2 / n);
+  p.setSchedule(MassSchedule::fromModel(paper()));
+}
+
+void runLqrSteps(benchmark::State& st, Plant& p) {
+  LqrController lqr = LqrController::design(paper(), 6.25, 0.02);
   p.reset(0, State4(0.05, -0.03, 0, 0));
   long k = 0;
   for (auto _ : st) {
@@ -52,26 +117,135 @@ void runSteps(benchmark::State& st, Plant& p) {
   st.SetItemsProcessed(st.iterations());
 }
 
-void BM_AnalyticStep(benchmark::State& st) {
-  PlantOptions o;
-  o.substep = st.range(0) * 1e-4;
-  AnalyticPlant p(paper(), o);
-  runSteps(st, p);
-  st.SetLabel("RK4 substep " + std::to_string(st.range(0) * 0.1) + " ms");
+void BM_AnalyticStep(benchmark::State& st, std::string integrator, double substep) {
+  AnalyticPlant p(paper(), options(integrator, 1e-5, substep));
+  runLqrSteps(st, p);
 }
-BENCHMARK(BM_AnalyticStep)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_AnalyticStep, rk4_1ms, std::string("rkm"), 0.001)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_AnalyticStep, rk4_2ms_today, std::string("rkm"), 0.002)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_AnalyticStep, rk4_4ms, std::string("rkm"), 0.004)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_AnalyticStep, vern7_1e-5, std::string("vern7"), 0.02)->Unit(benchmark::kMicrosecond);
 
 void BM_SimbodyStep(benchmark::State& st, std::string integrator, double accuracy, double fixed) {
-  PlantOptions o;
-  o.integrator = integrator;
-  o.accuracy = accuracy;
-  o.fixed_step = fixed;
-  SimbodyPlant p(paper(), o);
-  runSteps(st, p);
+  SimbodyPlant p(paper(), options(integrator, accuracy, 0.02, fixed));
+  runLqrSteps(st, p);
 }
 BENCHMARK_CAPTURE(BM_SimbodyStep, rkm_1e-6, std::string("rkm"), 1e-6, 0.0)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_SimbodyStep, rkm_1e-5, std::string("rkm"), 1e-5, 0.0)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_SimbodyStep, rkm_1e-4, std::string("rkm"), 1e-4, 0.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SimbodyStep, rkm_1e-5_today, std::string("rkm"), 1e-5, 0.0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_SimbodyStep, rkm_fixed_10ms, std::string("rkm"), 0.5, 0.01)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SimbodyStep, vern7_1e-5, std::string("vern7"), 1e-5, 0.0)->Unit(benchmark::kMicrosecond);
+
+// One control step under the default policy (8.5 kg, 10 s episodes from the
+// evaluation's random starts): the step `evaluate` pays.
+void BM_PolicyStep(benchmark::State& st, std::string kind, std::string integrator, double accuracy,
+                   double substep) {
+  auto p = makePlant(kind, paper(), options(integrator, accuracy, substep));
+  p->setSchedule(MassSchedule::constant(8.5));
+  auto ctl = defaultPolicy().clone();
+  learn::EvalSpec spec;
+  long k = 0, episode = 0;
+  const auto* sp = dynamic_cast<SimbodyPlant*>(p.get());
+  const long evals0 = sp ? sp->evaluations() : 0;
+  for (auto _ : st) {
+    if (k++ % 500 == 0) p->reset(0, learn::evaluationStart(spec, episode++));
+    p->step(ctl->act({p->time(), p->state(), 8.5}), 0.02);
+    benchmark::DoNotOptimize(p->state());
+  }
+  if (sp && integrator == "vern7") st.counters["evals_per_step"] = double(sp->evaluations() - evals0) / k;
+  double mx, rms;
+  policyLocalError(*p, &mx, &rms);
+  st.counters["local_err_max"] = mx;
+  st.counters["local_err_rms"] = rms;
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK_CAPTURE(BM_PolicyStep, simbody_rkm_1e-5_today, std::string("simbody"), std::string("rkm"), 1e-5, 0.02)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PolicyStep, simbody_vern7_1e-5, std::string("simbody"), std::string("vern7"), 1e-5, 0.02)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PolicyStep, simbody_vern7_3e-6, std::string("simbody"), std::string("vern7"), 3e-6, 0.02)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PolicyStep, twin_rk4_2ms_today, std::string("analytic"), std::string("rkm"), 1e-5, 0.002)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PolicyStep, twin_vern7_1e-5, std::string("analytic"), std::string("vern7"), 1e-5, 0.02)
+    ->Unit(benchmark::kMicrosecond);
+
+// Steps whose trunk mass differs from the previous step's (a ramp of 4 → 8.5 kg over
+// the whole episode: every step a new mass), against constant-mass steps (8.5 kg),
+// LQR-balanced. "warm": the same ramp again, so vern7 finds every mass's system in
+// its pool; "cold": a new ramp each episode (no mass met before).
+void BM_MassStep(benchmark::State& st, std::string integrator, int mode) {
+  // mode 0: constant mass; 1: ramp, same each episode; 2: ramp, shifted each episode
+  SimbodyPlant p(paper(), options(integrator, 1e-5));
+  LqrController lqr = LqrController::design(paper(), 6.25, 0.02);
+  long k = 0, episode = 0;
+  auto schedule = [&](long e) {
+    if (mode == 0) return MassSchedule::constant(8.5);
+    const double from = mode == 1 ? 4.0 : 4.0 + 1e-6 * e;
+    return MassSchedule::ramps(from, {{0.0, 10.0, from, 8.5}}, RampProfile::kLinear);
+  };
+  for (auto _ : st) {
+    if (k++ % 500 == 0) {
+      p.setSchedule(schedule(episode++));
+      p.reset(0, State4(0.03, -0.02, 0, 0));
+    }
+    p.step(lqr.act({p.time(), p.state(), p.trunkMass()}), 0.02);
+    benchmark::DoNotOptimize(p.state());
+  }
+  st.counters["systems_built_per_step"] = double(p.systemsBuilt()) / k;
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK_CAPTURE(BM_MassStep, rkm_today_constant, std::string("rkm"), 0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_MassStep, rkm_today_ramp, std::string("rkm"), 1)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_MassStep, vern7_constant, std::string("vern7"), 0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_MassStep, vern7_ramp_warm, std::string("vern7"), 1)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_MassStep, vern7_ramp_cold, std::string("vern7"), 2)->Unit(benchmark::kMicrosecond);
+
+// `biped evaluate --policy models/training/default_policy.qtable` (200 episodes of 10 s
+// at 8.5 kg from seed 1000), one thread.
+void BM_Evaluate200(benchmark::State& st, std::string integrator, double accuracy) {
+  learn::EvalSpec spec;
+  spec.seed = 1000;
+  spec.trunk_mass = 8.5;
+  spec.plant_options = options(integrator, accuracy);
+  learn::EvalResult r;
+  for (auto _ : st) r = learn::evaluateController(paper(), defaultPolicy(), spec);
+  st.counters["success_rate"] = r.success_rate;
+  st.counters["amplitude_theta1"] = r.amplitude_theta1;
+  st.counters["amplitude_theta2"] = r.amplitude_theta2;
+  st.counters["us_per_step"] = benchmark::Counter(100000.0 * st.iterations(),
+                                                  benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(BM_Evaluate200, rkm_1e-5_today, std::string("rkm"), 1e-5)
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_Evaluate200, vern7_1e-5, std::string("vern7"), 1e-5)
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_Evaluate200, vern7_1e-10_reference, std::string("vern7"), 1e-10)
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+// `biped scenario --scenario models/scenarios/walking_cycle.yaml --runs 100 --seed 1
+// --policy ... --threads 1`: 100 randomized 8.5 s runs, six support cycles each (180 of
+// 425 steps on a mass ramp).
+void BM_WalkingCycle100(benchmark::State& st, std::string integrator, double accuracy) {
+  const auto spec = scenario::loadScenario(std::string(BIPED_SOURCE_DIR) + "/models/scenarios/walking_cycle.yaml");
+  scenario::RunOptions opt;
+  opt.plant_options = options(integrator, accuracy);
+  std::vector<scenario::RunResult> r;
+  for (auto _ : st) r = scenario::runBatch(spec, paper(), paper(), defaultPolicy(), 100, 1, 1, opt);
+  double survived = 0, peak = 0, cycle = 0;
+  for (const auto& x : r) {
+    survived += x.metrics.survived;
+    peak += x.metrics.peak_theta1;
+    cycle += x.metrics.limit_cycle_theta1;
+  }
+  st.counters["survival_rate"] = survived / r.size();
+  st.counters["mean_peak_theta1"] = peak / r.size();
+  st.counters["mean_limit_cycle_theta1"] = cycle / r.size();
+}
+BENCHMARK_CAPTURE(BM_WalkingCycle100, rkm_1e-5_today, std::string("rkm"), 1e-5)
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_WalkingCycle100, vern7_1e-5, std::string("vern7"), 1e-5)
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_WalkingCycle100, vern7_1e-10_reference, std::string("vern7"), 1e-10)
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace

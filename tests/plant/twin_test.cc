@@ -117,3 +117,40 @@ TEST(SimbodySystems, PooledSystemsGiveTheSameBitsAsFreshOnes) {
 
 }  // namespace
 }  // namespace biped
+
+namespace biped {
+namespace {
+
+TEST(SimbodyFastDerivative, StepsLikeSimbodysOwnRealizeAcceleration) {
+  // vern7 evaluates u̇ as M⁻¹ (f − c) from Simbody's inverse dynamics and M⁻¹ operator;
+  // RKM goes through realize(Acceleration). Both tight: they must follow the same
+  // motion (every force term: springs, dampers, friction, torques, a push).
+  const BipedModel m = parseModel(R"(
+shank: {length: 0.25, mass: 0.8, com: 0.12, inertia: 0.004}
+trunk: {length: 0.3, mass: 3.0, com: 0.18, inertia: 0.02}
+ankle: {stiffness: 2.0, damping: 0.05, coulomb: 0.05, armature: 0.001, torque_limit: 10}
+knee: {stiffness: 1.0, damping: 0.03, coulomb: 0.02, torque_limit: 5}
+)", "unconstrained.yaml");
+  PlantOptions fast, ref;
+  fast.accuracy = 1e-12;
+  ref.integrator = "rkm";
+  ref.accuracy = 1e-12;
+  SimbodyPlant a(m, fast), b(m, ref);
+  a.reset(0, State4(0.2, -0.1, 0.5, -1.0));
+  b.reset(0, State4(0.2, -0.1, 0.5, -1.0));
+  double worst = 0;
+  for (int k = 0; k < 50; ++k) {
+    const double push = (k >= 10 && k < 14) ? 15.0 : 0.0;
+    a.setBodyForce(push);
+    b.setBodyForce(push);
+    const Torque2 tau(3 * std::sin(0.5 * k), -2 * std::cos(0.3 * k));
+    a.step(tau, 0.02);
+    b.step(tau, 0.02);
+    worst = std::max(worst, (a.state() - b.state()).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_NEAR(a.energy(), b.energy(), 1e-9);
+}
+
+}  // namespace
+}  // namespace biped
