@@ -6,7 +6,7 @@ set -euo pipefail
 # headless browser (tests/report/browser_test.cc): about 25 packages, 124 MB, 23 s to
 # install with apt-get update on this machine kind.
 pkgs=(cmake g++ make clang libclang-rt-14-dev libsimbody-dev libceres-dev libeigen3-dev libyaml-cpp-dev
-      libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev chromium fonts-dejavu-core)
+      libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev chromium fonts-dejavu-core)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

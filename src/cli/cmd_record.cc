@@ -57,7 +57,7 @@ void run(Args& a) {
   meta.set("ankle_delay", model.ankle.delay);
   meta.set("knee_delay", model.knee.delay);
   r.measured.writeCsv(a.out);
-  io::writeFileAtomic(a.out + ".json", meta.dump(2) + "\n");
+  io::writeFileAtomic(io::metadataPath(a.out), meta.dump(2) + "\n");
   std::printf("wrote %s: %zu rows over %.3f s, %zu controller commands at %g Hz%s\n", a.out.c_str(),
               r.measured.samples.size(), r.measured.samples.back().t, r.commands, a.rec.rate_hz,
               own_clock ? " (a logger clock of its own: each row holds the command in force at its instant; "
