@@ -51,9 +51,13 @@ char* formatInto(char* buf, double v) {
   // Subnormals carry fewer than 6 significant digits, where %.6g's rounding differs
   // from the shortest digits padded with zeros: keep the printf loop for them (rare).
   if (std::fabs(v) < 2.2250738585072014e-308) {
+    // to_chars(general, P) is printf's %.Pg by definition, without its locale and
+    // multi-precision slow path (a long LQR run decays into subnormals).
     for (int prec = 6; prec <= 17; ++prec) {
-      const int n = std::snprintf(buf, 32, "%.*g", prec, v);
-      if (std::strtod(buf, nullptr) == v || prec == 17) return buf + n;
+      char* e = std::to_chars(buf, buf + 31, v, std::chars_format::general, prec).ptr;
+      double back = 0;
+      std::from_chars(buf, e, back);
+      if (back == v || prec == 17) return e;
     }
   }
   char sci[40];

@@ -55,6 +55,13 @@ TEST(FormatDouble, SameTextAsThePrintfLoopItReplaced) {
     std::memcpy(&v, &b, sizeof v);
     if (std::isfinite(v)) values.push_back(v);
   }
+  for (int i = 0; i < 20000; ++i) {
+    // Subnormals (a long balanced run decays into them), where the text is %.Pg's own.
+    const uint64_t b = rng() & ((uint64_t{1} << 52) - 1) >> (i % 52);
+    double v;
+    std::memcpy(&v, &b, sizeof v);
+    values.push_back(i % 2 ? -v : v);
+  }
   std::uniform_real_distribution<double> u(-5, 5);
   std::uniform_int_distribution<int> digits(1, 9), expo(-12, 12);
   for (int i = 0; i < 100000; ++i) {
