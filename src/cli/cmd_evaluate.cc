@@ -92,7 +92,11 @@ void run(const Args& a) {
     b.theta2 = spec.bounds.theta2;
     b.torque_limit1 = model.ankle.torque_limit;
     b.torque_limit2 = model.knee.torque_limit;
-    report::writeEpisode(a.plots, tr, ctl_name + ", episode " + std::to_string(r.best_episode), b);
+    io::Json meta = io::Json::object();
+    meta.set("command", "biped evaluate");
+    meta.set("controller", ctl_name);
+    meta.set("episode", r.best_episode);
+    report::writeEpisode(a.plots, tr, ctl_name + ", episode " + std::to_string(r.best_episode), b, meta);
     std::printf("plots of the best episode in %s/\n", a.plots.c_str());
   }
 }

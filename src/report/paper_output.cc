@@ -42,7 +42,7 @@ std::string resultsCsv(const std::vector<learn::ReproduceRow>& rows) {
   o << "config,alpha,gamma,trunk_mass,seeds,success_rate,mean_balance_time,longest_episode_steps,"
        "amplitude_theta1,amplitude_theta2,longest_eval_steps,train_env_steps,train_wall_s\n";
   for (const auto& r : rows) {
-    o << r.config << "," << (std::isfinite(r.alpha) ? g(r.alpha) : "") << ","
+    o << io::csvText(r.config) << "," << (std::isfinite(r.alpha) ? g(r.alpha) : "") << ","
       << (std::isfinite(r.gamma) ? g(r.gamma) : "") << "," << g(r.trunk_mass) << "," << r.seeds << ","
       << g(r.success_rate) << "," << g(r.mean_balance_time) << "," << r.longest_episode_steps << ","
       << (std::isfinite(r.amplitude_theta1) ? g(r.amplitude_theta1) : "") << ","

@@ -23,8 +23,9 @@ struct EvaluationInfo {
 //  "episodes", ...}; amplitudes null when no episode succeeded.
 io::Json evaluationJson(const learn::EvalResult& r, const learn::EvalSpec& spec, const EvaluationInfo& info);
 
-// DIR/trajectory.csv, DIR/phase_theta1.svg, DIR/phase_theta2.svg, DIR/time_series.svg.
+// DIR/trajectory.csv (and `meta` beside it as trajectory.meta.json), DIR/phase_theta1.svg,
+// DIR/phase_theta2.svg, DIR/time_series.svg.
 void writeEpisode(const std::string& dir, const Trajectory& t, const std::string& what,
-                  const PlotBounds& b = {});
+                  const PlotBounds& b = {}, const io::Json& meta = io::Json::object());
 
 }  // namespace biped::report
