@@ -103,15 +103,16 @@ IdentifyResult identify(const BipedModel& model, const std::vector<PreparedLog>&
         std::vector<double> x0 = prior;
         for (int i : delays) x0[static_cast<size_t>(i)] = d;
         const FitResult f = fitOutputError(model, ps, logs, ps.clamp(x0), go);
-        if (f.cost < best) best = f.cost, best_d = d, best_x = f.values;
+        if (f.common_cost < best) best = f.common_cost, best_d = d, best_x = f.values;
       }
       starts.emplace_back("delay grid (" + g(1e3 * best_d, 3) + " ms)", best_x);
     }
     bool have = false;
     for (const auto& [from, x0] : starts) {
       FitResult f = fitOutputError(model, ps, logs, x0, o.output);
-      r.starts.push_back({from, x0, f.values, f.cost, f.converged});
-      if (!have || f.cost < r.output.cost) r.output = std::move(f), have = true;
+      r.starts.push_back({from, x0, f.values, f.common_cost, f.converged});
+      // Compared at common weights (FitResult::common_cost), not by each one's cost.
+      if (!have || f.common_cost < r.output.common_cost) r.output = std::move(f), have = true;
     }
     r.has_output = true;
   };

@@ -471,6 +471,8 @@ FitResult fitOutputError(const BipedModel& model, const ParameterSet& ps,
   ceres::Solve(so, &problem, &summary);
   res.summary = "== output error (multiple shooting, " + std::to_string(segs.size()) +
                 " segments), noise levels from the differentiator ==\n" + summary.FullReport() + "\n";
+  std::vector<std::array<double, 4>> inv_sigma0(segs.size());
+  for (size_t k = 0; k < segs.size(); ++k) std::copy_n(segs[k].inv_sigma, 4, inv_sigma0[k].begin());
   // The differentiator's residuals overstate the rate noise where the true rate is
   // rough (a torque that jumps every row): re-weight every log's channels by the
   // robust spread of their own output-error residuals, and solve again.
@@ -538,13 +540,15 @@ FitResult fitOutputError(const BipedModel& model, const ParameterSet& ps,
     markPriors(res.uncertainty, prior_sigma);
   }
 
-  // RMS angle error at the solution (rad), outliers left out.
-  double ss = 0;
+  // RMS angle error at the solution (rad), outliers left out; the common-weight cost.
+  double ss = 0, common = 0;
   size_t n = 0;
   for (size_t k = 0; k < segs.size(); ++k) {
     const MotionLog& L = segs[k].log->log;
+    const std::vector<double>* meas[4] = {&L.theta1, &L.theta2, &L.omega1, &L.omega2};
     const auto& out = segs[k].log->smooth.outlier;
     const size_t stop = segs[k].stop();
+    const int ch = segs[k].channels;
     const auto uk = freeOf(segs[k], u);
     simulate(segs[k], model, ps, states[k].data(), x.data(), ptr(uk), o.max_substep_s,
              [&](size_t row, const double* s) {
@@ -552,8 +556,13 @@ FitResult fitOutputError(const BipedModel& model, const ParameterSet& ps,
                const double e1 = L.theta1[row] - s[0], e2 = L.theta2[row] - s[1];
                ss += e1 * e1 + e2 * e2;
                n += 2;
+               for (int c = 0; c < ch; ++c) {
+                 const double e = ((*meas[c])[row] - s[c]) * inv_sigma0[k][c];
+                 common += 0.5 * e * e;
+               }
              });
   }
+  res.common_cost = common;
   res.rms_residual = n ? std::sqrt(ss / n) : 0.0;
   res.rms_units = "rad";
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

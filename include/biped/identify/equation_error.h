@@ -36,6 +36,11 @@ struct FitResult {
   std::string rms_units;
   double seconds = 0.0;           // wall time of the solves
   double cost = 0.0;              // Ceres' final cost (½ Σ r²)
+  // Output error: ½ Σ ((measured − simulated)/σ₀)² over every channel and row, σ₀ the
+  // differentiator's noise levels (not re-weighted): the same weights for every start,
+  // so fits from different starts compare by it (`cost` is after each one's own
+  // re-weighting, about half the residual count whatever the fit).
+  double common_cost = 0.0;
   // Output error: the fitted initial state of every segment, logs in order.
   std::vector<std::vector<double>> segment_states;
   // Output error: per log, the noise level of each channel (θ1, θ2[, ω1, ω2]) used.

@@ -39,7 +39,7 @@ struct IdentifyOptions {
 struct OutputStart {
   std::string from;            // "equation error" or "prior"
   std::vector<double> start, values;
-  double cost = 0.0;
+  double cost = 0.0;  // FitResult::common_cost: the same weights for every start
   bool converged = false;
 };
 
