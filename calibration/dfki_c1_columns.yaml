@@ -1,7 +1,7 @@
 # Column map of the DFKI double-pendulum logs (../shared/data/dfki-double-pendulum/
 # c1_sysid_*.csv) onto the SPEC conventions, for models/dfki_c1.yaml.
 # Their q1 is link 1's angle from hanging; ours is from upright, same sense of rotation
-# (theta1 = q1 + pi: the fit residual with sign -1 is worse, docs/README_identify.md).
+# (theta1 = q1 + pi: the fit residual with sign -1 is worse, docs/identify.md).
 # Their q2 is relative to link 1 (theta2 = theta1 + q2). Both joints are driven;
 # tau_meas is the motor's measured torque, an instantaneous sample (not held).
 torque_timing: sample

@@ -2,7 +2,7 @@
 # A one-node Slurm on this machine, for trying scripts/sweep.sbatch as a job array the
 # way a cluster runs it (make test-slurm). Debian's slurm-wlm daemons and munge, no
 # systemd: munged, slurmctld and slurmd started directly with a minimal slurm.conf in
-# a scratch folder (NOTES.md §7 recipe).
+# a scratch folder.
 #   scripts/slurm-local.sh start    install what is missing, start, wait until the node is idle
 #   scripts/slurm-local.sh stop     stop what start started (by the pids it recorded)
 #   scripts/slurm-local.sh status   0 if the node answers

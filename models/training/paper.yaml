@@ -2,7 +2,7 @@
 # actions +-10 N m, dt 0.02 s, 14000 episodes, reward -1 on failure and 0 otherwise.
 # The paper's (alpha, gamma) pairs: (0.4, 0.8), (0.5, 0.85), (0.6, 0.9); it gives no
 # exploration rate (epsilon 0.1 here) and no episode length (10 s here). It cannot
-# balance (NOTES.md §1, biped reproduce-paper): every episode ends within 2 steps.
+# balance (docs/paper.md, biped reproduce-paper): every episode ends within 2 steps.
 #   biped train --model models/paper_biped.yaml --config models/training/paper.yaml --seed 1 --out runs/paper
 plant: analytic
 dt: 0

@@ -1,7 +1,7 @@
 // Debian's libsimbody is built without NDEBUG and StateImpl.h changes class layout
 // with it: code compiled with NDEBUG against it crashes in realizeTopology.
 #ifdef NDEBUG
-#error "simbody_plant.cc must not be compiled with NDEBUG (Debian Simbody ABI, NOTES.md §2)"
+#error "simbody_plant.cc must not be compiled with NDEBUG (Debian's Simbody 3.7 is built without it and its headers change layout with it)"
 #endif
 
 // The reference plant. Where the time goes (measured, docs/benchmarks.md): one Simbody
