@@ -4,7 +4,6 @@
 // --set overrides go to the model when their first key is a model section (gravity,
 // control_dt, shank, trunk, ankle, knee, phase) or starts with "model.", and to the
 // training config otherwise (or with "config.").
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -12,6 +11,7 @@
 #include <mutex>
 
 #include "cli/command.h"
+#include "cli/progress.h"
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
@@ -37,28 +37,11 @@ struct Args {
   double uncertainty_scale = 1.0;
 };
 
-bool isModelKey(const std::string& key) {
-  static const char* keys[] = {"gravity", "control_dt", "shank", "trunk", "ankle", "knee", "phase"};
-  for (const char* k : keys)
-    if (key == k) return true;
-  return false;
-}
-
-void splitSets(const std::vector<std::string>& sets, std::vector<std::string>& model,
-               std::vector<std::string>& config) {
-  for (const auto& s : sets) {
-    if (s.rfind("model.", 0) == 0) model.push_back(s.substr(6));
-    else if (s.rfind("config.", 0) == 0) config.push_back(s.substr(7));
-    else if (isModelKey(s.substr(0, s.find_first_of(".=")))) model.push_back(s);
-    else config.push_back(s);
-  }
-}
-
 void run(const Args& a) {
-  std::vector<std::string> model_sets, config_sets;
-  splitSets(a.model.sets, model_sets, config_sets);
-  const BipedModel model = loadModel(a.model.path, model_sets);
-  learn::TrainConfig config = learn::loadTrainConfig(a.config, config_sets);
+  // "config.x=v" and bare training-config paths go to the config, model paths to the model.
+  auto routed = routeSets(a.model.sets, {"config"}, "config");
+  const BipedModel model = loadModel(a.model.path, routed["model"]);
+  learn::TrainConfig config = learn::loadTrainConfig(a.config, routed["config"]);
   config.seed = a.seed;
   if (!a.uncertainty.empty()) {
     config.randomize.uncertainty = learn::readUncertainty(a.uncertainty, model, a.uncertainty_scale);
@@ -84,8 +67,8 @@ void run(const Args& a) {
   };
   for (size_t i = 0; i < seeds.size(); ++i) io::ensureDirectory(seedDir(i));
 
-  // Progress bar on a terminal only.
-  const bool tty = ::isatty(STDERR_FILENO);
+  // Progress bar on a terminal only: episodes over every seed.
+  ProgressBar bar("train", config.episodes * static_cast<long>(seeds.size()));
   std::mutex mu;
   std::vector<long> done(seeds.size(), 0);
   const auto t0 = std::chrono::steady_clock::now();
@@ -94,23 +77,19 @@ void run(const Args& a) {
   opt.resume = a.resume;
   opt.checkpoint_path = [&](size_t i) { return io::joinPath(seedDir(i), "checkpoint.qckpt"); };
   opt.on_progress = [&](size_t i, long episode) {
-    if (!tty) return;
-    std::lock_guard<std::mutex> lock(mu);
-    done[i] = episode;
+    if (!bar.active()) return;
     long sum = 0;
-    for (long d : done) sum += d;
-    const double frac = double(sum) / (double(config.episodes) * seeds.size());
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const int width = 30, fill = static_cast<int>(frac * width);
-    std::fprintf(stderr, "\rtrain [%.*s%*s] %5.1f%%  %.0f s elapsed, ~%.0f s left ", fill,
-                 "##############################", width - fill, "", 100 * frac, el,
-                 frac > 0 ? el * (1 - frac) / frac : 0.0);
-    std::fflush(stderr);
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      done[i] = episode;
+      for (long d : done) sum += d;
+    }
+    bar.update(sum);
   };
   opt.stop_after = a.stop_after;
   auto trainers = learn::trainSeeds(config, model, seeds, opt);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (tty) std::fprintf(stderr, "\n");
+  bar.finish();
   if (a.stop_after > 0 && !trainers[0]->done()) {
     std::printf("stopped after %ld of %ld episodes; checkpoint in %s; continue with --resume\n",
                 trainers[0]->episode(), config.episodes, opt.checkpoint_path(0).c_str());
