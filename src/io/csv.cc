@@ -111,6 +111,28 @@ bool parseNumber(const char* b, const char* e, double& v) {
   return r.ec == std::errc() && r.ptr == e;
 }
 
+// The common row in one pass: every cell a finite number that from_chars takes whole,
+// blanks around it, a comma after all but the last. Returns false (nothing stored) on
+// anything else; the checked path then parses the row again and names the fault.
+bool fastRow(const char* c, const char* e, size_t ncols, double* out) {
+  for (size_t col = 0; col < ncols; ++col) {
+    while (c < e && isBlank(*c)) ++c;
+    double v = 0;
+    const auto r = std::from_chars(c, e, v, std::chars_format::general);
+    if (r.ec != std::errc() || r.ptr == c || !std::isfinite(v)) return false;
+    c = r.ptr;
+    while (c < e && isBlank(*c)) ++c;
+    if (col + 1 < ncols) {
+      if (c == e || *c != ',') return false;
+      ++c;
+    } else if (c != e) {
+      return false;
+    }
+    out[col] = v;
+  }
+  return true;
+}
+
 }  // namespace
 
 CsvTable CsvTable::parse(const std::string& text, const std::string& source) {
@@ -122,6 +144,7 @@ CsvTable CsvTable::parse(const std::string& text, const std::string& source) {
   int lineno = 0;
   bool have_header = false;
   size_t ncols = 0;
+  std::vector<double> row;  // one row's values, fast path
   auto where = [&] { return source + ":" + std::to_string(lineno); };
   while (p < end) {
     const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
@@ -155,7 +178,13 @@ CsvTable CsvTable::parse(const std::string& text, const std::string& source) {
                                          static_cast<size_t>(end - p) / (2 * ncols) + 1);
       for (auto& c : t.columns_) c.reserve(lines_left);
       t.line_.reserve(lines_left);
+      row.assign(ncols, 0.0);
       have_header = true;
+      continue;
+    }
+    if (fastRow(b, e, ncols, row.data())) {
+      for (size_t col = 0; col < ncols; ++col) t.columns_[col].push_back(row[col]);
+      t.line_.push_back(lineno);
       continue;
     }
     const long cells = std::count(b, e, ',') + 1;

@@ -130,6 +130,19 @@ TEST(CsvTable, CommentsBlankLinesCrLfAndByteOrderMarkAreIgnored) {
   EXPECT_EQ(t.line(1), 7);
 }
 
+TEST(CsvTable, OnePassRowsAndCheckedRowsReadTheSame) {
+  // Rows the one-pass scan takes and rows it hands to the checked path (a '+' sign, a
+  // value out of double's range) give the values strtod gives.
+  const std::string text = "a,b,c\n1,-2.5e-3, 7\n +1 ,\t0.1,1e-320\n1e400,2,3\n";
+  const CsvTable t = CsvTable::parse(text.substr(0, text.rfind("1e400")), "x.csv");
+  ASSERT_EQ(t.rows(), 2u);
+  EXPECT_EQ(t.column("a"), (std::vector<double>{1, 1}));
+  EXPECT_EQ(t.column("b"), (std::vector<double>{-2.5e-3, 0.1}));
+  EXPECT_EQ(t.column("c"), (std::vector<double>{7, std::strtod("1e-320", nullptr)}));
+  EXPECT_EQ(errorOf("a,b,c\n1e400,2,3\n").rfind("log.csv:2: column 'a'", 0), 0u) << errorOf("a,b,c\n1e400,2,3\n");
+  EXPECT_EQ(errorOf("a,b,c\n1,2\n"), "log.csv:2: row has 2 cells, header has 3");
+}
+
 TEST(CsvTable, ErrorsNameFileLineAndColumn) {
   EXPECT_EQ(errorOf(""), "log.csv: empty file (no header row)");
   EXPECT_EQ(errorOf("# only a comment\n"), "log.csv: empty file (no header row)");
