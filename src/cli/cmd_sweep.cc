@@ -46,7 +46,13 @@ void run(const Args& a) {
     return;
   }
   const int threads = a.threads > 0 ? a.threads : spec.threads;
-  const size_t ran = sweep::runAll(spec, a.out, threads);
+  // One line per finished cell (its success at the first evaluation mass).
+  const size_t ran = sweep::runAll(spec, a.out, threads, [&](size_t, size_t, size_t index, const io::Json& r) {
+    std::printf("cell %zu/%zu done: %s seed %ld, success %.3f\n", index + 1, spec.cellCount(),
+                r["config"].string().c_str(), static_cast<long>(r["seed"].number()),
+                r["evaluations"][0]["success_rate"].number());
+    std::fflush(stdout);
+  });
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("\n%s", sweep::collect(a.out).c_str());
   std::printf("\n%zu cells run (%zu already done) in %.1f s on %d threads; wrote %s/results.csv and "

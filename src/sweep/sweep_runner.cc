@@ -68,7 +68,7 @@ io::Json runCell(const SweepSpec& spec, size_t index) {
   return out;
 }
 
-size_t runAll(const SweepSpec& spec, const std::string& dir, int threads) {
+size_t runAll(const SweepSpec& spec, const std::string& dir, int threads, const CellDone& on_cell) {
   writeSpec(spec, dir);
   std::vector<size_t> todo;
   for (size_t i = 0; i < spec.cellCount(); ++i) {
@@ -76,18 +76,17 @@ size_t runAll(const SweepSpec& spec, const std::string& dir, int threads) {
     if (f) std::fclose(f);
     else todo.push_back(i);
   }
-  std::mutex print;
+  std::mutex mu;
+  size_t done = 0;
   io::parallelFor(
       static_cast<long>(todo.size()), threads, [] { return 0; },
       [&](long k, int&) {
         const size_t index = todo[static_cast<size_t>(k)];
         const io::Json r = runCell(spec, index);
         io::writeFileAtomic(cellPath(dir, index), r.dump());
-        std::lock_guard<std::mutex> lock(print);
-        std::printf("cell %zu/%zu done: %s seed %ld, success %.3f\n", index + 1, spec.cellCount(),
-                    r["config"].string().c_str(), static_cast<long>(r["seed"].number()),
-                    r["evaluations"][0]["success_rate"].number());
-        std::fflush(stdout);
+        std::lock_guard<std::mutex> lock(mu);
+        ++done;
+        if (on_cell) on_cell(done, todo.size(), index, r);
       });
   return todo.size();
 }

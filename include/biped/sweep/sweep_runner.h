@@ -2,6 +2,7 @@
 // Runs sweep cells and merges their results. Each cell writes DIR/cells/cell_NNNN.json
 // (deterministic: no timings inside), so a local parallel run and a job array of
 // `--index` runs followed by `collect` give the same results table, byte for byte.
+#include <functional>
 #include <string>
 
 #include "biped/io/json.h"
@@ -16,9 +17,13 @@ io::Json runCell(const SweepSpec& spec, size_t index);
 void writeSpec(const SweepSpec& spec, const std::string& dir);
 std::string cellPath(const std::string& dir, size_t index);
 
-// Runs every cell not yet done on `threads` threads (one cell per thread at a time),
-// reporting each finished cell on stdout. Returns the number of cells run.
-size_t runAll(const SweepSpec& spec, const std::string& dir, int threads);
+// Called as each cell finishes (from any thread, one call at a time): cells finished so
+// far in this run, cells to run, the cell's index and its result document.
+using CellDone = std::function<void(size_t done, size_t todo, size_t index, const io::Json& cell)>;
+
+// Runs every cell not yet done on `threads` threads (one cell per thread at a time).
+// Returns the number of cells run.
+size_t runAll(const SweepSpec& spec, const std::string& dir, int threads, const CellDone& on_cell = {});
 
 // Merges DIR/cells/*.json into DIR/results.csv and DIR/results.md (mean ± spread
 // over seeds per config and evaluation mass). Throws InputError listing missing cells.
