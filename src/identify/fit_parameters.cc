@@ -42,6 +42,19 @@ const std::vector<Entry>& table() {
   return t;
 }
 
+// The non-empty, trimmed items of a comma-separated list.
+std::vector<std::string> listItems(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
 }  // namespace
 
 const std::vector<std::string>& ParameterSet::fittablePaths() {
@@ -55,12 +68,7 @@ const std::vector<std::string>& ParameterSet::fittablePaths() {
 
 ParameterSet ParameterSet::parse(const std::string& list) {
   ParameterSet ps;
-  std::stringstream ss(list);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    item.erase(0, item.find_first_not_of(" \t"));
-    item.erase(item.find_last_not_of(" \t") + 1);
-    if (item.empty()) continue;
+  for (const std::string& item : listItems(list)) {
     auto it = std::find_if(table().begin(), table().end(),
                            [&](const Entry& e) { return item == e.path; });
     if (it == table().end()) {
@@ -120,12 +128,7 @@ bool isLinkTerm(Target t) {
 
 void ParameterSet::setPriors(const std::string& spec, const BipedModel& m) {
   for (auto& p : params_) p.prior_sigma = 0.0;
-  std::stringstream ss(spec);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    item.erase(0, item.find_first_not_of(" \t"));
-    item.erase(item.find_last_not_of(" \t") + 1);
-    if (item.empty()) continue;
+  for (const std::string& item : listItems(spec)) {
     const size_t eq = item.find('=');
     if (eq == std::string::npos)
       throw InputError("--prior-sigma '" + item + "': expected PATH=REL or links=REL");

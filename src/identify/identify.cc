@@ -71,10 +71,11 @@ IdentifyResult identify(const BipedModel& model, const std::vector<PreparedLog>&
   }
   // Fit; parameters the data cannot see or separate (structural) are then fixed at
   // the prior and the others refitted, so the calibrated model stays consistent.
-  // Output error is started from the equation-error fit and from the prior, and the
-  // start that ends at the lower cost is kept: equation error on twice-differentiated
-  // noisy positions can land far from the answer, and output error does not always
-  // come back from there.
+  // Output error is started from the equation-error fit, from the prior (and, with
+  // fitted delays, from the best point of a delay grid), and the start that ends at the
+  // lowest common-weight cost (FitResult::common_cost) is kept: equation error on
+  // twice-differentiated noisy positions can land far from the answer, and output
+  // error does not always come back from there.
   auto run = [&](const ParameterSet& ps) {
     const std::vector<double> prior = ps.clamp(ps.values(model));
     r.has_equation = r.has_output = false;
