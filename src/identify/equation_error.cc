@@ -1,4 +1,5 @@
 #include "biped/identify/equation_error.h"
+#include "identify/covariance.h"
 
 #include <ceres/ceres.h>
 

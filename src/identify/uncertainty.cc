@@ -1,4 +1,4 @@
-#include "biped/identify/uncertainty.h"
+#include "identify/covariance.h"
 
 #include <Eigen/Dense>
 #include <algorithm>

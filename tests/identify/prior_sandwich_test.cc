@@ -9,7 +9,7 @@
 
 #include "biped/identify/identify.h"
 #include "biped/identify/recorder.h"
-#include "biped/identify/uncertainty.h"
+#include "identify/covariance.h"
 #include "biped/io/error.h"
 #include "biped/io/random.h"
 #include "identify_test_util.h"

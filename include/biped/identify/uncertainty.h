@@ -1,6 +1,6 @@
 #pragma once
-// Standard errors and 95 % intervals of fitted parameters from ceres::Covariance, and
-// the check that the data resolve each parameter at all.
+// Standard errors and 95 % intervals of fitted parameters, and the check that the data
+// resolve each parameter at all (computed in src/identify/covariance.h, from Ceres).
 //
 // ceres::Covariance returns (JᵀJ)⁻¹ for the weighted residuals; it assumes unit
 // variance, so it is scaled by σ² = 2·cost/(N − p). Where the residuals of neighbouring
@@ -28,8 +28,6 @@
 // data determine nothing about it: the covariance cannot be computed (rank-deficient
 // information), or it lies on a near-null direction of the correlation matrix (two
 // parameters the data cannot tell apart: reciprocal condition below 1e-10).
-#include <ceres/ceres.h>
-
 #include <string>
 #include <vector>
 
@@ -58,17 +56,6 @@ struct ParameterEstimate {
   std::string note;  // what the flags mean for it, when any is set
 };
 
-struct UncertaintyOptions {
-  // The residual blocks that carry data, in time order, one vector per log, for the
-  // sandwich estimate; empty: plain σ²·(JᵀJ)⁻¹ (and no priors allowed).
-  std::vector<std::vector<ceres::ResidualBlockId>> ordered_blocks;
-  int hac_lag = 0;        // neighbouring blocks whose scores correlate
-  bool sandwich = false;  // the sandwich even at lag 0 (each block a cluster)
-  // Prior residual blocks and the variance of their residuals (1 for a prior as
-  // stated; the prior weight when it was scaled up to meet correlated data).
-  std::vector<std::pair<ceres::ResidualBlockId, double>> prior_blocks;
-};
-
 struct Uncertainty {
   std::vector<ParameterEstimate> params;
   double sigma2 = 0.0;         // 2·cost/(N − p)
@@ -84,26 +71,5 @@ struct Uncertainty {
   double inflation = 1.0;
   bool sandwich = false;  // the covariance is the sandwich
 };
-
-// Gaussian priors on the entries of the parameter block `x` (size p) whose sigma[i] > 0:
-// one residual block each, r = √(*weight)·(x_i − centre_i)/σ_i (the weight read at
-// every evaluation, so a fit may raise it and solve again). Returns the blocks for
-// UncertaintyOptions::prior_blocks with variance 1 (set it to the weight used).
-std::vector<std::pair<ceres::ResidualBlockId, double>> addGaussianPriors(ceres::Problem& problem, double* x, int p,
-                                                                       const std::vector<double>& centre,
-                                                                       const std::vector<double>& sigma,
-                                                                       const double* weight);
-// Sets prior_sigma and prior_dominated (posterior σ above 1/√2 of the prior's: the data
-// carry less information about it than the prior) on the estimates, in block order.
-void markPriors(Uncertainty& u, const std::vector<double>& sigma);
-
-// `block` is the fitted parameter vector (size p) inside `problem`, `lower`/`upper` its
-// bounds (upper ≤ lower: none);
-// `residuals` the number of residuals (N, priors included), `total_parameters` every
-// free parameter of the problem (p plus any nuisance parameters such as segment states).
-Uncertainty computeUncertainty(ceres::Problem& problem, double* block,
-                               const std::vector<std::string>& paths, const std::vector<double>& lower,
-                               const std::vector<double>& upper, double cost, size_t residuals,
-                               size_t total_parameters, const UncertaintyOptions& options = {});
 
 }  // namespace biped::identify
