@@ -3,7 +3,9 @@
 #   1. record a log from a "true" robot (the paper's biped with joint friction and
 #      springs the nominal model does not know about),
 #   2. identify its joints from the log (nominal model as the prior),
-#   3. train the Q-learning controller on the calibrated model,
+#   3. train the Q-learning controller on the calibrated model and its error bars
+#      (--uncertainty: the plants of the training episodes are drawn from the
+#      identification's values and covariance),
 #   4. run the dsp_to_ssp and walking_cycle scenarios on the true robot, 100
 #      randomized runs each, with the policy and with LQR,
 #   5. the robustness benchmark for both controllers,
@@ -47,7 +49,8 @@ The main job end to end: record a log from a "true" robot (robot/true_robot.yaml
 the paper's biped with ankle stiffness 0.3 N m/rad, ankle damping 0.03 N m s/rad and
 knee damping 0.005 N m s/rad, where the nominal models/paper_biped.yaml says 0.01,
 0.001 and 0), identify its joints, train the Q-learning controller on the calibrated
-model, and run the double -> single support transition and a walking cycle on the
+model and its error bars (each training episode's plant drawn from identify.json's
+values and covariance), and run the double -> single support transition and a walking cycle on the
 true robot (Simbody plant, $RUNS randomized runs each), with the policy and with LQR
 designed on the same calibrated model. Then the robustness benchmark.
 
@@ -74,10 +77,12 @@ else
   skip "biped identify is not built yet (or no log): the scenarios use the nominal model $CAL"
 fi
 
-step "3. train the Q-learning controller on the calibrated model"
+step "3. train the Q-learning controller on the calibrated model and its uncertainty"
 POLICY=
 if have train; then
-  run "$BIPED" train --model "$CAL" --seed 1 --out "$OUT/train"
+  UNC=()
+  if [ -f "$OUT/identify/identify.json" ]; then UNC=(--uncertainty "$OUT/identify/identify.json"); fi
+  run "$BIPED" train --model "$CAL" "${UNC[@]}" --seed 1 --out "$OUT/train"
   POLICY="$OUT/train/policy.qtable"
 else
   skip "biped train is not built yet: the scenarios and the benchmark run LQR only"

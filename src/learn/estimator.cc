@@ -46,17 +46,20 @@ const StateEstimator::Gains& StateEstimator::gains(double mass) {
   g.L = Eigen::Matrix4d::Identity();
   // The filter Riccati iteration; the gain converges geometrically (a few hundred
   // iterations to 1e-10).
-  int iterations = 0;
-  for (; iterations < 20000; ++iterations) {
+  // Joseph form, so P stays symmetric positive definite whatever the rounding.
+  const Eigen::Matrix4d I = Eigen::Matrix4d::Identity();
+  double change = 0.0;
+  for (int iterations = 0; iterations < 20000; ++iterations) {
     const Eigen::Matrix4d Pm = d.Ad * P * d.Ad.transpose() + W;
     const Eigen::Matrix4d L = Pm * (Pm + R).inverse();
-    const Eigen::Matrix4d Pn = (Eigen::Matrix4d::Identity() - L) * Pm;
-    const double change = (L - g.L).norm();
+    P = (I - L) * Pm * (I - L).transpose() + L * R * L.transpose();
+    P = 0.5 * (P + P.transpose());
+    change = (L - g.L).norm();
     g.L = L;
-    P = 0.5 * (Pn + Pn.transpose());
-    if (change <= 1e-10 * std::max(1.0, L.norm())) break;
+    if (change <= 1e-9 * std::max(1.0, L.norm())) break;
   }
-  if (iterations >= 20000) throw std::runtime_error("state estimator: the filter Riccati iteration did not converge");
+  if (!(change <= 1e-6 * std::max(1.0, g.L.norm())))
+    throw std::runtime_error("state estimator: the filter Riccati iteration did not converge");
   return cache_.emplace(key, g).first->second;
 }
 
