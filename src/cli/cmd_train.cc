@@ -72,6 +72,21 @@ void run(const Args& a) {
                      io::formatDouble(u.mean[i]).c_str());
     }
   }
+  {
+    // Delay and lag ranges no linear controller of the model's LQR design survives:
+    // their episodes teach only failure (the collapse of such runs, docs/learn.md).
+    std::vector<double> masses = config.random_mass ? std::vector<double>{config.mass_min, config.mass_max}
+                                                    : std::vector<double>{model.initialTrunkMass()};
+    const double dt = config.dt > 0 ? config.dt : model.control_dt;
+    const double share = learn::unbalanceableActuationShare(config.randomize, model, dt, masses);
+    if (share > 0)
+      std::fprintf(stderr, "biped: warning: randomize: %.1f %% of the delay x lag ranges (delay [%s, %s] s, lag [%s, %s] s) "
+                   "are beyond what the model's LQR balances even on the linearized plant; episodes there "
+                   "teach the table only failure (narrow the ranges or use a curriculum)\n",
+                   100 * share, io::formatDouble(config.randomize.delay.lo).c_str(),
+                   io::formatDouble(config.randomize.delay.hi).c_str(), io::formatDouble(config.randomize.lag.lo).c_str(),
+                   io::formatDouble(config.randomize.lag.hi).c_str());
+  }
   if (a.seeds < 1) throw InputError("--seeds must be >= 1");
   if (a.seed < 0) throw InputError("--seed must be >= 0");
   std::vector<long> seeds;

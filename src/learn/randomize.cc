@@ -12,6 +12,10 @@
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
 #include "biped/io/json.h"
+#include "biped/control/actuation_margin.h"
+#include "biped/control/lqr.h"
+#include "biped/model/mass_schedule.h"
+#include "biped/plant/plant.h"
 
 namespace biped::learn {
 
@@ -255,6 +259,40 @@ EpisodeDraw drawEpisode(const RandomizeSpec& s, const BipedModel& nominal, Rng& 
     d.push_force = (ps < 0.5 ? -1.0 : 1.0) * J / s.push.duration;
   }
   return d;
+}
+
+double unbalanceableActuationShare(const RandomizeSpec& s, const BipedModel& model, double dt,
+                                   const std::vector<double>& masses) {
+  if (!s.delay.active() && !s.lag.active()) return 0.0;
+  struct Loop {
+    LinearModel lin;
+    Eigen::Matrix<double, 2, 4> K;
+  };
+  std::vector<Loop> loops;
+  for (double mass : masses) {
+    BipedModel m = model;
+    m.trunk.mass = mass;
+    m.phase.schedule = ScheduleKind::kConstant;
+    m.ankle.coulomb = m.knee.coulomb = 0.0;  // as the LQR design
+    auto plant = makePlant("analytic", m);
+    plant->reset(0.0, State4::Zero());
+    loops.push_back({linearize(*plant), LqrController::design(model, mass, dt).gain()});
+  }
+  constexpr int kGrid = 16;
+  int bad = 0;
+  for (int i = 0; i < kGrid; ++i)
+    for (int k = 0; k < kGrid; ++k) {
+      ActuationParams p;
+      const double d = s.delay.lo + (i + 0.5) / kGrid * (s.delay.hi - s.delay.lo);
+      p.delay = {d, d};
+      p.lag = s.lag.lo + (k + 0.5) / kGrid * (s.lag.hi - s.lag.lo);
+      for (const Loop& l : loops)
+        if (closedLoopRadius(l.lin, l.K, dt, p) >= 1.0) {
+          ++bad;
+          break;
+        }
+    }
+  return static_cast<double>(bad) / (kGrid * kGrid);
 }
 
 RandomizeSpec readRandomize(io::FieldReader r, const RandomizeSpec& base) {

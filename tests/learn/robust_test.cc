@@ -279,6 +279,19 @@ TEST(TrainingEnv, DelayLagAndPushAreThoseOfTheSharedActuator) {
   EXPECT_LT((a.state() - plant->state()).norm(), 1e-9);
 }
 
+TEST(Randomize, DelayAndLagRangesNoLqrBalancesAreFlagged) {
+  // The ranges of the runs that collapsed (delay U(0, 10 ms), lag U(0, 15 ms), drawn
+  // independently): most of the rectangle is beyond LQR even linearly, so those
+  // episodes teach only failure. A range LQR survives throughout is not flagged.
+  const BipedModel m = paperModel();
+  const std::vector<double> masses = {4.0, 8.5};
+  const double wide = unbalanceableActuationShare(specFromYaml("delay: [0, 0.01]\nlag: [0, 0.015]"), m, 0.02, masses);
+  EXPECT_GT(wide, 0.6);
+  EXPECT_LT(wide, 1.0);
+  EXPECT_EQ(unbalanceableActuationShare(specFromYaml("delay: [0, 0.002]\nlag: [0, 0.004]"), m, 0.02, masses), 0.0);
+  EXPECT_EQ(unbalanceableActuationShare(specFromYaml("torque_noise: [0, 1]"), m, 0.02, masses), 0.0);
+}
+
 TEST(Features, MultilinearWeightsInterpolateBetweenNodes) {
   std::array<std::vector<double>, 4> e = {std::vector<double>{-1, 0, 1}, {-1, 1}, {}, {-2, 2}};
   GridOptions o;

@@ -107,6 +107,15 @@ struct EpisodeDraw {
 EpisodeDraw drawEpisode(const RandomizeSpec& spec, const BipedModel& nominal, Rng& rng,
                         double progress = 1.0);
 
+// The share of the delay × lag rectangle of `spec` (at full width, a 16 × 16 grid of
+// cell midpoints) where the model's own LQR (default weights, designed at each of
+// `masses`) diverges on the linearized plant (control/actuation_margin.h) at one of
+// the masses. Episodes drawn there can be balanced by no controller of that design and
+// teach a table only failure: a training run spending most of its episodes there
+// collapses (a warning for biped train). 0 when neither delay nor lag is randomized.
+double unbalanceableActuationShare(const RandomizeSpec& spec, const BipedModel& model, double dt_s,
+                                   const std::vector<double>& masses);
+
 // The lower physical bound of a model field (0 for springs, dampers, friction,
 // inertias; a small positive value for masses and lengths).
 double physicalLowerBound(const std::string& field);
