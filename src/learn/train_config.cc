@@ -272,6 +272,7 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
       if (!(m > 0)) k.fail("masses", "every mass must be > 0 kg");
     c.check.keep_best = k.boolean("keep_best", base.check.keep_best);
     c.check.randomized = k.integer("randomized", base.check.randomized, 0);
+    c.check.amplitude_weight = k.number("amplitude_weight", base.check.amplitude_weight, 0.0);
     if (c.check.keep_best && c.check.every == 0) k.fail("keep_best", "needs check.every > 0");
     k.finish();
   }
@@ -368,7 +369,8 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
     << ", max: " << f(c.mass_max) << "}   # kg per episode\n";
   o << "check: {every: " << c.check.every << ", episodes: " << c.check.episodes
     << ", masses: " << list(c.check.masses) << ", keep_best: " << (c.check.keep_best ? "true" : "false")
-    << ", randomized: " << c.check.randomized << "}\n";
+    << ", randomized: " << c.check.randomized << ", amplitude_weight: " << io::formatDouble(c.check.amplitude_weight)
+    << "}   # score: success - amplitude_weight x residual amplitude (rad)\n";
   o << "randomize:\n" << randomizeToYaml(c.randomize, "  ");
   o << "estimator: {kind: " << c.estimator.kind << ", sigma_theta: " << f(c.estimator.sigma_theta)
     << ", sigma_omega: " << f(c.estimator.sigma_omega) << ", sigma_torque: " << f(c.estimator.sigma_torque)

@@ -294,13 +294,25 @@ EvalSpec Trainer::checkSpec(double mass) const {
   return spec;
 }
 
-long Trainer::greedyEpisode(const EpisodeDraw& draw, double told, const State4& x0, const Rng& noise) {
+long Trainer::greedyEpisode(const EpisodeDraw& draw, double told, const State4& x0, const Rng& noise,
+                            double* amplitude) {
   env_->begin(draw, told, x0, noise);
   if (estimator_) estimator_->reset();
+  if (amplitude) *amplitude = 0.0;
   if (config_.failure.violated(x0)) return 0;
   const StateGrid& grid = table_.grid();
   double prev = 0.0;
   Features f;
+  // The trajectory's rows are x0 and the state after each step; the tail is its last
+  // half (control/metrics.h limitCycleAmplitude).
+  const long tail = static_cast<long>(std::floor((config_.max_steps + 1) * 0.5));
+  State4 lo = State4::Constant(INFINITY), hi = State4::Constant(-INFINITY);
+  auto track = [&](long row, const State4& x) {
+    if (row < tail) return;
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  };
+  track(0, x0);
   for (long k = 0; k < config_.max_steps; ++k) {
     const State4 y = env_->measure();
     const double m = env_->toldMass(y);
@@ -313,8 +325,10 @@ long Trainer::greedyEpisode(const EpisodeDraw& draw, double told, const State4& 
       return k + 1;  // steps taken, the failing one included (as the evaluator counts)
     }
     if (config_.failure.violated(env_->state())) return k + 1;
+    track(k + 1, env_->state());
     prev = command[0];
   }
+  if (amplitude) *amplitude = 0.5 * std::max(hi[0] - lo[0], hi[1] - lo[1]);
   return config_.max_steps;
 }
 
@@ -324,7 +338,8 @@ void Trainer::greedyCheck() {
   std::vector<double> masses = config_.check.masses;
   if (masses.empty()) masses.push_back(0.0);
   const uint64_t seed = static_cast<uint64_t>(config_.seed);
-  double success = 0, fraction = 0;
+  double success = 0, fraction = 0, amplitude = 0;
+  long survivors = 0;
   int sets = 0;
   for (double m : masses) {
     // The nominal plant from the evaluation's initial states (stream kGreedyCheck).
@@ -332,10 +347,15 @@ void Trainer::greedyCheck() {
     const double told = m;  // 0: the model's schedule
     long ok = 0, steps = 0;
     for (long i = 0; i < spec.episodes; ++i) {
+      double amp = 0.0;
       const long s = greedyEpisode(nominal_draw_, told, evaluationStart(spec, i),
-                                   Rng::stream(seed, kCheckNoise, static_cast<uint64_t>(i)));
+                                   Rng::stream(seed, kCheckNoise, static_cast<uint64_t>(i)), &amp);
       ok += s >= config_.max_steps;
       steps += s;
+      if (s >= config_.max_steps) {
+        amplitude += amp;
+        ++survivors;
+      }
     }
     const double rate = static_cast<double>(ok) / spec.episodes;
     row.success.push_back(rate);
@@ -362,7 +382,8 @@ void Trainer::greedyCheck() {
     fraction += static_cast<double>(steps) / (config_.check.randomized * config_.max_steps);
     ++sets;
   }
-  row.score = success / sets + 1e-3 * fraction / sets;
+  row.amplitude = survivors ? amplitude / survivors : 0.0;
+  row.score = success / sets + 1e-3 * fraction / sets - config_.check.amplitude_weight * row.amplitude;
   checks_.push_back(row);
   if (config_.check.keep_best && row.score >= best_score_) {
     best_score_ = row.score;
@@ -395,7 +416,7 @@ Policy Trainer::policy() const {
 namespace {
 
 const char kCheckpointMagic[8] = {'B', 'Q', 'C', 'H', 'K', 'P', 'T', '\n'};
-constexpr uint32_t kCheckpointVersion = 1;
+constexpr uint32_t kCheckpointVersion = 2;  // 2: checks carry their amplitude
 
 void putU32(std::string& s, uint32_t v) {
   for (int i = 0; i < 4; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
@@ -433,7 +454,7 @@ std::string Trainer::checkpoint() const {
       << ", " << num(r.alpha) << ", " << num(r.balance_time) << ", " << r.env_steps << "]\n";
   h << "checks:\n";
   for (const auto& c : checks_) {
-    h << "  - [" << c.episode << ", " << num(c.score);
+    h << "  - [" << c.episode << ", " << num(c.score) << ", " << num(c.amplitude);
     for (double s : c.success) h << ", " << num(s);
     h << "]\n";
   }
@@ -513,7 +534,8 @@ void Trainer::restore(const std::string& s, const std::string& source) {
       CheckRow c;
       c.episode = r[0].as<long>();
       c.score = r[1].as<double>();
-      for (size_t i = 2; i < r.size(); ++i) c.success.push_back(r[i].as<double>());
+      c.amplitude = r[2].as<double>();
+      for (size_t i = 3; i < r.size(); ++i) c.success.push_back(r[i].as<double>());
       checks_.push_back(c);
     }
   } catch (const YAML::Exception& e) {

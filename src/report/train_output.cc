@@ -54,14 +54,14 @@ void writeTrainerFiles(const learn::Trainer& t, const std::string& dir) {
     p.addRow({double(r.episode), r.steps, r.ret, r.epsilon, r.alpha, r.balance_time, double(r.env_steps)});
   p.write(io::joinPath(dir, "progress.csv"));
   if (t.checks().empty()) return;
-  std::vector<std::string> cols = {"episode", "score"};
+  std::vector<std::string> cols = {"episode", "score", "amplitude"};
   const auto& masses = t.config().check.masses;
   if (masses.empty()) cols.push_back("success");
   for (double m : masses) cols.push_back("success_mass_" + io::formatDouble(m));
   if (t.config().check.randomized > 0 && t.config().randomize.active()) cols.push_back("success_randomized");
   io::CsvWriter c(cols);
   for (const auto& r : t.checks()) {
-    std::vector<double> row = {double(r.episode), r.score};
+    std::vector<double> row = {double(r.episode), r.score, r.amplitude};
     row.insert(row.end(), r.success.begin(), r.success.end());
     c.addRow(row);
   }

@@ -18,6 +18,7 @@
 #include "biped/io/error.h"
 #include "io/yaml_fields.h"
 #include "biped/learn/estimator.h"
+#include "biped/learn/evaluator.h"
 #include "biped/learn/q_policy.h"
 #include "biped/learn/randomize.h"
 #include "biped/learn/trainer.h"
@@ -420,6 +421,36 @@ TEST(Trainer, LqrPriorMakesTheUntrainedTableBalance) {
   none.prior = "none";
   Trainer t0(none, paperModel());
   EXPECT_LT(t0.greedyEpisode(d, 8.5, State4(0.03, -0.02, 0, 0), Rng(1)), 20);
+}
+
+TEST(Trainer, GreedyCheckAmplitudeIsTheEvaluatorsLimitCycle) {
+  // The check's residual amplitude is what evaluate reports for the same table, start
+  // and plant; with amplitude_weight the score pays for it.
+  TrainConfig c = TrainConfig::defaults();
+  c.episodes = 1;
+  c.prior = "lqr";
+  c.interpolate = true;
+  c.check.every = 0;
+  c.check.keep_best = false;
+  Trainer t(c, paperModel());
+  EvalSpec spec = t.checkSpec(8.5);
+  spec.episodes = 5;
+  const auto table = std::make_shared<const QTable>(t.table());
+  const EvalResult r = evaluateController(paperModel(), QPolicyController(table), spec);
+  EpisodeDraw d;
+  d.plant_model = paperModel();
+  int compared = 0;
+  for (long i = 0; i < spec.episodes; ++i) {
+    double amp = -1.0;
+    const long steps = t.greedyEpisode(d, 8.5, evaluationStart(spec, i), Rng(1), &amp);
+    const EpisodeOutcome& o = r.outcomes[i];
+    EXPECT_EQ(steps >= c.max_steps, o.success) << i;
+    if (!o.success) continue;
+    EXPECT_NEAR(amp, std::max(o.amplitude_theta1, o.amplitude_theta2), 1e-12) << i;
+    EXPECT_GT(amp, 0.0);
+    ++compared;
+  }
+  EXPECT_GE(compared, 3);
 }
 
 TEST(Trainer, AnUnreadableCheckpointIsAnErrorNotARestart) {

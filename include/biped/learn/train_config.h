@@ -53,6 +53,9 @@ struct CheckSpec {
   std::vector<double> masses;  // kg; empty: the model's schedule
   bool keep_best = false;
   long randomized = 0;
+  // The score also prefers a small residual limit cycle: score −= this × the mean
+  // amplitude (rad) of the nominal-mass successes (0: success only).
+  double amplitude_weight = 0.0;
 };
 
 struct TrainConfig {

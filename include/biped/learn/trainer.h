@@ -40,7 +40,10 @@ const std::vector<std::string>& progressColumns();
 struct CheckRow {
   long episode = 0;
   std::vector<double> success;  // per check mass
-  double score = 0;             // mean success (+ 1e-3 × mean balance fraction)
+  double score = 0;             // mean success (+ 1e-3 × mean balance fraction
+                                // − check.amplitude_weight × amplitude)
+  double amplitude = 0;         // rad, mean residual limit cycle of the nominal-mass
+                                // successes (max of θ1, θ2 half-ranges over the last half)
 };
 
 struct EpisodeStats {
@@ -89,8 +92,10 @@ class Trainer {
   // One greedy episode of the current table on the training environment: `draw` (the
   // nominal plant, or a randomized one), the told trunk mass (kg; <= 0: the model's
   // schedule), the start x0, the noise stream. Returns the steps taken, the failing one
-  // included (max_steps: all survived).
-  long greedyEpisode(const EpisodeDraw& draw, double told_mass, const State4& x0, const Rng& noise);
+  // included (max_steps: all survived). `amplitude` (if set): the residual limit cycle,
+  // the larger half-range of θ1, θ2 over the episode's last half, as evaluate measures it.
+  long greedyEpisode(const EpisodeDraw& draw, double told_mass, const State4& x0, const Rng& noise,
+                     double* amplitude = nullptr);
 
  private:
   void greedyCheck();
