@@ -14,23 +14,23 @@ namespace biped::identify {
 namespace {
 
 constexpr int kMaxParams = 12;
-using Jet = ceres::Jet<double, kMaxParams>;
 
-// Model torques minus measured (kernel-filtered) torques at one row, for scalar T.
+// Model torques at one row minus the measured ones `tau` (kernel-filtered), for scalar
+// T, with the model's parameters `mt` (the row's trunk mass set here unless fitted).
 template <typename T>
-void rawResidual(const BipedModel& model, const ParameterSet& ps, const PreparedLog& L, size_t i,
-                 const T* par, T e[2]) {
-  const ModelT<T> mt = modelWith<T>(model, ps, par, L.trunk_mass[i]);
+void rawResidual(ModelT<T>& mt, bool fit_m2, const PreparedLog& L, size_t i, const T tau[2], T e[2]) {
+  if (!fit_m2) mt.in.m2 = T(L.trunk_mass[i]);
   const SmoothedLog& s = L.smooth;
   T tq[2];
   dynamics::motorTorques(mt.in, mt.ankle, mt.knee, T(s.theta[0][i]), T(s.theta[1][i]),
                          T(s.omega[0][i]), T(s.omega[1][i]), T(s.alpha[0][i]), T(s.alpha[1][i]), tq);
-  for (int j = 0; j < 2; ++j) e[j] = T(s.tau[j][i]) - tq[j];
+  for (int j = 0; j < 2; ++j) e[j] = tau[j] - tq[j];
 }
 
 // The per-row residuals of one log and their derivatives (Ceres Jets through
 // motorTorques), recomputed only when the parameters change: every filtered residual
-// block of the log reads them.
+// block of the log reads them. A fitted delay moves the measured side: the kernel
+// torques are recomputed for it, with their derivative in the delay.
 class RawResiduals {
  public:
   RawResiduals(const BipedModel& m, const ParameterSet& ps, const PreparedLog& L)
@@ -38,32 +38,70 @@ class RawResiduals {
     const size_t n = L.log.size();
     e_.assign(2 * n, 0.0);
     J_.assign(2 * n * p_, 0.0);
+    delay_index_[0] = ps.indexOf(Target::kAnkleDelay);
+    delay_index_[1] = ps.indexOf(Target::kKneeDelay);
+    for (int j = 0; j < 2; ++j) {
+      tau_[j] = L.tau[j];
+      delay_[j] = L.kernel_delay[j];
+      dtau_[j].assign(n, 0.0);
+    }
   }
   void update(const double* par, bool jac) {
     if (!last_.empty() && std::memcmp(last_.data(), par, p_ * sizeof(double)) == 0 && (have_jac_ || !jac))
       return;
     last_.assign(par, par + p_);
     have_jac_ = jac;
-    const size_t n = L_.log.size();
-    if (jac) {
-      Jet pj[kMaxParams];
-      for (size_t q = 0; q < p_; ++q) pj[q] = Jet(par[q], static_cast<int>(q));
-      for (size_t i = 0; i < n; ++i) {
-        if (!L_.usable[i]) continue;
-        Jet e[2];
-        rawResidual(model_, ps_, L_, i, pj, e);
-        for (int j = 0; j < 2; ++j) {
-          e_[2 * i + j] = e[j].a;
-          for (size_t q = 0; q < p_; ++q) J_[(2 * i + j) * p_ + q] = e[j].v[static_cast<int>(q)];
-        }
+    for (int j = 0; j < 2; ++j) {
+      const int q = delay_index_[j];
+      if (q >= 0 && (par[q] != delay_[j] || !have_dtau_[j])) {
+        delay_[j] = par[q];
+        kernelTorques(L_, j, delay_[j], tau_[j], &dtau_[j]);
+        have_dtau_[j] = true;
       }
-    } else {
-      for (size_t i = 0; i < n; ++i) {
+    }
+    if (!jac) {
+      ModelT<double> mt = modelWith<double>(model_, ps_, par, L_.trunk_mass.front());
+      const bool fit_m2 = ps_.fitsTrunkMass();
+      for (size_t i = 0; i < L_.log.size(); ++i) {
         if (!L_.usable[i]) continue;
-        double e[2];
-        rawResidual(model_, ps_, L_, i, par, e);
-        e_[2 * i] = e[0];
-        e_[2 * i + 1] = e[1];
+        const double tau[2] = {tau_[0][i], tau_[1][i]};
+        rawResidual(mt, fit_m2, L_, i, tau, &e_[2 * i]);
+      }
+      return;
+    }
+    switch (p_) {  // Jets of exactly the parameters' dimension
+      case 1: return jacobian<1>(par);
+      case 2: return jacobian<2>(par);
+      case 3: return jacobian<3>(par);
+      case 4: return jacobian<4>(par);
+      case 5: return jacobian<5>(par);
+      case 6: return jacobian<6>(par);
+      case 7: return jacobian<7>(par);
+      case 8: return jacobian<8>(par);
+      case 9: return jacobian<9>(par);
+      case 10: return jacobian<10>(par);
+      case 11: return jacobian<11>(par);
+      default: return jacobian<12>(par);
+    }
+  }
+  template <int N>
+  void jacobian(const double* par) {
+    using J = ceres::Jet<double, N>;
+    J pj[N];
+    for (size_t q = 0; q < p_; ++q) pj[q] = J(par[q], static_cast<int>(q));
+    ModelT<J> mt = modelWith<J>(model_, ps_, pj, L_.trunk_mass.front());
+    const bool fit_m2 = ps_.fitsTrunkMass();
+    for (size_t i = 0; i < L_.log.size(); ++i) {
+      if (!L_.usable[i]) continue;
+      J tau[2], e[2];
+      for (int j = 0; j < 2; ++j) {
+        tau[j] = J(tau_[j][i]);
+        if (delay_index_[j] >= 0) tau[j].v[delay_index_[j]] = dtau_[j][i];
+      }
+      rawResidual(mt, fit_m2, L_, i, tau, e);
+      for (int j = 0; j < 2; ++j) {
+        e_[2 * i + j] = e[j].a;
+        for (size_t q = 0; q < p_; ++q) J_[(2 * i + j) * p_ + q] = e[j].v[static_cast<int>(q)];
       }
     }
   }
@@ -78,38 +116,62 @@ class RawResiduals {
   std::vector<double> last_;
   bool have_jac_ = false;
   std::vector<double> e_, J_;
+  int delay_index_[2] = {-1, -1};
+  double delay_[2] = {0, 0};
+  bool have_dtau_[2] = {false, false};
+  std::vector<double> tau_[2], dtau_[2];
 };
 
-// One output row: the filtered residual of each equation with a known torque, scaled
-// by that equation's residual spread.
+// A run of consecutive output rows in one residual block (thousands of one-row blocks
+// cost more in Ceres' bookkeeping than in arithmetic): the filtered residual of each
+// equation with a known torque, scaled by that equation's residual spread, and for the
+// robust stage passed through the square-root Huber transform per residual (its square
+// is Huber's cost, so the minimum is the same as with a per-row HuberLoss).
 class FilteredCost final : public ceres::CostFunction {
  public:
-  FilteredCost(RawResiduals* raw, const PreparedLog::Output* out, const bool use[2],
-               const double inv_sigma[2], size_t p)
-      : raw_(raw), out_(out), p_(p) {
+  FilteredCost(RawResiduals* raw, std::vector<const PreparedLog::Output*> outs, const bool use[2],
+               const double inv_sigma[2], size_t p, double huber)
+      : raw_(raw), outs_(std::move(outs)), p_(p), huber_(huber) {
     for (int j = 0; j < 2; ++j)
       if (use[j]) {
         eq_.push_back(j);
         inv_sigma_.push_back(inv_sigma[j]);
       }
-    set_num_residuals(static_cast<int>(eq_.size()));
+    set_num_residuals(static_cast<int>(eq_.size() * outs_.size()));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(p));
   }
   bool Evaluate(double const* const* par, double* r, double** jac) const override {
     const bool want = jac && jac[0];
     raw_->update(par[0], want);
-    for (size_t k = 0; k < eq_.size(); ++k) {
-      double acc = 0.0;
-      for (const auto& [row, w] : out_->weights) acc += w * raw_->e(row, eq_[k]);
-      r[k] = acc * inv_sigma_[k];
-      if (want) {
-        double* g = jac[0] + k * p_;
-        std::fill(g, g + p_, 0.0);
-        for (const auto& [row, w] : out_->weights) {
-          const double* Jr = raw_->J(row, eq_[k]);
-          for (size_t q = 0; q < p_; ++q) g[q] += w * Jr[q];
+    size_t k = 0;
+    double g[2][kMaxParams];
+    for (const auto* out : outs_) {
+      // Both equations in one pass over the filter's weights.
+      double acc[2] = {0, 0};
+      if (want) std::fill(&g[0][0], &g[0][0] + 2 * kMaxParams, 0.0);
+      for (const auto& [row, w] : out->weights) {
+        acc[0] += w * raw_->e(row, 0);
+        acc[1] += w * raw_->e(row, 1);
+        if (want) {
+          const double* J0 = raw_->J(row, 0);
+          const double* J1 = raw_->J(row, 1);
+          for (size_t q = 0; q < p_; ++q) {
+            g[0][q] += w * J0[q];
+            g[1][q] += w * J1[q];
+          }
         }
-        for (size_t q = 0; q < p_; ++q) g[q] *= inv_sigma_[k];
+      }
+      for (size_t e = 0; e < eq_.size(); ++e, ++k) {
+        const double v = acc[eq_[e]] * inv_sigma_[e];
+        double scale = 1.0;  // d r / d v
+        if (huber_ > 0 && std::fabs(v) > huber_) {
+          r[k] = (v < 0 ? -1.0 : 1.0) * std::sqrt(2 * huber_ * std::fabs(v) - huber_ * huber_);
+          scale = huber_ / std::fabs(r[k]);
+        } else {
+          r[k] = v;
+        }
+        if (want)
+          for (size_t q = 0; q < p_; ++q) jac[0][k * p_ + q] = g[eq_[e]][q] * inv_sigma_[e] * scale;
       }
     }
     return true;
@@ -117,11 +179,14 @@ class FilteredCost final : public ceres::CostFunction {
 
  private:
   RawResiduals* raw_;
-  const PreparedLog::Output* out_;
+  std::vector<const PreparedLog::Output*> outs_;
   size_t p_;
+  double huber_;  // 0: plain least squares
   std::vector<int> eq_;
   std::vector<double> inv_sigma_;
 };
+
+constexpr size_t kRowsPerBlock = 32;
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -141,7 +206,7 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
   const size_t p = ps.size();
   if (p > static_cast<size_t>(kMaxParams)) throw InputError("--fit: at most 12 parameters");
   std::vector<double> x = initial;
-  for (size_t i = 0; i < p; ++i) x[i] = std::max(x[i], ps.params()[i].lower);
+  x = ps.clamp(x);
 
   // Which equations carry data, and a first scale per equation (the torque's RMS).
   bool use[2] = {false, false};
@@ -153,7 +218,7 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
       for (int j = 0; j < 2; ++j)
         if (known[j]) {
           use[j] = true;
-          scale[j] += L.smooth.tau[j][o.row] * L.smooth.tau[j][o.row];
+          scale[j] += L.tau[j][o.row] * L.tau[j][o.row];
           ++count[j];
         }
   }
@@ -170,20 +235,20 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
     nres = 0;
     res.samples = 0;
     problem.AddParameterBlock(x.data(), static_cast<int>(p));
-    for (size_t i = 0; i < p; ++i)
-      problem.SetParameterLowerBound(x.data(), static_cast<int>(i), ps.params()[i].lower);
+    ps.setBounds(problem, x.data());
     const double inv[2] = {1.0 / sigma[0], 1.0 / sigma[1]};
     for (const auto& L : logs) {
       ordered.emplace_back();
       raws.push_back(std::make_unique<RawResiduals>(model, ps, L));
       const bool known[2] = {L.log.tau1_known && use[0], L.log.tau2_known && use[1]};
       if (!known[0] && !known[1]) continue;
-      for (const auto& o : L.outputs) {
-        auto* cost = new FilteredCost(raws.back().get(), &o, known, inv, p);
-        ceres::LossFunction* loss = robust ? new ceres::HuberLoss(options.huber) : nullptr;
-        ordered.back().push_back(problem.AddResidualBlock(cost, loss, x.data()));
+      for (size_t b = 0; b < L.outputs.size(); b += kRowsPerBlock) {
+        std::vector<const PreparedLog::Output*> outs;
+        for (size_t k = b; k < std::min(L.outputs.size(), b + kRowsPerBlock); ++k) outs.push_back(&L.outputs[k]);
+        auto* cost = new FilteredCost(raws.back().get(), outs, known, inv, p, robust ? options.huber : 0.0);
+        ordered.back().push_back(problem.AddResidualBlock(cost, nullptr, x.data()));
         nres += static_cast<size_t>(cost->num_residuals());
-        ++res.samples;
+        res.samples += outs.size();
       }
     }
     if (nres <= p)
@@ -234,6 +299,7 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
   build(true, problem, ordered, nres);
   const ceres::Solver::Summary summary = solve(true, problem);
   res.converged = summary.termination_type == ceres::CONVERGENCE;
+  res.cost = summary.final_cost;
   res.values = x;
   res.residuals = nres;
 
@@ -246,15 +312,17 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
       for (size_t i = 1; i < L.log.size(); ++i) dts.push_back(L.log.t[i] - L.log.t[i - 1]);
     const double dt = median(dts);
     const double H = logs.empty() ? 0.0 : logs.front().smooth_window_s + logs.front().filter_s;
-    uo.hac_lag = dt > 0 ? static_cast<int>(std::ceil(2.0 * H / dt)) : 0;
+    // The lag in residual blocks of kRowsPerBlock rows.
+    uo.hac_lag = dt > 0 ? static_cast<int>(std::ceil(2.0 * H / dt / kRowsPerBlock)) : 0;
   }
   std::vector<std::string> paths;
-  std::vector<double> lower;
+  std::vector<double> lower, upper;
   for (const auto& q : ps.params()) {
     paths.push_back(q.path);
     lower.push_back(q.lower);
+    upper.push_back(q.upper);
   }
-  res.uncertainty = computeUncertainty(problem, x.data(), paths, lower, summary.final_cost, nres, p, uo);
+  res.uncertainty = computeUncertainty(problem, x.data(), paths, lower, upper, summary.final_cost, nres, p, uo);
 
   BipedModel fitted = model;
   ps.apply(fitted, x);
@@ -280,6 +348,15 @@ FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
 TorquePrediction predictTorques(const BipedModel& model, const PreparedLog& L) {
   TorquePrediction tp;
   const size_t n = L.log.size();
+  // The measured side for the model's delays (the prepared one where they agree).
+  std::vector<double> shifted[2];
+  const std::vector<double>* tau[2] = {&L.tau[0], &L.tau[1]};
+  const double delay[2] = {model.ankle.delay, model.knee.delay};
+  for (int j = 0; j < 2; ++j)
+    if (delay[j] != L.kernel_delay[j]) {
+      kernelTorques(L, j, delay[j], shifted[j]);
+      tau[j] = &shifted[j];
+    }
   std::vector<double> pred(2 * n, 0.0);
   const auto ankle = dynamics::jointOf<double>(model.ankle);
   const auto knee = dynamics::jointOf<double>(model.knee);
@@ -295,7 +372,7 @@ TorquePrediction predictTorques(const BipedModel& model, const PreparedLog& L) {
     for (int j = 0; j < 2; ++j) {
       double m = 0, p = 0;
       for (const auto& [row, w] : o.weights) {
-        m += w * s.tau[j][row];
+        m += w * (*tau[j])[row];
         p += w * pred[2 * row + j];
       }
       tp.measured[j].push_back(m);

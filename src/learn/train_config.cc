@@ -32,7 +32,7 @@ TrainConfig TrainConfig::defaults() {
   // trunk mass in [4, 8.5] kg.
   TrainConfig c;
   c.plant = "analytic";
-  c.plant_options.substep = 0.002;
+  c.plant_options.substep = 0.02;  // vern7: one substep per 20 ms step where that meets its tolerance
   c.episodes = 100000;
   c.max_steps = 500;
   c.coordinates = Coordinates::kEigen;
@@ -134,7 +134,7 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
     FieldReader p = r.child("plant_options", true);
     c.plant_options.substep = p.positive("substep", base.plant_options.substep);
     c.plant_options.integrator =
-        p.choice("integrator", {"rkm", "rkf", "rk3", "rk2"}, base.plant_options.integrator);
+        p.choice("integrator", {"vern7", "rkm", "rkf", "rk3", "rk2"}, base.plant_options.integrator);
     c.plant_options.accuracy = p.positive("accuracy", base.plant_options.accuracy);
     c.plant_options.fixed_step = p.number("fixed_step", base.plant_options.fixed_step, 0.0);
     p.finish();

@@ -1,6 +1,7 @@
 #include "biped/report/evaluate_output.h"
 
 #include "biped/io/atomic_file.h"
+#include "biped/io/csv.h"
 
 namespace biped::report {
 
@@ -28,9 +29,12 @@ io::Json evaluationJson(const learn::EvalResult& r, const learn::EvalSpec& spec,
   return j;
 }
 
-void writeEpisode(const std::string& dir, const Trajectory& t, const std::string& what, const PlotBounds& b) {
+void writeEpisode(const std::string& dir, const Trajectory& t, const std::string& what, const PlotBounds& b,
+                  const io::Json& meta) {
   io::ensureDirectory(dir);
-  t.writeCsv(io::joinPath(dir, "trajectory.csv"));
+  const std::string csv = io::joinPath(dir, "trajectory.csv");
+  t.writeCsv(csv);
+  io::writeFileAtomic(io::metadataPath(csv), meta.dump());
   writeTrajectoryPlots(plotData(t), dir, what, b);
 }
 

@@ -137,6 +137,8 @@ std::string collect(const std::string& dir) {
     throw InputError(dir + ": cells not done yet: " + missing + " (run them with --index)");
   const size_t n_seeds = spec.seeds.size();
   const size_t n_evals = spec.eval_masses.empty() ? 1 : spec.eval_masses.size();
+  // Header row first (no comment line); an empty cell is a missing value: trunk_mass
+  // empty means the model's own schedule, an amplitude empty means no successes.
   std::string csv =
       "config,trunk_mass,seeds,success_rate_mean,success_rate_std,mean_balance_time_mean,"
       "mean_balance_time_std,amplitude_theta1_mean,amplitude_theta2_mean,"
@@ -163,7 +165,7 @@ std::string collect(const std::string& dir) {
       const std::string& name = spec.configs[c].name;
       // Machine output: a missing value is an empty cell.
       auto num = [](double v) { return std::isfinite(v) ? io::formatDouble(v) : std::string(); };
-      csv += name + "," + (std::isfinite(mass) ? num(mass) : "") + "," + std::to_string(n_seeds) + "," +
+      csv += io::csvText(name) + "," + (std::isfinite(mass) ? num(mass) : "") + "," + std::to_string(n_seeds) + "," +
              num(sr.mean()) + "," + num(sr.spread()) + "," + num(bt.mean()) + "," + num(bt.spread()) +
              "," + num(a1.mean()) + "," + num(a2.mean()) + "," + num(longest.max()) + "," +
              num(steps.mean()) + "\n";
