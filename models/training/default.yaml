@@ -1,5 +1,5 @@
 # The project's default training config: the best working tabular Q-learning
-# configuration measured (docs/README_learn.md). `biped train` without --config uses
+# configuration measured (docs/learn.md). `biped train` without --config uses
 # exactly these values (a test keeps this file and the built-in defaults equal).
 #   biped train --model models/paper_biped.yaml --seed 1 --out runs/default
 plant: analytic              # train on the closed-form twin (about 50x cheaper than Simbody)
@@ -13,26 +13,32 @@ state:
   # mode2 the whole leg leaning (~5 1/s), mode3 and mode4 their stable partners.
   # Fine where the decision is made, coarse where the state decays by itself.
   coordinates: eigen
-  mode1: {bins: 24, range: 0.1, ratio: 1.15}   # rad; geometric: fine near 0
-  mode2: {bins: 24, range: 0.05, ratio: 1.15}
+  mode1: {bins: 40, range: 0.1, ratio: 1.12}   # rad; geometric: fine near 0
+  mode2: {bins: 40, range: 0.05, ratio: 1.12}
   mode3: {bins: 4, range: 0.06, ratio: 1}
   mode4: {bins: 4, range: 0.1, ratio: 1}
+  mass: {bins: 3, min: 3.25, max: 9.25}        # kg, a trunk-mass axis (eigen coordinates per bin)
+  interpolation: multilinear  # Q between the grid's nodes: smooth torque, small residual cycle
+  previous_command: none
 actions:
-  # 0 and small levels set the residual cycle (~0.03 rad per N m of the smallest),
-  # the largest the region of attraction.
-  ankle: [-10, -4, -2, -1, -0.5, 0, 0.5, 1, 2, 4, 10]
+  # Fine levels near 0 set the residual cycle, the largest the region of attraction.
+  ankle: [-10, -6, -4, -2.5, -1.5, -1, -0.75, -0.5, -0.35, -0.2, -0.1, -0.05, -0.025, 0, 0.025, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1, 1.5, 2.5, 4, 6, 10]
   knee: [0]                  # passive knee, as in the paper
 learning:
   alpha: {start: 0.2, end: 0.05, shape: exponential, over: 1}
   epsilon: {start: 0.01, end: 0, shape: linear, over: 0.8}
-  gamma: 0.95
+  gamma: 0.99
   lambda: 0                  # one-step Q-learning, the paper's update
   q_init: 0
-reward: {failure: -1, step: 0, angle_cost: 1, rate_cost: 0, torque_cost: 0}
+  prior: lqr                 # initial values: the discounted LQR of the reward's quadratic costs
+reward: {failure: -1, step: 0, angle_cost: 0.01, rate_cost: 0.0001, torque_cost: 0.0001, torque_rate_cost: 0}
 failure: {theta1: 0.209, theta2: 0.1046}                       # rad, the paper's bounds
 initial: {theta1: 0.05, theta2: 0.05, omega1: 0.05, omega2: 0.05}  # uniform in +-
 trunk_mass: {random: true, min: 4, max: 8.5}                   # kg, new draw every episode
-check: {every: 10000, episodes: 100, masses: [4, 8.5], keep_best: true}
+check: {every: 10000, episodes: 100, masses: [4, 8.5], keep_best: true, randomized: 0, amplitude_weight: 1}
+randomize:                   # the training plant only; the table's model stays --model
+  push: {probability: 0.3, impulse: [0, 0.8], duration: 0.1, window: [0.5, 8]}   # N s, s: one random push in 30 % of episodes
+estimator: {kind: kalman, sigma_theta: 0.002, sigma_omega: 0.05, sigma_torque: 2}   # a Kalman filter in front of the table
 progress_every: 1000
 checkpoint_every: 10000
 seed: 0                      # train --seed sets it

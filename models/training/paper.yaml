@@ -14,6 +14,8 @@ state:
   theta2: {edges: [-0.104, 0.104]}                 # 3
   omega1: {edges: [-2.09, 2.09]}                   # 3
   omega2: {edges: [-1.05, 1.05]}                   # 3
+  mass: none                                       # one table for every trunk mass
+  interpolation: none                              # one box per decision
 actions:
   ankle: [-10, 10]
   knee: [0]
@@ -23,8 +25,11 @@ learning:
   gamma: 0.85
   lambda: 0
   q_init: 0
+  prior: none
 reward: {failure: -1, step: 0, angle_cost: 0, rate_cost: 0, torque_cost: 0}
 failure: {theta1: 0.209, theta2: 0.1046}
 initial: {theta1: 0.05, theta2: 0.05, omega1: 0.05, omega2: 0.05}
 trunk_mass: {random: false}
-check: {every: 0, keep_best: false}
+check: {every: 0, keep_best: false, amplitude_weight: 0}
+randomize: {push: {probability: 0, impulse: [0, 0], window: [0.5, 4]}}   # the nominal plant only
+estimator: {kind: none, sigma_torque: 0.5}                             # the table sees the plant's state

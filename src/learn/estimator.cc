@@ -63,6 +63,10 @@ const StateEstimator::Gains& StateEstimator::gains(double mass) {
   return cache_.emplace(key, g).first->second;
 }
 
+void StateEstimator::prepare(double lo, double hi) {
+  for (long k = std::lround(lo * 100.0); k <= std::lround(hi * 100.0); ++k) gains(k / 100.0);
+}
+
 State4 StateEstimator::update(const State4& y, double told_mass) {
   if (first_) {
     // No history yet: take the measurement.

@@ -36,20 +36,40 @@ TrainConfig TrainConfig::defaults() {
   c.episodes = 100000;
   c.max_steps = 500;
   c.coordinates = Coordinates::kEigen;
-  c.axes[0] = {24, 0.1, 1.15, {}};   // fast unstable mode (knee folding), rad
-  c.axes[1] = {24, 0.05, 1.15, {}};  // slow unstable mode (leaning), rad
+  // The robust ingredients (docs/learn.md, the ablation): multilinear Q between the
+  // nodes of a finer grid, a trunk-mass axis, 27 torque levels (fine near 0), values
+  // initialised from the discounted LQR of the reward's own quadratic costs, a Kalman
+  // filter in front of the table, random body pushes in training, and greedy checks
+  // that prefer the smaller residual limit cycle.
+  c.axes[0] = {40, 0.1, 1.12, {}};   // fast unstable mode (knee folding), rad
+  c.axes[1] = {40, 0.05, 1.12, {}};  // slow unstable mode (leaning), rad
   c.axes[2] = {4, 0.06, 1.0, {}};    // slow stable mode
   c.axes[3] = {4, 0.1, 1.0, {}};     // fast stable mode
-  c.ankle_levels = {-10, -4, -2, -1, -0.5, 0, 0.5, 1, 2, 4, 10};
+  c.interpolate = true;
+  c.mass_axis.bins = 3;
+  c.mass_axis.min = 3.25;
+  c.mass_axis.max = 9.25;
+  c.ankle_levels = {-10, -6, -4, -2.5, -1.5, -1, -0.75, -0.5, -0.35, -0.2, -0.1, -0.05, -0.025, 0,
+                    0.025, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1, 1.5, 2.5, 4, 6, 10};
   c.alpha = {0.2, 0.05, "exponential", 1.0};
   c.epsilon = {0.01, 0.0, "linear", 0.8};
-  c.gamma = 0.95;
-  c.reward = {-1.0, 0.0, 1.0, 0.0, 0.0};
+  c.gamma = 0.99;
+  c.prior = "lqr";
+  c.reward = {-1.0, 0.0, 0.01, 1e-4, 1e-4};
   c.initial = State4(0.05, 0.05, 0.05, 0.05);
   c.random_mass = true;
   c.mass_min = 4.0;
   c.mass_max = 8.5;
   c.check = {10000, 100, {4.0, 8.5}, true};
+  c.check.amplitude_weight = 1.0;
+  c.randomize.push.probability = 0.3;
+  c.randomize.push.impulse = {0.0, 0.8};
+  c.randomize.push.duration = 0.1;
+  c.randomize.push.window = {0.5, 8.0};
+  c.estimator.kind = "kalman";
+  c.estimator.sigma_theta = 0.002;
+  c.estimator.sigma_omega = 0.05;
+  c.estimator.sigma_torque = 2.0;
   c.progress_every = 1000;
   c.checkpoint_every = 10000;
   return c;
@@ -68,6 +88,12 @@ TrainConfig TrainConfig::paper() {
   c.axes[3].edges = {-1.05, 1.05};
   c.mass_axis = MassAxisSpec{};
   c.eigen_masses.clear();
+  c.interpolate = false;
+  c.previous_command_edges.clear();
+  c.prior = "none";
+  c.randomize = RandomizeSpec{};
+  c.estimator = EstimatorSpec{};
+  c.check.amplitude_weight = 0.0;
   c.ankle_levels = {-10.0, 10.0};
   c.knee_levels = {0.0};
   c.alpha = {0.5, 0.5, "constant", 1.0};
@@ -158,7 +184,10 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
                              "', so every axis must be given");
       c.axes[i] = readAxis(s.child(names[i], true), base.axes[i]);
     }
-    FieldReader m = s.child("mass", true);
+    // `mass: none`: no trunk-mass axis (the default has one).
+    const bool no_mass = s.has("mass") && s.raw("mass").IsScalar() && s.raw("mass").Scalar() == "none";
+    if (no_mass) c.mass_axis = MassAxisSpec{};
+    FieldReader m = no_mass ? FieldReader(YAML::Node(), source, s.path("mass")) : s.child("mass", true);
     if (m.has("edges")) {
       c.mass_axis = MassAxisSpec{};
       c.mass_axis.edges = m.numbers("edges");
@@ -336,6 +365,8 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
       << ", max: " << f(c.mass_axis.max) << "}\n";
   else if (!c.mass_axis.edges.empty())
     o << "  mass: {edges: " << list(c.mass_axis.edges) << "}\n";
+  else
+    o << "  mass: none            # none | {bins, min, max} | {edges} (kg)\n";
   if (!c.eigen_masses.empty()) o << "  eigen_masses: " << list(c.eigen_masses) << "   # kg\n";
   o << "  interpolation: " << (c.interpolate ? "multilinear" : "none") << "   # none | multilinear\n";
   if (c.previous_command_edges.empty())

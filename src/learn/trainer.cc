@@ -60,7 +60,10 @@ Trainer::Trainer(const TrainConfig& config, const BipedModel& model)
     : config_(config), model_(model), model_hash_(modelHashHex(model)) {
   dt_ = config_.dt > 0 ? config_.dt : model_.control_dt;
   env_ = std::make_unique<TrainingEnv>(model_, config_.plant, config_.plant_options, dt_);
-  if (config_.estimator.active()) estimator_ = std::make_unique<StateEstimator>(model_, dt_, config_.estimator);
+  if (config_.estimator.active()) {
+    estimator_ = std::make_unique<StateEstimator>(model_, dt_, config_.estimator);
+    if (config_.random_mass) estimator_->prepare(config_.mass_min, config_.mass_max);
+  }
   nominal_draw_.plant_model = model_;
   table_ = QTable(gridOf(config_, model_), makeActions(config_.ankle_levels, config_.knee_levels),
                   static_cast<float>(config_.q_init));

@@ -62,14 +62,15 @@ Torque2 TrainingEnv::step(const Torque2& command) {
   if (!actuated_ && !push_) return plant_->step(u + noise, dt_);  // the common case
   act_.command(t, u);
   cuts_.clear();
-  const double p0 = push_start_, p1 = push_end_;
   if (push_)
-    for (double e : {p0, p1})
+    for (double e : {push_start_, push_end_})
       if (e > t && e < t + dt_) cuts_.push_back(e);
-  const Torque2 applied = act_.advance(*plant_, dt_, cuts_, [&](double a, double b) {
+  step_noise_ = noise;
+  // Captures one pointer only, so the std::function holds it without allocating.
+  const Torque2 applied = act_.advance(*plant_, dt_, cuts_, [this](double a, double b) {
     const double mid = 0.5 * (a + b);
-    plant_->setBodyForce(push_ && mid >= p0 && mid < p1 ? push_force_ : 0.0);
-    return noise;
+    plant_->setBodyForce(push_ && mid >= push_start_ && mid < push_end_ ? push_force_ : 0.0);
+    return step_noise_;
   });
   plant_->setBodyForce(0.0);
   return applied;

@@ -59,6 +59,7 @@ class TrainingEnv {
   Actuator act_;
   bool actuated_ = false;
   std::vector<double> cuts_;
+  Torque2 step_noise_ = Torque2::Zero();  // this step's torque noise (for the actuator's callback)
   Rng noise_{0};
 };
 

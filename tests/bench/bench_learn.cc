@@ -65,4 +65,25 @@ void BM_TrainingEpisode(benchmark::State& st) {
 }
 BENCHMARK(BM_TrainingEpisode)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// The whole default training run (`biped train --model models/paper_biped.yaml --seed 1`
+// with the default config, greedy checks included, no files): the issue's "training
+// ≤ 3 minutes wall on this 2-core machine" row. One iteration (minutes).
+//   build/biped_bench --benchmark_filter=BM_TrainDefaultConfig
+void BM_TrainDefaultConfig(benchmark::State& st) {
+  learn::TrainConfig cfg = learn::TrainConfig::defaults();
+  cfg.seed = 1;
+  const BipedModel model = paper();
+  long env_steps = 0;
+  for (auto _ : st) {
+    learn::Trainer t(cfg, model);
+    t.run(cfg.episodes);
+    env_steps = t.envSteps();
+    benchmark::DoNotOptimize(t.table());
+  }
+  st.counters["episodes"] = static_cast<double>(cfg.episodes);
+  st.counters["env_steps"] = static_cast<double>(env_steps);
+  st.SetLabel("default config, seed 1");
+}
+BENCHMARK(BM_TrainDefaultConfig)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
 }  // namespace

@@ -19,8 +19,8 @@ max_steps: 50
 state:
   mode1: {bins: 6, range: 0.1, ratio: 1.2}
   mode2: {bins: 6, range: 0.05, ratio: 1.2}
-  mode3: {bins: 2, range: 0.06, ratio: 1}
-  mode4: {bins: 2, range: 0.1, ratio: 1}
+  mode3: {bins: 3, range: 0.06, ratio: 1}
+  mode4: {bins: 3, range: 0.1, ratio: 1}
 check: {every: 50, episodes: 2}
 progress_every: 25
 checkpoint_every: 50

@@ -19,8 +19,8 @@ max_steps: 100
 state:
   mode1: {bins: 8, range: 0.1, ratio: 1.2}
   mode2: {bins: 8, range: 0.05, ratio: 1.2}
-  mode3: {bins: 2, range: 0.06, ratio: 1}
-  mode4: {bins: 2, range: 0.1, ratio: 1}
+  mode3: {bins: 3, range: 0.06, ratio: 1}
+  mode4: {bins: 3, range: 0.1, ratio: 1}
 check: {every: 200, episodes: 5}
 progress_every: 50
 checkpoint_every: 100

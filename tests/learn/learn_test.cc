@@ -39,8 +39,8 @@ TrainConfig tinyConfig() {
   c.max_steps = 100;
   c.axes[0] = {6, 0.1, 1.3, {}};
   c.axes[1] = {6, 0.05, 1.3, {}};
-  c.axes[2] = {2, 0.06, 1.0, {}};
-  c.axes[3] = {2, 0.1, 1.0, {}};
+  c.axes[2] = {3, 0.06, 1.0, {}};  // 2 edges: multilinear needs them
+  c.axes[3] = {3, 0.1, 1.0, {}};
   c.check = {100, 5, {4.0, 8.5}, true};
   c.progress_every = 50;
   c.seed = 11;

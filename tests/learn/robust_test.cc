@@ -430,6 +430,7 @@ TEST(Trainer, GreedyCheckAmplitudeIsTheEvaluatorsLimitCycle) {
   c.episodes = 1;
   c.prior = "lqr";
   c.interpolate = true;
+  c.estimator = EstimatorSpec{};  // the evaluator below runs the bare table
   c.check.every = 0;
   c.check.keep_best = false;
   Trainer t(c, paperModel());

@@ -33,6 +33,9 @@ class StateEstimator {
   void reset();
   // The estimate after measuring y while carrying told_mass kg.
   State4 update(const State4& y, double told_mass);
+  // Computes the gains of every told mass in [lo, hi] kg (they are cached per 1/100 kg),
+  // so episodes drawing their mass from that range do not allocate.
+  void prepare(double lo_kg, double hi_kg);
   // The command just sent (after the joint limits): the next prediction uses it.
   void commanded(const Torque2& u) { u_ = u; }
 
