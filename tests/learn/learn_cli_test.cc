@@ -3,6 +3,8 @@
 // different model warned about by field, --set routed to the model or the config.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "../cli/cli_test_util.h"
 #include "biped/io/json.h"
 
@@ -95,6 +97,38 @@ TEST(TrainCli, SetRoutesModelFieldsToTheModelAndBadKeysAreNamed) {
   auto badmodel = runBiped(train(cfg, dir + "/y", "--set ankle.dampng=0.1"));
   EXPECT_EQ(badmodel.code, 2);
   EXPECT_NE(badmodel.out.find("paper_biped.yaml"), std::string::npos) << badmodel.out;
+}
+
+TEST(TrainCli, UncertaintyTrainsOnTheIdentificationAndRefusesForeignParameters) {
+  // --uncertainty: the same seed gives the same bytes, the draws are recorded in
+  // config.yaml, and an identify.json naming a parameter the model does not have is
+  // refused in one line naming the file and the key, with nothing written.
+  const std::string dir = testing::tempDir("learn-uncertainty");
+  const std::string cfg = tinyConfig(dir);
+  const std::string good = dir + "/identify.json";
+  testing::writeText(good, R"({"parameters": {"ankle.stiffness": {"value": 0.3, "std_error": 0.05},
+    "ankle.damping": {"value": 0.03, "std_error": 0.004}}, "correlation": [[1, -0.6], [-0.6, 1]],
+    "rms_residual": 0.01, "samples": 1000, "converged": true})");
+  auto a = runBiped(train(cfg, dir + "/a", "--uncertainty " + good));
+  ASSERT_EQ(a.code, 0) << a.out;
+  auto b = runBiped(train(cfg, dir + "/b", "--uncertainty " + good));
+  ASSERT_EQ(b.code, 0) << b.out;
+  EXPECT_TRUE(slurp(dir + "/a/policy.qtable") == slurp(dir + "/b/policy.qtable"));
+  const std::string resolved = slurp(dir + "/a/config.yaml");
+  EXPECT_NE(resolved.find("parameters: [ankle.stiffness, ankle.damping]"), std::string::npos) << resolved;
+  auto plain = runBiped(train(cfg, dir + "/p"));
+  ASSERT_EQ(plain.code, 0) << plain.out;
+  EXPECT_FALSE(slurp(dir + "/p/policy.qtable") == slurp(dir + "/a/policy.qtable"));
+
+  const std::string bad = dir + "/identify_bad.json";
+  testing::writeText(bad, R"({"parameters": {"ankle.stiffness": {"value": 0.3, "std_error": 0.05},
+    "hip.stiffness": {"value": 1.0, "std_error": 0.1}}})");
+  auto r = runBiped(train(cfg, dir + "/bad", "--uncertainty " + bad));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(bad), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("parameters.hip.stiffness"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_FALSE(exists(dir + "/bad/policy.qtable"));
 }
 
 TEST(EvaluateCli, PolicyJsonKeysWarningsAndRefusals) {
