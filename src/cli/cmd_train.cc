@@ -79,7 +79,7 @@ void run(const Args& a) {
                                                     : std::vector<double>{model.initialTrunkMass()};
     const double dt = config.dt > 0 ? config.dt : model.control_dt;
     const double share = learn::unbalanceableActuationShare(config.randomize, model, dt, masses);
-    if (share > 0)
+    if (share >= 0.05)  // a far corner of a few percent does not stall training (U(0, 3 ms) x U(0, 5 ms): 0.4 %, trains)
       std::fprintf(stderr, "biped: warning: randomize: %.1f %% of the delay x lag ranges (delay [%s, %s] s, lag [%s, %s] s) "
                    "are beyond what the model's LQR balances even on the linearized plant; episodes there "
                    "teach the table only failure (narrow the ranges or use a curriculum)\n",
