@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "cli/command.h"
+#include "cli/progress.h"
 #include "biped/io/atomic_file.h"
 #include "biped/io/error.h"
 #include "biped/sweep/sweep_runner.h"
@@ -46,13 +47,20 @@ void run(const Args& a) {
     return;
   }
   const int threads = a.threads > 0 ? a.threads : spec.threads;
-  // One line per finished cell (its success at the first evaluation mass).
-  const size_t ran = sweep::runAll(spec, a.out, threads, [&](size_t, size_t, size_t index, const io::Json& r) {
+  // A progress bar on a terminal; otherwise one line per finished cell (its success at
+  // the first evaluation mass), for logs.
+  ProgressBar bar("sweep", 0);
+  const size_t ran = sweep::runAll(spec, a.out, threads, [&](size_t done, size_t todo, size_t index, const io::Json& r) {
+    if (bar.active()) {
+      bar.update(static_cast<long>(done), static_cast<long>(todo));
+      return;
+    }
     std::printf("cell %zu/%zu done: %s seed %ld, success %.3f\n", index + 1, spec.cellCount(),
                 r["config"].string().c_str(), static_cast<long>(r["seed"].number()),
                 r["evaluations"][0]["success_rate"].number());
     std::fflush(stdout);
   });
+  bar.finish();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("\n%s", sweep::collect(a.out).c_str());
   std::printf("\n%zu cells run (%zu already done) in %.1f s on %d threads; wrote %s/results.csv and "

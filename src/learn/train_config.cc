@@ -26,6 +26,66 @@ double Schedule::at(double progress) const {
   return start + (end - start) * p;
 }
 
+void TrainConfig::validate(const std::string& source) const {
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw InputError(source + ": " + key + ": " + what);
+  };
+  auto finite = [](double v) { return std::isfinite(v); };
+  if (plant != "analytic" && plant != "simbody") fail("plant", "'" + plant + "' (expected analytic or simbody)");
+  plant_options.validate(source + ": plant_options");
+  if (!(dt >= 0) || !finite(dt)) fail("dt", "must be >= 0 s");
+  if (episodes < 1) fail("episodes", "must be >= 1");
+  if (max_steps < 1) fail("max_steps", "must be >= 1");
+  static const char* const kModes[] = {"mode1", "mode2", "mode3", "mode4"};
+  for (size_t i = 0; i < axes.size(); ++i) {
+    const GridAxisSpec& a = axes[i];
+    if (a.edges.empty() && (a.bins < 1 || !(a.range > 0) || !(a.ratio > 0) || !finite(a.range) || !finite(a.ratio)))
+      fail(std::string("state.") + kModes[i], "needs bins >= 1, range > 0 and ratio > 0 (or edges)");
+  }
+  if (ankle_levels.empty()) fail("actions.ankle", "needs at least one torque level");
+  if (knee_levels.empty()) fail("actions.knee", "needs at least one torque level");
+  for (double v : ankle_levels) if (!finite(v)) fail("actions.ankle", "levels must be finite");
+  for (double v : knee_levels) if (!finite(v)) fail("actions.knee", "levels must be finite");
+  if (!(alpha.start > 0 && alpha.start <= 1)) fail("learning.alpha.start", "must be in (0, 1]");
+  if (!(alpha.end >= 0 && alpha.end <= 1)) fail("learning.alpha.end", "must be in [0, 1]");
+  if (!(epsilon.start >= 0 && epsilon.start <= 1)) fail("learning.epsilon.start", "must be in [0, 1]");
+  if (!(epsilon.end >= 0 && epsilon.end <= 1)) fail("learning.epsilon.end", "must be in [0, 1]");
+  for (const Schedule* sc : {&alpha, &epsilon})
+    if (!(sc->over > 0 && sc->over <= 1)) fail("learning.schedule.over", "must be in (0, 1]");
+  if (!(gamma >= 0 && gamma <= 1)) fail("learning.gamma", "must be in [0, 1]");
+  if (!(lambda >= 0 && lambda <= 1)) fail("learning.lambda", "must be in [0, 1]");
+  if (!finite(q_init)) fail("learning.q_init", "must be finite");
+  if (prior != "none" && prior != "lqr") fail("learning.prior", "'" + prior + "' (expected none or lqr)");
+  for (double v : {reward.failure, reward.step, reward.angle_cost, reward.rate_cost, reward.torque_cost,
+                   reward.torque_rate_cost})
+    if (!finite(v)) fail("reward", "every term must be finite");
+  if (!(failure.theta1 > 0) || !(failure.theta2 > 0)) fail("failure", "bounds must be > 0 rad");
+  for (int k = 0; k < 4; ++k)
+    if (!(initial[k] >= 0) || !finite(initial[k])) fail("initial", "half-widths must be >= 0");
+  if (random_mass && !(mass_min > 0 && mass_min <= mass_max && finite(mass_max)))
+    fail("trunk_mass", "needs 0 < min <= max kg");
+  auto interval = [&](const Interval& v, const std::string& key) {
+    if (!(v.lo >= 0 && v.lo <= v.hi) || !finite(v.hi)) fail("randomize." + key, "needs 0 <= lo <= hi");
+  };
+  interval(randomize.sensor_theta, "sensor_noise.theta");
+  interval(randomize.sensor_omega, "sensor_noise.omega");
+  interval(randomize.torque_noise, "torque_noise");
+  interval(randomize.delay, "delay");
+  interval(randomize.lag, "lag");
+  interval(randomize.push.impulse, "push.impulse");
+  if (!(randomize.push.probability >= 0 && randomize.push.probability <= 1))
+    fail("randomize.push.probability", "must be in [0, 1]");
+  if (estimator.kind != "none" && estimator.kind != "kalman")
+    fail("estimator.kind", "'" + estimator.kind + "' (expected none or kalman)");
+  if (estimator.active() && !(estimator.sigma_theta > 0 && estimator.sigma_omega > 0 && estimator.sigma_torque > 0))
+    fail("estimator", "sigmas must be > 0");
+  if (check.every < 0) fail("check.every", "must be >= 0");
+  if (check.every > 0 && check.episodes < 1) fail("check.episodes", "must be >= 1");
+  if (progress_every < 1) fail("progress_every", "must be >= 1");
+  if (checkpoint_every < 0) fail("checkpoint_every", "must be >= 0");
+  if (seed < 0) fail("seed", "must be >= 0");
+}
+
 TrainConfig TrainConfig::defaults() {
   // Measured in README.md, "What makes it work": eigen coordinates (fine in the two unstable
   // modes, coarse in the two stable ones), 11 torque levels, one table for every

@@ -58,6 +58,7 @@ StateGrid gridOf(const TrainConfig& c, const BipedModel& model) {
 
 Trainer::Trainer(const TrainConfig& config, const BipedModel& model)
     : config_(config), model_(model), model_hash_(modelHashHex(model)) {
+  config_.validate();
   dt_ = config_.dt > 0 ? config_.dt : model_.control_dt;
   env_ = std::make_unique<TrainingEnv>(model_, config_.plant, config_.plant_options, dt_);
   if (config_.estimator.active()) {

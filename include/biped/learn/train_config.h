@@ -110,6 +110,10 @@ struct TrainConfig {
   long checkpoint_every = 0;   // episodes between checkpoints; 0: none
   long seed = 0;               // the run's seed (train --seed sets it)
 
+  // Throws InputError naming the field at fault (`source`: the config's name). The YAML
+  // reader and the Trainer call it, so a config built in code is checked too.
+  void validate(const std::string& source = "training config") const;
+
   static TrainConfig defaults();  // the project's best working configuration
   static TrainConfig paper();     // the paper's configuration (Table 1, ±10 N m, ...)
 };

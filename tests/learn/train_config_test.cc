@@ -1,0 +1,57 @@
+// TrainConfig::validate: the shipped configurations pass; a config built in code with a
+// field out of range is refused naming that field, before any training (the Trainer
+// checks what it is given, not only what the YAML reader read).
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <string>
+
+#include "biped/io/error.h"
+#include "biped/learn/train_config.h"
+#include "biped/learn/trainer.h"
+#include "biped/model/model_yaml.h"
+
+namespace biped::learn {
+namespace {
+
+std::string errorOf(const std::function<void(TrainConfig&)>& edit) {
+  TrainConfig c = TrainConfig::defaults();
+  edit(c);
+  try {
+    c.validate();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TrainConfigValidate, ShippedConfigsPass) {
+  EXPECT_NO_THROW(TrainConfig::defaults().validate());
+  EXPECT_NO_THROW(TrainConfig::paper().validate());
+  EXPECT_NO_THROW(loadTrainConfig(std::string(BIPED_SOURCE_DIR) + "/models/training/paper.yaml").validate());
+}
+
+TEST(TrainConfigValidate, NamesTheFieldAtFault) {
+  EXPECT_EQ(errorOf([](TrainConfig& c) { c.episodes = 0; }), "training config: episodes: must be >= 1");
+  EXPECT_EQ(errorOf([](TrainConfig& c) { c.gamma = 1.5; }), "training config: learning.gamma: must be in [0, 1]");
+  EXPECT_EQ(errorOf([](TrainConfig& c) { c.alpha.start = 0; }),
+            "training config: learning.alpha.start: must be in (0, 1]");
+  EXPECT_EQ(errorOf([](TrainConfig& c) { c.ankle_levels.clear(); }),
+            "training config: actions.ankle: needs at least one torque level");
+  EXPECT_EQ(errorOf([](TrainConfig& c) { c.randomize.delay = {0.01, 0.005}; }),
+            "training config: randomize.delay: needs 0 <= lo <= hi");
+  EXPECT_EQ(errorOf([](TrainConfig& c) { c.estimator.kind = "ekf"; }),
+            "training config: estimator.kind: 'ekf' (expected none or kalman)");
+  EXPECT_EQ(errorOf([](TrainConfig& c) { c.plant_options.substep = 0; }).rfind("training config: plant_options", 0), 0u);
+  EXPECT_EQ(errorOf([](TrainConfig& c) { c.axes[2].bins = 0; }).rfind("training config: state.mode3:", 0), 0u);
+}
+
+TEST(TrainConfigValidate, TheTrainerRefusesABadConfigBuiltInCode) {
+  const BipedModel m = loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml");
+  TrainConfig c = TrainConfig::defaults();
+  c.max_steps = 0;
+  EXPECT_THROW(Trainer(c, m), InputError);
+}
+
+}  // namespace
+}  // namespace biped::learn
