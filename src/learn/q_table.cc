@@ -31,8 +31,7 @@ QTable::QTable(StateGrid grid, std::vector<Torque2> actions, float init)
   values_.assign(grid_.cells() * actions_.size(), init);
 }
 
-size_t QTable::greedy(size_t cell) const {
-  const float* q = row(cell);
+size_t QTable::argmaxPreferred(const float* q) const {
   size_t best = preference_[0];
   float v = q[best];
   for (size_t i = 1; i < preference_.size(); ++i) {
@@ -41,6 +40,8 @@ size_t QTable::greedy(size_t cell) const {
   }
   return best;
 }
+
+size_t QTable::greedy(size_t cell) const { return argmaxPreferred(row(cell)); }
 
 float QTable::maxValue(size_t cell) const {
   const float* q = row(cell);
@@ -72,13 +73,7 @@ size_t QTable::greedy(const Features& f) const {
   if (f.count == 1) return greedy(f.row[0]);
   float q[1024];
   values(f, q);
-  size_t best = preference_[0];
-  float v = q[best];
-  for (size_t i = 1; i < preference_.size(); ++i) {
-    const size_t a = preference_[i];
-    if (q[a] > v) { v = q[a]; best = a; }
-  }
-  return best;
+  return argmaxPreferred(q);
 }
 
 float QTable::maxValue(const Features& f) const {

@@ -49,6 +49,8 @@ class QTable {
   size_t gentlest() const { return preference_.empty() ? 0 : preference_[0]; }
 
  private:
+  // The best action of one row of values; ties go to the earlier action in preference_.
+  size_t argmaxPreferred(const float* q) const;
   StateGrid grid_;
   std::vector<Torque2> actions_;
   std::vector<size_t> preference_;  // action indices by increasing |torque|
