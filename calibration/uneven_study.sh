@@ -4,15 +4,18 @@
 # damped passive knee, LQR + a 1.5 N m multisine, 0.002 rad angle noise), N seeds for
 # each torque convention, optionally with an actuation delay; prints every fit and the
 # summary against the targets of issue 12.
-# Usage: calibration/uneven_study.sh [SEEDS=20] [DELAY=0] [OUT=/tmp/uneven_study]
+# Usage: calibration/uneven_study.sh [SEEDS=20] [DELAY=0] [OUT=/tmp/uneven_study] [CONVENTIONS="a b"]
 # (from anywhere; needs build/biped and python3). With DELAY > 0 the ankle acts DELAY s
-# after the logged command and ankle.delay is fitted too.
+# after the logged command and ankle.delay is fitted too (e.g. `uneven_study.sh 20 0.01`).
+# CONVENTIONS: which of (a) held_sampled, (b) controller at the rows to run (both by
+# default; the summary covers those run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${BIPED:-$PWD/build/biped}
 SEEDS=${1:-20}
 DELAY=${2:-0}
 OUT=${3:-/tmp/uneven_study}
+CONVENTIONS=${4:-a b}
 mkdir -p "$OUT"
 M=models/paper_biped.yaml
 TRUTH="--set ankle.stiffness=2.5 --set ankle.damping=0.15 --set knee.stiffness=1.0 --set knee.damping=0.03"
@@ -23,24 +26,24 @@ REC="$B record --model $M $TRUTH --duration 20 --rate 200 --log-rate 200 --log-j
 for seed in $(seq 1 "$SEEDS"); do
   # (a) a 200 Hz controller, its held command read by the logger at its own rows;
   # (b) the controller itself running at the logger's uneven rows.
-  $REC --seed "$seed" --out "$OUT/a$seed.full.csv" > /dev/null
-  $REC --seed "$seed" --control-at-rows --out "$OUT/b$seed.full.csv" > /dev/null
-  for c in a b; do
+  for c in $CONVENTIONS; do
+    if [ $c = a ]; then $REC --seed "$seed" --out "$OUT/a$seed.full.csv" > /dev/null
+    else $REC --seed "$seed" --control-at-rows --out "$OUT/b$seed.full.csv" > /dev/null; fi
     cut -d, -f1-3,6-8 "$OUT/$c$seed.full.csv" > "$OUT/$c$seed.csv"  # positions only
     timing=zoh; [ $c = a ] && timing=held_sampled
     $B identify --model $M --log "$OUT/$c$seed.csv" --fit $FIT --torque-timing $timing --controller-rate 200 \
       --out "$OUT/$c$seed.cal.yaml" --report "$OUT/$c$seed.report" > "$OUT/$c$seed.txt" 2>&1
   done
 done
-python3 - "$OUT" "$SEEDS" "$DELAY" <<'PY'
+python3 - "$OUT" "$SEEDS" "$DELAY" "$CONVENTIONS" <<'PY'
 import json, sys
-out, seeds, delay = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
+out, seeds, delay, conventions = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), sys.argv[4].split()
 truth = {"ankle.stiffness": 2.5, "ankle.damping": 0.15, "knee.stiffness": 1.0, "knee.damping": 0.03}
 tol = {"ankle.stiffness": 0.03, "ankle.damping": 0.10, "knee.stiffness": 0.15, "knee.damping": 0.15}
 if delay > 0: truth["ankle.delay"] = delay
 names = {"a": "200 Hz controller, held command sampled at the rows (held_sampled)",
          "b": "controller at the uneven rows (zoh)"}
-for c in "ab":
+for c in conventions:
     print(f"== {names[c]}, {seeds} seeds" + (f", ankle delay {delay*1e3:g} ms" if delay else ""))
     within = {p: 0 for p in truth}; cover = dict(within); errs = {p: [] for p in truth}; valid = 0
     for s in range(1, seeds + 1):

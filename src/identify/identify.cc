@@ -1,5 +1,6 @@
 #include "biped/identify/identify.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -26,6 +27,14 @@ std::string logNote(const PreparedLog& L) {
   if (L.log.timing == TorqueTiming::kHeldSampled)
     n += " (controller " + g(1.0 / L.clock.period_s, 6) + " Hz, phase " + g(1e3 * L.clock.phase_s, 4) + " ms, " +
          std::to_string(L.clock.switches_unexplained) + " changes between rows without a controller instant)";
+  for (int j = 0; j < 2; ++j) {
+    const TorqueSignal& sig = L.torque[j];
+    const size_t unseen = static_cast<size_t>(std::count(sig.unseen.begin(), sig.unseen.end(), uint8_t{1}));
+    if (unseen > 0 && sig.unseen_sigma > 0)
+      n += ", tau" + std::to_string(j + 1) + ": " + std::to_string(unseen) + " of " + std::to_string(sig.knot.size()) +
+           " commands unseen (prior: mean of the seen within +-" + std::to_string(sig.unseen_window) +
+           " instants, sigma " + g(sig.unseen_sigma, 3) + " N m)";
+  }
   return n;
 }
 

@@ -118,19 +118,49 @@ TorqueSignal heldSampledSignal(const std::vector<double>& t, const std::vector<d
   }
   s.unseen.assign(cmd.size(), 0);
   for (size_t k = 0; k < cmd.size(); ++k) s.unseen[k] = std::isnan(cmd[k]);
-  // How far a command strays from the line through its neighbours (robust spread over
-  // the seen triples): the prior width of an unseen one.
+  // The prior of a command no row saw. A controller's command is a smooth part (its
+  // feedback on the motion, its excitation) plus the white part its own sensor noise
+  // puts in, which no neighbour predicts: the line through the two neighbours carries
+  // half of each neighbour's white part into the prediction (spread √1.5 × the white
+  // part's) and, through the previous command, a part the motion already responded
+  // to. The mean of the seen commands within ±m instants averages the white parts
+  // away (spread √(1 + 1/2m) ×) as long as the smooth part is flat there. m is the
+  // half-width whose leave-one-out prediction of the seen commands has the least
+  // robust spread (m = 1 is the line through the neighbours), and that spread is the
+  // prior's width: it is measured on the same kind of prediction.
+  const auto seen = [&](long q) { return q >= 0 && q < static_cast<long>(cmd.size()) && !std::isnan(cmd[q]); };
+  auto localMean = [&](long k, int m, bool both_sides) {
+    double sum = 0.0;
+    int left = 0, right = 0;
+    for (long q = k - m; q <= k + m; ++q)
+      if (q != k && seen(q)) sum += cmd[q], (q < k ? left : right) += 1;
+    if (left + right == 0 || (both_sides && (left == 0 || right == 0))) return std::numeric_limits<double>::quiet_NaN();
+    return sum / (left + right);
+  };
+  constexpr int kHalfWidths[] = {1, 2, 3, 4, 6, 8, 12, 16};
+  s.unseen_window = 1;
   {
-    std::vector<double> d;
-    for (size_t k = 1; k + 1 < cmd.size(); ++k)
-      if (!s.unseen[k - 1] && !s.unseen[k] && !s.unseen[k + 1])
-        d.push_back(std::fabs(cmd[k] - 0.5 * (cmd[k - 1] + cmd[k + 1])));
-    if (!d.empty()) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int m : kHalfWidths) {
+      std::vector<double> d;
+      for (long k = 1; k + 1 < static_cast<long>(cmd.size()); ++k) {
+        // Seen commands with both neighbours seen (as an unseen one has), m = 1 the line.
+        if (!seen(k) || !seen(k - 1) || !seen(k + 1)) continue;
+        const double mean = localMean(k, m, true);
+        if (!std::isnan(mean)) d.push_back(std::fabs(cmd[k] - mean));
+      }
+      if (d.size() < 8) continue;
       std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
-      s.unseen_sigma = 1.4826 * d[d.size() / 2];
+      const double spread = 1.4826 * d[d.size() / 2];
+      if (spread < best * (1 - 1e-12)) best = spread, s.unseen_window = m;
     }
+    if (std::isfinite(best)) s.unseen_sigma = best;
   }
-  // Commands no row saw: linear between the neighbouring seen ones.
+  // Commands no row saw: that local mean where it has seen commands on both sides,
+  // else linear between the neighbouring seen ones.
+  std::vector<double> prior(cmd.size(), std::numeric_limits<double>::quiet_NaN());
+  for (long k = 0; k < static_cast<long>(cmd.size()); ++k)
+    if (s.unseen[k]) prior[k] = localMean(k, s.unseen_window, true);
   size_t prev = cmd.size();
   for (size_t k = 0; k < cmd.size(); ++k) {
     if (std::isnan(cmd[k])) continue;
@@ -143,6 +173,8 @@ TorqueSignal heldSampledSignal(const std::vector<double>& t, const std::vector<d
     prev = k;
   }
   for (size_t q = prev + 1; q < cmd.size(); ++q) cmd[q] = cmd[prev];
+  for (size_t k = 0; k < cmd.size(); ++k)
+    if (!std::isnan(prior[k])) cmd[k] = prior[k];
   for (size_t k = 0; k < cmd.size(); ++k) {
     s.knot.push_back(c.phase_s + static_cast<double>(k0 + static_cast<long>(k)) * T);
     s.value.push_back(cmd[k]);

@@ -65,10 +65,52 @@ TEST(HeldSampled, FindsTheControllerClockAndRebuildsTheCommands) {
     EXPECT_LE(wrong, 2u);
     EXPECT_GT(seen, 1800u);
     EXPECT_GT(unseen, 20u);   // rows 4-6 ms apart miss some 5 ms commands
-    EXPECT_NEAR(g.unseen_sigma, 0.3 * std::sqrt(1.5), 0.06);  // spread about the neighbours' line
+    // The commands are a slow sine plus a white part of 0.3 N m: the prior of an unseen
+    // one averages many seen neighbours (the line through two would carry half of each
+    // one's white part: spread 0.3 √1.5 = 0.37) and says how far it strays.
+    EXPECT_GE(g.unseen_window, 4);
+    EXPECT_GT(g.unseen_sigma, 0.3 * 0.9);
+    EXPECT_LT(g.unseen_sigma, 0.3 * 1.12);
+    double se_prior = 0.0, se_line = 0.0;
+    size_t m = 0;
+    for (size_t k = 1; k + 1 < g.knot.size(); ++k) {
+      const long idx = std::lround((g.knot[k] - phase) / 0.005) + 1;
+      if (!g.unseen[k] || idx < 1 || idx + 1 >= static_cast<long>(s.commands.size())) continue;
+      const double truth = s.commands[static_cast<size_t>(idx)];
+      se_prior += std::pow(g.value[k] - truth, 2);
+      se_line += std::pow(0.5 * (g.value[k - 1] + g.value[k + 1]) - truth, 2);
+      ++m;
+    }
+    ASSERT_GT(m, 20u);
+    const double rms_prior = std::sqrt(se_prior / m), rms_line = std::sqrt(se_line / m);
+    EXPECT_LT(rms_prior, rms_line);                           // nearer the truth than the line
+    EXPECT_NEAR(rms_prior / g.unseen_sigma, 1.0, 0.3) << m;   // and its width honest
     // The wrong rate leaves changes unexplained.
     EXPECT_GT(findHeldCommandClock(s.t, {&s.tau}, 150.0).switches_unexplained, 100u);
   }
+}
+
+TEST(HeldSampled, AFastNoiselessCommandKeepsTheLineThroughItsNeighbours) {
+  // No white part and a command that turns within a few instants: averaging more
+  // neighbours would only blur it, so the leave-one-out choice is the line (m = 1).
+  Rng rng(3);
+  std::vector<double> commands, t, tau;
+  for (int k = 0; k < 2100; ++k) commands.push_back(std::sin(0.3 * k));
+  for (double r = 0.001; r < 10.0; r += 0.004 + 0.002 * rng.uniform()) {
+    t.push_back(r);
+    tau.push_back(commands[static_cast<size_t>(std::floor(r / 0.005)) + 1]);
+  }
+  const TorqueSignal g = heldSampledSignal(t, tau, findHeldCommandClock(t, {&tau}, 200.0));
+  EXPECT_EQ(g.unseen_window, 1);
+  EXPECT_LT(g.unseen_sigma, 0.06);  // 1 − cos 0.3 = 0.045 of the amplitude
+  size_t unseen = 0;
+  for (size_t k = 0; k < g.knot.size(); ++k) {
+    if (!g.unseen[k]) continue;
+    ++unseen;
+    const long idx = std::lround(g.knot[k] / 0.005) + 1;
+    EXPECT_NEAR(g.value[k], commands[static_cast<size_t>(idx)], 0.06) << k;
+  }
+  EXPECT_GT(unseen, 20u);
 }
 
 TEST(KernelIntegral, ShiftedSignalAndItsDelayDerivativeAreExact) {

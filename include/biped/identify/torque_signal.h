@@ -9,8 +9,8 @@
 //    logger at its own instants: each row holds the command in force at that instant.
 //    The command switches at the controller's instants t = φ + k/rate, not at rows;
 //    the phase φ is found from the rows where the column changes (a switch lies in
-//    (t_i, t_i+1] exactly where it does), and a command no row saw is interpolated
-//    between its neighbours.
+//    (t_i, t_i+1] exactly where it does), and a command no row saw starts at the mean
+//    of the seen commands around it (the half-width by leave-one-out on the seen ones).
 // A signal can be read shifted by an actuation delay d (the torque acting at t is the
 // signal at t − d), with the derivative in d, for fitting the delay.
 #include <cstddef>
@@ -26,7 +26,9 @@ struct TorqueSignal {
   // held_sampled: 1 where no row saw the command (its value is interpolated; output
   // error fits it as a nuisance parameter). Empty: every value was seen.
   std::vector<uint8_t> unseen;
-  double unseen_sigma = 0.0;   // N m, spread of a command about the line through its neighbours
+  double unseen_sigma = 0.0;   // N m, the prior's width: leave-one-out spread of the seen commands
+                               // about the mean of their seen neighbours within ±unseen_window
+  int unseen_window = 1;       // instants each side averaged for an unseen command's prior mean
 
   // The signal at time t (before the first knot: the first value; after the last: the last).
   double at(double t) const;
