@@ -21,3 +21,9 @@ target_include_directories(biped PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(biped PRIVATE -Wall -Wextra -Wno-unused-parameter)
 set_target_properties(biped PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS biped RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The program's default files (models/scenarios/...) are found from any working
+# directory: the source tree of this build, else the installed copy (cli/command.h dataFile).
+target_compile_definitions(biped PRIVATE
+  BIPED_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}"
+  BIPED_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/biped")
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/models DESTINATION ${CMAKE_INSTALL_DATADIR}/biped)

@@ -18,7 +18,7 @@ namespace biped::cli {
 namespace {
 
 struct Args {
-  std::string model = "models/paper_biped.yaml";
+  std::string model = dataFile("models/paper_biped.yaml");
   std::vector<std::string> sets;
   std::string config;
   std::string out;

@@ -18,7 +18,7 @@ struct Args {
   ModelArgs model;
   PlantArgs plant;
   ControllerArgs controller;
-  std::string scenario = "models/scenarios/dsp_to_ssp.yaml";
+  std::string scenario = dataFile("models/scenarios/dsp_to_ssp.yaml");
   std::string config;
   std::string out;
   int levels = 0;

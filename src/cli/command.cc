@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <sstream>
 
 #include "biped/control/lqr.h"
@@ -135,6 +137,25 @@ void addThreadsOption(CLI::App* cmd, int& threads, const std::string& what) {
   cmd->add_option("--threads", threads, what + " (results do not depend on it)")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
+}
+
+std::string dataFile(const std::string& rel) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(rel, ec)) return rel;
+  std::vector<std::string> roots;
+  if (const char* env = std::getenv("BIPED_DATA_DIR")) roots.push_back(env);
+#ifdef BIPED_SOURCE_DATA_DIR
+  roots.push_back(BIPED_SOURCE_DATA_DIR);
+#endif
+#ifdef BIPED_INSTALL_DATA_DIR
+  roots.push_back(BIPED_INSTALL_DATA_DIR);
+#endif
+  for (const auto& root : roots) {
+    const fs::path p = fs::path(root) / rel;
+    if (fs::exists(p, ec)) return p.string();
+  }
+  return rel;
 }
 
 State4 parseState(const std::string& text, const std::string& option) {

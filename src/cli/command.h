@@ -74,6 +74,11 @@ std::map<std::string, std::vector<std::string>> routeSets(const std::vector<std:
 // --threads N (1..64): worker threads of a batch; results do not depend on it.
 void addThreadsOption(CLI::App* cmd, int& threads, const std::string& what = "Parallel runs");
 
+// A default file the program ships (e.g. "models/scenarios/dsp_to_ssp.yaml") from any
+// working directory: `rel` if it exists here, else under $BIPED_DATA_DIR, the source
+// tree of this build, or the installed data directory; else `rel` (the reader names it).
+std::string dataFile(const std::string& rel);
+
 // "a,b,c,d" → 4 numbers; throws InputError naming the option.
 State4 parseState(const std::string& text, const std::string& option);
 

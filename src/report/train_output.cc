@@ -182,7 +182,7 @@ std::string trainSummaryText(const std::vector<std::unique_ptr<learn::Trainer>>&
     }
     s += "\n";
   }
-  s += "wrote " + out + "/{policy.qtable, progress.csv, config.yaml, summary.json}\n";
+  s += "wrote " + io::joinPath(out, "{policy.qtable, progress.csv, config.yaml, summary.json}") + "\n";
   return s;
 }
 
