@@ -222,7 +222,8 @@ struct SegmentResidual {
   }
 };
 
-// The prior of an unseen command: near the line through its seen neighbours.
+// The prior of an unseen command: near the mean of the seen commands around it
+// (torque_signal.h), as wide as their leave-one-out spread.
 struct CommandPrior {
   double mean, inv_sigma;
   template <typename T>
