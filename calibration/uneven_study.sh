@@ -8,7 +8,7 @@
 # (from anywhere; needs build/biped and python3). With DELAY > 0 the ankle acts DELAY s
 # after the logged command and ankle.delay is fitted too (e.g. `uneven_study.sh 20 0.01`).
 # CONVENTIONS: which of (a) held_sampled, (b) controller at the rows to run (both by
-# default; the summary covers those run).
+# default; the summary covers those run, over the seeds whose fit finished).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${BIPED:-$PWD/build/biped}
@@ -23,7 +23,8 @@ FIT=ankle.stiffness,ankle.damping,knee.stiffness,knee.damping
 if [ "$DELAY" != "0" ]; then TRUTH="$TRUTH --set ankle.delay=$DELAY"; FIT=$FIT,ankle.delay; fi
 REC="$B record --model $M $TRUTH --duration 20 --rate 200 --log-rate 200 --log-jitter 0.001 \
      --excitation multisine --amplitude 1.5 --noise 0.002"
-for seed in $(seq 1 "$SEEDS"); do
+# SUMMARY_ONLY=1: no fits, only the summary of the fits already in OUT (e.g. a run stopped).
+[ -n "${SUMMARY_ONLY:-}" ] || for seed in $(seq 1 "$SEEDS"); do
   # (a) a 200 Hz controller, its held command read by the logger at its own rows;
   # (b) the controller itself running at the logger's uneven rows.
   for c in $CONVENTIONS; do
@@ -36,7 +37,7 @@ for seed in $(seq 1 "$SEEDS"); do
   done
 done
 python3 - "$OUT" "$SEEDS" "$DELAY" "$CONVENTIONS" <<'PY'
-import json, sys
+import json, os, sys
 out, seeds, delay, conventions = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), sys.argv[4].split()
 truth = {"ankle.stiffness": 2.5, "ankle.damping": 0.15, "knee.stiffness": 1.0, "knee.damping": 0.03}
 tol = {"ankle.stiffness": 0.03, "ankle.damping": 0.10, "knee.stiffness": 0.15, "knee.damping": 0.15}
@@ -46,7 +47,11 @@ names = {"a": "200 Hz controller, held command sampled at the rows (held_sampled
 for c in conventions:
     print(f"== {names[c]}, {seeds} seeds" + (f", ankle delay {delay*1e3:g} ms" if delay else ""))
     within = {p: 0 for p in truth}; cover = dict(within); errs = {p: [] for p in truth}; valid = 0
-    for s in range(1, seeds + 1):
+    # A fit stopped by hand leaves no report: the summary is over the seeds that finished.
+    done = [s for s in range(1, seeds + 1) if os.path.exists(f"{out}/{c}{s}.report/identify.json")]
+    if len(done) < seeds:
+        print(f"  (finished: {len(done)} of {seeds} seeds; missing {sorted(set(range(1, seeds + 1)) - set(done))})")
+    for s in done:
         j = json.load(open(f"{out}/{c}{s}.report/identify.json"))
         valid += j["validation"]["passed"]
         row = []
@@ -63,7 +68,7 @@ for c in conventions:
         e = errs[p]; mean = sum(e) / len(e); sd = (sum((x - mean) ** 2 for x in e) / max(1, len(e) - 1)) ** 0.5
         unit = "ms" if p.endswith("delay") else "%"
         target = "1 ms" if p.endswith("delay") else f"{100*tol[p]:g} %"
-        print(f"  {p:16s} within {target}: {within[p]:2d}/{seeds}, 95 % interval covers the truth: {cover[p]:2d}/{seeds}, "
+        print(f"  {p:16s} within {target}: {within[p]:2d}/{len(done)}, 95 % interval covers the truth: {cover[p]:2d}/{len(done)}, "
               f"error mean {mean:+.2f} {unit}, spread {sd:.2f} {unit}")
-    print(f"  validation passed: {valid}/{seeds}")
+    print(f"  validation passed: {valid}/{len(done)}")
 PY
