@@ -25,8 +25,13 @@ void StateEstimator::reset() {
 
 const StateEstimator::Gains& StateEstimator::gains(double mass) {
   const long key = std::lround(mass * 100.0);
+  if (memo_.gains && key == memo_.key) return *memo_.gains;  // the last call's mass (the common case)
   auto it = cache_.find(key);
-  if (it != cache_.end()) return it->second;
+  if (it != cache_.end()) {
+    memo_.key = key;
+    memo_.gains = &it->second;  // std::map nodes do not move
+    return it->second;
+  }
   BipedModel m = model_;
   m.trunk.mass = key / 100.0;
   m.phase.schedule = ScheduleKind::kConstant;

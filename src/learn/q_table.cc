@@ -7,6 +7,8 @@
 #include <cstring>
 #include <numeric>
 
+#include <Eigen/Core>
+
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
@@ -60,14 +62,24 @@ void QTable::values(const Features& f, float* q) const {
     std::copy(row(f.row[0]), row(f.row[0]) + na, q);
     return;
   }
-  std::fill(q, q + na, 0.0f);
+  // Row by row, each action's sum in the rows' order: the same float operations as
+  // one action at a time (value()), four actions per instruction (Eigen's packets;
+  // without FMA the products and sums round exactly as scalar code).
+  Eigen::Map<Eigen::ArrayXf> out(q, static_cast<Eigen::Index>(na));
+  out.setZero();
   for (int i = 0; i < f.count; ++i) {
     const float w = f.weight[i];
     if (w == 0.0f) continue;
-    const float* r = row(f.row[i]);
-    for (size_t a = 0; a < na; ++a) q[a] += w * r[a];
+    out += w * Eigen::Map<const Eigen::ArrayXf>(row(f.row[i]), static_cast<Eigen::Index>(na));
   }
 }
+
+size_t QTable::greedy(const Features& f, float* q) const {
+  values(f, q);
+  return argmaxPreferred(q);
+}
+
+float QTable::maxOf(const float* q) const { return *std::max_element(q, q + actions_.size()); }
 
 size_t QTable::greedy(const Features& f) const {
   if (f.count == 1) return greedy(f.row[0]);

@@ -134,8 +134,8 @@ void Trainer::applyPrior(QTable& table) const {
   }
 }
 
-size_t Trainer::select(const Features& f, Rng& rng, double epsilon, bool* exploratory) {
-  const size_t greedy = table_.greedy(f);
+size_t Trainer::select(const Features& f, Rng& rng, double epsilon, bool* exploratory, float* q) {
+  const size_t greedy = table_.greedy(f, q);
   if (epsilon > 0 && rng.uniform() < epsilon) {
     const size_t a = rng.below(static_cast<uint32_t>(table_.actionCount()));
     *exploratory = table_.value(f, a) < table_.value(f, greedy);
@@ -189,7 +189,8 @@ EpisodeStats Trainer::step() {
     State4 y = env_->measure();
     grid.features(observe(y, env_->toldMass(y)), env_->toldMass(y), prev, f);
     bool exploratory = false;
-    size_t a = select(f, rng, epsilon, &exploratory);
+    float qv[1024];  // the action values of the latest features (select fills them)
+    size_t a = select(f, rng, epsilon, &exploratory, qv);
     for (long k = 0; k < config_.max_steps; ++k) {
       bool failed = false;
       const Torque2 command = actions[a];
@@ -216,8 +217,8 @@ EpisodeStats Trainer::step() {
         y = env_->measure();
         const double m = env_->toldMass(y);
         grid.features(observe(y, m), m, command[0], f2);
-        a2 = select(f2, rng, epsilon, &exploratory2);
-        target = static_cast<float>(r) + gamma * table_.maxValue(f2);
+        a2 = select(f2, rng, epsilon, &exploratory2, qv);
+        target = static_cast<float>(r) + gamma * table_.maxOf(qv);  // = maxValue(f2), read once
       }
       const float delta = target - table_.value(f, a);
       if (!traces) {

@@ -50,24 +50,40 @@ class LegForces : public SimTK::Force::Custom::Implementation {
             const BipedModel& m, const Drive* drive)
       : shank_(shank), trunk_(trunk), ankle_(m.ankle), knee_(m.knee), g_(m.gravity), drive_(drive) {}
 
-  // Adds the leg's forces to the two vectors (Instance stage for the masses, Velocity
-  // for the dampers). Gravity acts at each body's mass centre with its mass as Simbody
-  // holds them (so a trunk-mass change reaches it with the mass properties).
+  // What add() reads of the system that does not change between evaluations (the
+  // indices of the two joints' q and u, the bodies' masses and mass centres): read from
+  // Simbody once per system (Instance stage) and again when its masses change, instead
+  // of through a dozen API calls per evaluation (a fifth of the force's cost).
+  void cacheLayout(const SimTK::State& s) {
+    q1_ = shank_.getFirstQIndex(s);
+    q2_ = trunk_.getFirstQIndex(s);
+    u1_ = shank_.getFirstUIndex(s);
+    u2_ = trunk_.getFirstUIndex(s);
+    b1_ = shank_.getMobilizedBodyIndex();
+    b2_ = trunk_.getMobilizedBodyIndex();
+    m1_ = shank_.getBodyMass(s);
+    m2_ = trunk_.getBodyMass(s);
+    com1_ = shank_.getBodyMassCenterStation(s);
+    com2_ = trunk_.getBodyMassCenterStation(s);
+  }
+
+  // Adds the leg's forces to the two vectors (Velocity stage for the dampers and the
+  // bodies' rotations). Gravity acts at each body's mass centre with its mass as
+  // Simbody holds them (cacheLayout), so a trunk-mass change reaches it with the mass
+  // properties. The arithmetic of MobilizedBody::applyOneMobilityForce and
+  // applyForceToBodyPoint, on the cached indices.
   void add(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
            SimTK::Vector& mobilityForces) const {
-    using SimTK::MobilizerQIndex;
-    using SimTK::MobilizerUIndex;
-    const double q1 = shank_.getOneQ(s, MobilizerQIndex(0)), u1 = shank_.getOneU(s, MobilizerUIndex(0));
-    const double q2 = trunk_.getOneQ(s, MobilizerQIndex(0)), u2 = trunk_.getOneU(s, MobilizerUIndex(0));
-    shank_.applyOneMobilityForce(s, MobilizerUIndex(0), drive_->tau1 + passive(ankle_, q1, u1),
-                                 mobilityForces);
-    trunk_.applyOneMobilityForce(s, MobilizerUIndex(0), drive_->tau2 + passive(knee_, q2, u2),
-                                 mobilityForces);
-    shank_.applyForceToBodyPoint(s, shank_.getBodyMassCenterStation(s),
-                                 SimTK::Vec3(0, -shank_.getBodyMass(s) * g_, 0), bodyForces);
-    trunk_.applyForceToBodyPoint(s, trunk_.getBodyMassCenterStation(s),
-                                 SimTK::Vec3(drive_->body_force, -trunk_.getBodyMass(s) * g_, 0),
-                                 bodyForces);
+    const SimTK::Vector& q = s.getQ();
+    const SimTK::Vector& u = s.getU();
+    const double q1 = q[q1_], u1 = u[u1_];
+    const double q2 = q[q2_], u2 = u[u2_];
+    mobilityForces[u1_] += drive_->tau1 + passive(ankle_, q1, u1);
+    mobilityForces[u2_] += drive_->tau2 + passive(knee_, q2, u2);
+    const SimTK::Vec3 f1(0, -m1_ * g_, 0);
+    bodyForces[b1_] += SimTK::SpatialVec((shank_.getBodyRotation(s) * com1_) % f1, f1);
+    const SimTK::Vec3 f2(drive_->body_force, -m2_ * g_, 0);
+    bodyForces[b2_] += SimTK::SpatialVec((trunk_.getBodyRotation(s) * com2_) % f2, f2);
   }
 
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
@@ -92,6 +108,11 @@ class LegForces : public SimTK::Force::Custom::Implementation {
   JointParams ankle_, knee_;
   double g_;
   const Drive* drive_;
+  SimTK::QIndex q1_, q2_;
+  SimTK::UIndex u1_, u2_;
+  SimTK::MobilizedBodyIndex b1_, b2_;
+  double m1_ = 0.0, m2_ = 0.0;  // kg
+  SimTK::Vec3 com1_, com2_;     // m, mass centres in the bodies' frames
 };
 
 SimTK::MassProperties linkMassProperties(double mass, double com, double inertia_com,
@@ -122,13 +143,14 @@ struct LegSystem {
   double trunk_com = 0.0, trunk_inertia = 0.0;
   uint64_t model_key = 0;  // modelHash() of the model it was built from
   Drive drive;             // motor torques and push, read by `leg_forces`
-  const LegForces* leg_forces = nullptr;  // owned by `forces`
+  LegForces* leg_forces = nullptr;  // owned by `forces`
   SimTK::State state;      // vern7: the plant's state lives here
   // Scratch of the derivative evaluation (no allocation per evaluation).
   SimTK::Vector udot, f_mob, no_udot, residual;
+  SimTK::Matrix mass_matrix;  // 2 × 2, the unconstrained leg's M(q)
   SimTK::Vector_<SimTK::SpatialVec> f_body, a_gb;
 
-  LegSystem(const BipedModel& m, double mass) : trunk_mass(mass), model_key(modelHash(m)) {
+  LegSystem(const BipedModel& m, uint64_t key, double mass) : trunk_mass(mass), model_key(key) {
     using namespace SimTK;
     // F frame turned π about Y: its z axis is −Z_G, so positive q tips +y toward +x.
     const Transform X_GF(Rotation(Pi, YAxis), Vec3(0));
@@ -161,6 +183,7 @@ struct LegSystem {
     system.realizeTopology();
     state = system.getDefaultState();
     system.realize(state, Stage::Instance);
+    leg_forces->cacheLayout(state);
     const int nu = state.getNU();
     f_mob.resize(nu);
     no_udot.resize(nu);
@@ -219,9 +242,18 @@ struct LegSystem {
       f_mob = 0;
       f_body = SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0));
       leg_forces->add(state, f_body, f_mob);
+      // residual = c − f; u̇ = M⁻¹ (f − c) with M from Simbody (two O(n) passes) and
+      // the 2 × 2 solve by hand: cheaper than the articulated-body inertias that
+      // multiplyByMInv needs for every new q.
       matter.calcResidualForceIgnoringConstraints(state, f_mob, f_body, no_udot, residual);
-      residual.negateInPlace();
-      matter.multiplyByMInv(state, residual, udot);
+      matter.calcM(state, mass_matrix);
+      const double m00 = mass_matrix(0, 0), m01 = mass_matrix(0, 1), m11 = mass_matrix(1, 1);
+      const double inv_det = 1.0 / (m00 * m11 - m01 * m01);
+      dydt[2] = (m01 * residual[1] - m11 * residual[0]) * inv_det;
+      dydt[3] = (m01 * residual[0] - m00 * residual[1]) * inv_det;
+      dydt[0] = state.getQDot()[0];
+      dydt[1] = state.getQDot()[1];
+      return;
     } else {
       system.realize(state, SimTK::Stage::Dynamics);
       matter.calcAcceleration(state, system.getMobilityForces(state, SimTK::Stage::Dynamics),
@@ -238,8 +270,9 @@ struct LegSystem {
 // topology and a default state). One pool per thread: systems are never shared.
 class SystemPool {
  public:
-  std::unique_ptr<LegSystem> take(const BipedModel& m, double mass) {
-    const uint64_t key = modelHash(m);
+  // `key` is modelHash(m), computed once per plant by the caller (hashing the model's
+  // YAML costs more than a warm mass change itself).
+  std::unique_ptr<LegSystem> take(const BipedModel& m, uint64_t key, double mass) {
     for (auto it = systems_.begin(); it != systems_.end(); ++it) {
       if ((*it)->model_key == key && (*it)->trunk_mass == mass) {
         std::unique_ptr<LegSystem> s = std::move(*it);
@@ -248,7 +281,7 @@ class SystemPool {
       }
     }
     ++built_;
-    return std::make_unique<LegSystem>(m, mass);
+    return std::make_unique<LegSystem>(m, key, mass);
   }
   void give(std::unique_ptr<LegSystem> s) {
     systems_.push_front(std::move(s));
@@ -268,6 +301,7 @@ SystemPool& systemPool() {
 
 struct SimbodyPlant::Impl {
   BipedModel model;
+  uint64_t model_key = 0;  // modelHash(model), the pool's key
   PlantOptions options;
   bool own = true;  // vern7: our stepping over Simbody's accelerations
   double tolerance = 1e-5;
@@ -276,7 +310,7 @@ struct SimbodyPlant::Impl {
   int substeps = 1;                          // vern7: substeps per control step
   long mass_changes = 0, systems_built = 0, evaluations = 0;
 
-  Impl(const BipedModel& m, const PlantOptions& opt) : model(m), options(opt) {
+  Impl(const BipedModel& m, const PlantOptions& opt) : model(m), model_key(modelHash(m)), options(opt) {
     own = options.integrator == "vern7";
     if (!(options.accuracy > 0) || !std::isfinite(options.accuracy))
       throw InputError("simbody plant: accuracy must be a positive number, got " +
@@ -287,14 +321,14 @@ struct SimbodyPlant::Impl {
                        "(rkm, rkf, rk3, rk2), not to vern7");
     if (own) {
       const long before = systemPool().built();
-      leg = systemPool().take(m, m.initialTrunkMass());
+      leg = systemPool().take(m, model_key, m.initialTrunkMass());
       systems_built += systemPool().built() - before;
       // A system from the pool carries its last user's state: start from the default.
       leg->drive = Drive();
       leg->state.updTime() = 0.0;
       leg->setQU(leg->state, State4::Zero());
     } else {
-      leg = std::make_unique<LegSystem>(m, m.initialTrunkMass());
+      leg = std::make_unique<LegSystem>(m, model_key, m.initialTrunkMass());
       ++systems_built;
       makeIntegrator();
       integ->initialize(leg->state);
@@ -335,7 +369,7 @@ struct SimbodyPlant::Impl {
     ++mass_changes;
     if (own) {
       const long before = systemPool().built();
-      std::unique_ptr<LegSystem> next = systemPool().take(model, mass);
+      std::unique_ptr<LegSystem> next = systemPool().take(model, model_key, mass);
       systems_built += systemPool().built() - before;
       const SimTK::State& old = leg->state;
       next->state.updTime() = old.getTime();
@@ -356,6 +390,7 @@ struct SimbodyPlant::Impl {
     s.updQ() = old.getQ();
     s.updU() = old.getU();
     integ->initialize(s);
+    leg->leg_forces->cacheLayout(integ->getState());
     leg->trunk_mass = mass;
     ++systems_built;
   }

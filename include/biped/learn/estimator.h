@@ -50,6 +50,15 @@ class StateEstimator {
   double dt_;
   EstimatorSpec spec_;
   std::map<long, Gains> cache_;  // by mass in 1/100 kg (deterministic, per instance)
+  // The key of the last look-up and its entry in cache_ (a copy starts without: the
+  // pointer is into the original's map).
+  struct Memo {
+    long key = 0;
+    const Gains* gains = nullptr;
+    Memo() = default;
+    Memo(const Memo&) {}
+    Memo& operator=(const Memo&) { gains = nullptr; return *this; }
+  } memo_;
   State4 x_ = State4::Zero();
   Torque2 u_ = Torque2::Zero();
   double last_mass_ = 0.0;

@@ -45,6 +45,10 @@ class QTable {
   void values(const Features& f, float* q) const;
   size_t greedy(const Features& f) const;
   float maxValue(const Features& f) const;
+  // greedy(f), leaving every action's value in q (actionCount() floats), so that
+  // maxOf(q) = maxValue(f) without reading the rows again.
+  size_t greedy(const Features& f, float* q) const;
+  float maxOf(const float* q) const;
   // Index of the action with the smallest |τ1| + |τ2| (ties: the lower index).
   size_t gentlest() const { return preference_.empty() ? 0 : preference_[0]; }
 

@@ -99,7 +99,8 @@ class Trainer {
 
  private:
   void greedyCheck();
-  size_t select(const Features& f, Rng& rng, double epsilon, bool* exploratory);
+  // q receives every action's value at f (actionCount() floats).
+  size_t select(const Features& f, Rng& rng, double epsilon, bool* exploratory, float* q);
   void applyPrior(QTable& table) const;
   // The estimate (or the measurement) the table sees.
   State4 observe(const State4& y, double told_mass);
