@@ -222,21 +222,25 @@ void StateGrid::features(const State4& x, double trunk_mass, double previous_tau
     base += stride_[i] * j;
     axes[k++] = i;
   }
+  // The 2^k corners by doubling: corner m takes axis b's upper node where bit b of m
+  // is set. Each weight is the product over b = 0..k-1 in that order (as one loop per
+  // corner would form it, so the same doubles): 2(2^k − 1) multiplications, not k·2^k.
+  double w[16];
+  size_t rows[16];
+  w[0] = 1.0;
+  rows[0] = base;
+  for (int b = 0; b < k; ++b) {
+    const int i = axes[b], half = 1 << b;
+    for (int m = 0; m < half; ++m) {
+      w[m + half] = w[m] * w_up[i];
+      w[m] *= 1.0 - w_up[i];
+      rows[m + half] = rows[m] + stride_[i];
+    }
+  }
   f.count = 1 << k;
   for (int m = 0; m < f.count; ++m) {
-    size_t row = base;
-    double w = 1.0;
-    for (int b = 0; b < k; ++b) {
-      const int i = axes[b];
-      if (m & (1 << b)) {
-        row += stride_[i];
-        w *= w_up[i];
-      } else {
-        w *= 1.0 - w_up[i];
-      }
-    }
-    f.row[m] = static_cast<uint32_t>(row);
-    f.weight[m] = static_cast<float>(w);
+    f.row[m] = static_cast<uint32_t>(rows[m]);
+    f.weight[m] = static_cast<float>(w[m]);
   }
   (void)lower;
 }

@@ -147,7 +147,7 @@ struct LegSystem {
   SimTK::State state;      // vern7: the plant's state lives here
   // Scratch of the derivative evaluation (no allocation per evaluation).
   SimTK::Vector udot, f_mob, no_udot, residual;
-  SimTK::Matrix mass_matrix;  // 2 × 2, the unconstrained leg's M(q)
+  SimTK::Vector unit0, unit1, m_col0, m_col1;  // (1, 0), (0, 1) and M times them
   SimTK::Vector_<SimTK::SpatialVec> f_body, a_gb;
 
   LegSystem(const BipedModel& m, uint64_t key, double mass) : trunk_mass(mass), model_key(key) {
@@ -188,6 +188,16 @@ struct LegSystem {
     f_mob.resize(nu);
     no_udot.resize(nu);
     no_udot = 0;
+    if (nu == 2) {
+      unit0.resize(2);
+      unit1.resize(2);
+      m_col0.resize(2);
+      m_col1.resize(2);
+      unit0 = 0;
+      unit1 = 0;
+      unit0[0] = 1;
+      unit1[1] = 1;
+    }
     f_body.resize(matter.getNumBodies());
   }
 
@@ -246,8 +256,9 @@ struct LegSystem {
       // the 2 × 2 solve by hand: cheaper than the articulated-body inertias that
       // multiplyByMInv needs for every new q.
       matter.calcResidualForceIgnoringConstraints(state, f_mob, f_body, no_udot, residual);
-      matter.calcM(state, mass_matrix);
-      const double m00 = mass_matrix(0, 0), m01 = mass_matrix(0, 1), m11 = mass_matrix(1, 1);
+      matter.multiplyByM(state, unit0, m_col0);  // M's columns, into kept vectors (calcM
+      matter.multiplyByM(state, unit1, m_col1);  // allocates its own each call)
+      const double m00 = m_col0[0], m01 = m_col1[0], m11 = m_col1[1];
       const double inv_det = 1.0 / (m00 * m11 - m01 * m01);
       dydt[2] = (m01 * residual[1] - m11 * residual[0]) * inv_det;
       dydt[3] = (m01 * residual[0] - m00 * residual[1]) * inv_det;
