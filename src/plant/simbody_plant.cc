@@ -5,9 +5,10 @@
 #endif
 
 // The reference plant. Where the time goes (measured, docs/benchmarks.md): one Simbody
-// derivative evaluation (realize through Dynamics + the forward-dynamics operator) is
-// ~70 000 instructions whatever the forces, so the cost of a control step is the
-// number of evaluations. Two ways to integrate:
+// derivative evaluation is ~50 000 instructions (vern7's path below, measured with
+// cachegrind: realize through Velocity 28 000, the inverse dynamics 10 000, M's two
+// columns 8 000) whatever the forces, so the cost of a control step is the number of
+// evaluations. Two ways to integrate:
 // - "vern7" (default): Verner's 7(6) pair over Simbody's accelerations, in equal
 //   substeps per control step (one near upright: 10 evaluations), error-controlled;
 //   a trunk-mass change switches to a Simbody system built for that mass, kept for
@@ -235,8 +236,10 @@ struct LegSystem {
   // dy/dt at y = (q, u) with the drive (motor torques, push) as set. Without
   // constraints (no knee rotor): Simbody realizes the kinematics through Velocity, the
   // leg's forces are added directly, and u̇ = M⁻¹ (f − c(q, u)) from Simbody's inverse
-  // dynamics (the Coriolis and gyroscopic terms c) and its O(n) M⁻¹ operator: the same
-  // multibody equations as realize(Acceleration), a quarter cheaper. With the rotor's
+  // dynamics (the Coriolis and gyroscopic terms c) and Simbody's M (two multiplyByM
+  // passes), solved as 2 × 2: the same multibody equations as realize(Acceleration),
+  // cheaper than the O(n) M⁻¹ operator, whose articulated-body inertias cost more than
+  // the two passes at n = 2. With the rotor's
   // constraint: realize through Dynamics and Simbody's constrained forward dynamics.
   // Time is not touched: no force of the leg depends on it, and leaving it keeps the
   // Time stage valid.
