@@ -62,17 +62,18 @@ void addLqrOptions(CLI::App* cmd, ControllerArgs& args) {
                   "double- and single-support masses)");
   cmd->add_option("--lqr-estimator", args.lqr_estimator,
                   "Run the LQR behind a state estimator: kalman, or kalman:SIGMA_THETA,SIGMA_OMEGA,"
-                  "SIGMA_TORQUE (rad, rad/s, N m; the filter's assumed noise), as a policy trained "
+                  "SIGMA_TORQUE[,SIGMA_PUSH,GATE] (rad, rad/s, N m, N, NIS; the filter's assumed noise), as a policy trained "
                   "with estimator: kalman runs (docs/learn.md)");
 }
 
 namespace {
-// "kalman" or "kalman:a,b,c" → the estimator spec.
+// "kalman", "kalman:a,b,c" or "kalman:a,b,c,d,e" → the estimator spec.
 learn::EstimatorSpec parseEstimator(const std::string& text) {
   learn::EstimatorSpec e;
   const std::string kind = text.substr(0, text.find(':'));
   if (kind != "kalman")
-    throw InputError("--lqr-estimator '" + text + "': expected kalman or kalman:SIGMA_THETA,SIGMA_OMEGA,SIGMA_TORQUE");
+    throw InputError("--lqr-estimator '" + text +
+                     "': expected kalman or kalman:SIGMA_THETA,SIGMA_OMEGA,SIGMA_TORQUE[,SIGMA_PUSH,GATE]");
   e.kind = kind;
   if (text.size() > kind.size()) {
     std::vector<double> v;
@@ -84,10 +85,15 @@ learn::EstimatorSpec parseEstimator(const std::string& text) {
       if (cell.empty() || *end != '\0' || !std::isfinite(v.back()) || v.back() < 0)
         throw InputError("--lqr-estimator '" + text + "': '" + cell + "' is not a number >= 0");
     }
-    if (v.size() != 3) throw InputError("--lqr-estimator '" + text + "': expected three noise levels");
+    if (v.size() != 3 && v.size() != 5)
+      throw InputError("--lqr-estimator '" + text + "': expected three noise levels (or five with SIGMA_PUSH,GATE)");
     e.sigma_theta = v[0];
     e.sigma_omega = v[1];
     e.sigma_torque = v[2];
+    if (v.size() == 5) {
+      e.sigma_push = v[3];
+      e.gate = v[4];
+    }
   }
   return e;
 }

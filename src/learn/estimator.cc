@@ -19,8 +19,53 @@ StateEstimator::StateEstimator(const BipedModel& model, double dt, const Estimat
 
 void StateEstimator::reset() {
   first_ = true;
+  openings_ = 0;
   x_.setZero();
   u_.setZero();
+}
+
+namespace {
+
+// The steady-state Kalman gain of x⁺ = A x + w (cov W), y = x + v (cov R), and the
+// prior covariance P⁻ it converges with (the filter Riccati iteration, Joseph form so P
+// stays symmetric positive definite whatever the rounding; geometric convergence, a few
+// hundred iterations to 1e-10).
+Eigen::Matrix4d steadyGain(const Eigen::Matrix4d& A, const Eigen::Matrix4d& W, const Eigen::Matrix4d& R,
+                           Eigen::Matrix4d* prior) {
+  const Eigen::Matrix4d I = Eigen::Matrix4d::Identity();
+  Eigen::Matrix4d P = W, Pm = W, gain = I;
+  double change = 0.0;
+  for (int iterations = 0; iterations < 20000; ++iterations) {
+    Pm = A * P * A.transpose() + W;
+    const Eigen::Matrix4d L = Pm * (Pm + R).inverse();
+    P = (I - L) * Pm * (I - L).transpose() + L * R * L.transpose();
+    P = 0.5 * (P + P.transpose());
+    change = (L - gain).norm();
+    gain = L;
+    if (change <= 1e-9 * std::max(1.0, L.norm())) break;
+  }
+  // With large process noise the gain's rounding floor is about 1e-6 of its norm (P⁻ ≫ R
+  // on the angles); that is converged for a filter.
+  if (!(change <= 1e-4 * std::max(1.0, gain.norm())))
+    throw std::runtime_error("state estimator: the filter Riccati iteration did not converge (change " +
+                             std::to_string(change) + ", gain norm " + std::to_string(gain.norm()) + ")");
+  if (prior) *prior = Pm;
+  return gain;
+}
+
+}  // namespace
+
+Eigen::Vector4d pushResponse(Plant& plant, double dt) {
+  const double eps = 1e-3;  // N; the force enters linearly
+  plant.setBodyForce(eps);
+  const State4 up = plant.derivative(State4::Zero(), Torque2::Zero());
+  plant.setBodyForce(-eps);
+  const State4 down = plant.derivative(State4::Zero(), Torque2::Zero());
+  plant.setBodyForce(0.0);
+  LinearModel lin = linearize(plant);
+  lin.B.col(0) = (up - down) / (2 * eps);
+  lin.B.col(1).setZero();
+  return discretizeZoh(lin, dt).Bd.col(0);
 }
 
 const StateEstimator::Gains& StateEstimator::gains(double mass) {
@@ -38,28 +83,19 @@ const StateEstimator::Gains& StateEstimator::gains(double mass) {
   g.Ad = d.Ad;
   g.Bd = d.Bd;
   const Eigen::Vector4d b = d.Bd.col(0);
+  // The state increment per step of a unit horizontal force on the trunk, held over the
+  // step (from the plant itself: the knee may be passive, so B has no knee column).
+  const Eigen::Vector4d push = pushResponse(p, dt_);
   const Eigen::Matrix4d W = b * b.transpose() * (spec_.sigma_torque * spec_.sigma_torque) +
                             Eigen::Matrix4d::Identity() * 1e-12;
+  const Eigen::Matrix4d Wp = W + push * push.transpose() * (spec_.sigma_push * spec_.sigma_push);
   const double st = spec_.sigma_theta * spec_.sigma_theta, so = spec_.sigma_omega * spec_.sigma_omega;
   const Eigen::Matrix4d R = Eigen::Vector4d(st, st, so, so).asDiagonal();
-  Eigen::Matrix4d P = W;
-  g.L = Eigen::Matrix4d::Identity();
-  // The filter Riccati iteration; the gain converges geometrically (a few hundred
-  // iterations to 1e-10).
-  // Joseph form, so P stays symmetric positive definite whatever the rounding.
-  const Eigen::Matrix4d I = Eigen::Matrix4d::Identity();
-  double change = 0.0;
-  for (int iterations = 0; iterations < 20000; ++iterations) {
-    const Eigen::Matrix4d Pm = d.Ad * P * d.Ad.transpose() + W;
-    const Eigen::Matrix4d L = Pm * (Pm + R).inverse();
-    P = (I - L) * Pm * (I - L).transpose() + L * R * L.transpose();
-    P = 0.5 * (P + P.transpose());
-    change = (L - g.L).norm();
-    g.L = L;
-    if (change <= 1e-9 * std::max(1.0, L.norm())) break;
-  }
-  if (!(change <= 1e-6 * std::max(1.0, g.L.norm())))
-    throw std::runtime_error("state estimator: the filter Riccati iteration did not converge");
+  Eigen::Matrix4d Pm;
+  const bool gated = spec_.gate > 0 && spec_.sigma_push > 0;
+  g.L = steadyGain(d.Ad, gated ? W : Wp, R, &Pm);
+  g.L_push = gated ? steadyGain(d.Ad, Wp, R, nullptr) : g.L;
+  g.S_theta_inv = (Pm.topLeftCorner<2, 2>() + R.topLeftCorner<2, 2>()).inverse();
   return cache_.emplace(key, g).first->second;
 }
 
@@ -78,7 +114,14 @@ State4 StateEstimator::update(const State4& y, double told_mass) {
   const Gains& g = gains(last_mass_);
   const State4 pred = g.Ad * x_ + g.Bd * u_;
   const Gains& h = gains(told_mass);
-  x_ = pred + h.L * (y - pred);
+  const State4 nu = y - pred;
+  bool open = false;
+  if (spec_.gate > 0 && spec_.sigma_push > 0) {
+    const Eigen::Vector2d a = nu.head<2>();
+    open = a.dot(h.S_theta_inv * a) > spec_.gate;
+    openings_ += open;
+  }
+  x_ = pred + (open ? h.L_push : h.L) * nu;
   last_mass_ = told_mass;
   return x_;
 }

@@ -362,6 +362,7 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
     c.check.keep_best = k.boolean("keep_best", base.check.keep_best);
     c.check.randomized = k.integer("randomized", base.check.randomized, 0);
     c.check.amplitude_weight = k.number("amplitude_weight", base.check.amplitude_weight, 0.0);
+    c.check.initial = k.boolean("initial", base.check.initial);
     if (c.check.keep_best && c.check.every == 0) k.fail("keep_best", "needs check.every > 0");
     k.finish();
   }
@@ -372,6 +373,8 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
     c.estimator.sigma_theta = e.number("sigma_theta", base.estimator.sigma_theta, 0.0);
     c.estimator.sigma_omega = e.number("sigma_omega", base.estimator.sigma_omega, 0.0);
     c.estimator.sigma_torque = e.number("sigma_torque", base.estimator.sigma_torque, 0.0);
+    c.estimator.sigma_push = e.number("sigma_push", base.estimator.sigma_push, 0.0);
+    c.estimator.gate = e.number("gate", base.estimator.gate, 0.0);
     if (c.estimator.active() && !(c.estimator.sigma_theta > 0 || c.estimator.sigma_omega > 0))
       e.fail("sigma_theta", "the filter needs a sensor noise > 0 on angles or rates");
     e.finish();
@@ -461,11 +464,15 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
   o << "check: {every: " << c.check.every << ", episodes: " << c.check.episodes
     << ", masses: " << list(c.check.masses) << ", keep_best: " << (c.check.keep_best ? "true" : "false")
     << ", randomized: " << c.check.randomized << ", amplitude_weight: " << io::formatDouble(c.check.amplitude_weight)
+    << (c.check.initial ? ", initial: true" : "")  // written only when set: files of before read back the same
     << "}   # score: success - amplitude_weight x residual amplitude (rad)\n";
   o << "randomize:\n" << randomizeToYaml(c.randomize, "  ");
   o << "estimator: {kind: " << c.estimator.kind << ", sigma_theta: " << f(c.estimator.sigma_theta)
-    << ", sigma_omega: " << f(c.estimator.sigma_omega) << ", sigma_torque: " << f(c.estimator.sigma_torque)
-    << "}\n";
+    << ", sigma_omega: " << f(c.estimator.sigma_omega) << ", sigma_torque: " << f(c.estimator.sigma_torque);
+  // The push terms are written only when set, so the files of before read back the same.
+  if (c.estimator.sigma_push > 0) o << ", sigma_push: " << f(c.estimator.sigma_push);
+  if (c.estimator.gate > 0) o << ", gate: " << f(c.estimator.gate);
+  o << "}\n";
   o << "progress_every: " << c.progress_every << "\n";
   o << "checkpoint_every: " << c.checkpoint_every << "\n";
   o << "seed: " << c.seed << "\n";

@@ -150,6 +150,8 @@ State4 Trainer::observe(const State4& y, double told_mass) {
 }
 
 EpisodeStats Trainer::step() {
+  // The starting table's check, before any update (check.initial).
+  if (episode_ == 0 && checks_.empty() && config_.check.initial && config_.check.every > 0) greedyCheck();
   const long e = episode_;
   const uint64_t seed = static_cast<uint64_t>(config_.seed);
   Rng rng = Rng::stream(seed, kTrainEpisode, static_cast<uint64_t>(e));

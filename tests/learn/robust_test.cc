@@ -27,6 +27,8 @@
 #include "biped/model/model_yaml.h"
 #include "biped/model/mass_schedule.h"
 #include "biped/plant/actuator.h"
+#include "biped/plant/analytic_plant.h"
+#include "biped/plant/linearize.h"
 
 namespace biped::learn {
 namespace {
@@ -375,6 +377,138 @@ TEST(Estimator, RecoversRatesFromCleanAnglesUnderRateNoise) {
   }
   EXPECT_LT(std::sqrt(err_est), 0.25 * std::sqrt(err_meas));
   EXPECT_LT(std::fabs(env.state()[0]), 0.02);  // and LQR balances on the estimate
+}
+
+// The filter against the linear system it is designed for: the discretized twin at
+// 8.5 kg driven by ankle-torque noise σ_τ and a random trunk force σ_push, measured
+// with σ_θ, σ_ω. The filter that knows the force (σ_push) estimates the rates better
+// than the σ_τ-only one (Kalman: the matched filter has the smallest error), and its
+// steady gain is the fixed point of the filter Riccati equation.
+TEST(Estimator, PushAwareFilterIsTheBetterOneWhenTheTrunkIsPushed) {
+  const BipedModel m = paperModel();
+  const double dt = 0.02, mass = 8.5, s_tau = 0.5, s_push = 4.0;
+  BipedModel lin = m;
+  lin.trunk.mass = mass;
+  lin.phase.schedule = ScheduleKind::kConstant;
+  lin.ankle.coulomb = lin.knee.coulomb = 0.0;
+  AnalyticPlant p(lin);
+  p.reset(0.0, State4::Zero());
+  const DiscreteModel d = discretizeZoh(linearize(p), dt);
+  const Eigen::Vector4d push = pushResponse(p, dt);
+  const auto K = LqrController::design(m, mass, dt).gain();
+  EstimatorSpec plain;
+  plain.kind = "kalman";
+  plain.sigma_theta = 0.002;
+  plain.sigma_omega = 0.05;
+  plain.sigma_torque = s_tau;
+  EstimatorSpec aware = plain;
+  aware.sigma_push = s_push;
+  auto run = [&](const EstimatorSpec& spec) {
+    StateEstimator est(m, dt, spec);
+    Rng rng(7);
+    State4 x(0.01, -0.01, 0, 0);
+    double err = 0;
+    for (int k = 0; k < 4000; ++k) {
+      State4 y = x;
+      for (int i = 0; i < 4; ++i) y[i] += rng.normal() * (i < 2 ? plain.sigma_theta : plain.sigma_omega);
+      const State4 xh = est.update(y, mass);
+      if (k > 20) err += (xh - x).tail<2>().squaredNorm();
+      Torque2 u(-(K.row(0) * xh)(0), 0.0);  // LQR on the estimate
+      est.commanded(u);
+      x = d.Ad * x + d.Bd * u + d.Bd.col(0) * (s_tau * rng.normal()) + push * (s_push * rng.normal());
+    }
+    return std::sqrt(err);
+  };
+  const double e_plain = run(plain), e_aware = run(aware);
+  EXPECT_LT(e_aware, 0.8 * e_plain) << e_aware << " vs " << e_plain;
+  // The steady gain: L = P⁻(P⁻ + R)⁻¹ with P⁻ = A (I − L) P⁻ Aᵀ + W.
+  StateEstimator est(m, dt, aware);
+  const Eigen::Matrix4d L = est.gain(mass);
+  const Eigen::Matrix4d W = d.Bd.col(0) * d.Bd.col(0).transpose() * (s_tau * s_tau) +
+                            push * push.transpose() * (s_push * s_push);
+  const Eigen::Matrix4d R = Eigen::Vector4d(4e-6, 4e-6, 2.5e-3, 2.5e-3).asDiagonal();
+  const Eigen::Matrix4d Pm = (Eigen::Matrix4d::Identity() - L).inverse() * L * R;  // from L's definition
+  const Eigen::Matrix4d rhs = d.Ad * (Eigen::Matrix4d::Identity() - L) * Pm * d.Ad.transpose() + W;
+  EXPECT_LT((rhs - Pm).norm(), 1e-6 * Pm.norm());
+}
+
+// The gated filter: with only the noise it assumes, its gate (χ²(2) 99.9 % = 13.8)
+// opens in about 0.1 % of the steps and it is the σ_τ filter; after a trunk push it
+// opens and follows the push faster than the σ_τ filter does.
+TEST(Estimator, GateOpensOnAPushAndRarelyOtherwise) {
+  const BipedModel m = paperModel();
+  const double dt = 0.02, mass = 8.5;
+  EstimatorSpec plain;
+  plain.kind = "kalman";
+  plain.sigma_theta = 0.002;
+  plain.sigma_omega = 0.05;
+  plain.sigma_torque = 2.0;
+  EstimatorSpec gated = plain;
+  gated.sigma_push = 20.0;
+  gated.gate = 13.8;
+  const auto K = LqrController::design(m, mass, dt).gain();
+  // LQR on the estimate over 10 s on the twin; returns the rate error after the push.
+  auto run = [&](const EstimatorSpec& spec, double impulse, long* openings) {
+    TrainingEnv env(m, "analytic", {}, dt);
+    EpisodeDraw draw;
+    draw.plant_model = m;
+    draw.sensor_sigma = {plain.sigma_theta, plain.sigma_theta, plain.sigma_omega, plain.sigma_omega};
+    draw.push = impulse > 0;
+    draw.push_time = 2.0;
+    draw.push_duration = 0.1;
+    draw.push_force = impulse / 0.1;
+    env.begin(draw, mass, State4(0.01, -0.01, 0, 0), Rng::stream(3, kRandomizeNoise, 0));
+    StateEstimator est(m, dt, spec);
+    double err = 0;
+    for (int k = 0; k < 500; ++k) {
+      const State4 xh = est.update(env.measure(), mass);
+      if (k >= 100 && k < 115) err += (xh - env.state()).tail<2>().squaredNorm();
+      const Torque2 u = env.plant().clampTorque(Torque2(-(K.row(0) * xh)(0), 0.0));
+      est.commanded(u);
+      env.step(u);
+    }
+    *openings = est.gateOpenings();
+    return std::sqrt(err);
+  };
+  long quiet = 0, pushed = 0, none = 0;
+  run(gated, 0.0, &quiet);
+  EXPECT_LE(quiet, 5);  // of 500 steps
+  const double e_gated = run(gated, 0.6, &pushed), e_plain = run(plain, 0.6, &none);
+  EXPECT_GE(pushed, 1);
+  EXPECT_EQ(none, 0);
+  EXPECT_LT(e_gated, 0.7 * e_plain) << e_gated << " vs " << e_plain;
+}
+
+// check.initial: the starting table (here the LQR prior) is checked at episode 0, and
+// keep-best keeps it when training only makes it worse (built so: a reward that pays
+// for falling, failure 0 against −0.05 per step survived, learned with α 1).
+TEST(Trainer, KeepBestKeepsTheStartingTableWhenTrainingSpoilsIt) {
+  TrainConfig c = TrainConfig::defaults();
+  c.episodes = 300;
+  c.max_steps = 200;
+  c.alpha = {1.0, 1.0, "constant", 1.0};
+  c.epsilon = {0.5, 0.5, "constant", 1.0};
+  c.reward.failure = 0.0;
+  c.reward.step = -0.05;
+  c.estimator = EstimatorSpec{};
+  c.randomize = RandomizeSpec{};
+  c.check.every = 300;
+  c.check.episodes = 10;
+  c.check.initial = true;
+  Trainer t(c, paperModel());
+  t.run(c.episodes);
+  ASSERT_EQ(t.checks().size(), 2u);
+  EXPECT_EQ(t.checks()[0].episode, 0);
+  EXPECT_GT(t.checks()[0].score, t.checks()[1].score);
+  EXPECT_EQ(t.bestEpisode(), 0);
+  EXPECT_EQ(t.policy().table.values(), t.initialTable().values());
+  // Without the initial check the trained (worse) table is all keep-best has.
+  c.check.initial = false;
+  Trainer u(c, paperModel());
+  u.run(c.episodes);
+  ASSERT_EQ(u.checks().size(), 1u);
+  EXPECT_EQ(u.bestEpisode(), 300);
+  EXPECT_NE(u.policy().table.values(), u.initialTable().values());
 }
 
 TEST(Trainer, RandomizedTrainingIsDeterministic) {

@@ -8,6 +8,12 @@
 // and sensor noise σ_θ, σ_ω. With clean angles and noisy rates it recovers the rates
 // from the angles' motion. The same estimator serves the Q-table and LQR, so tables
 // can show where a gain comes from.
+// A push on the trunk enters along another direction than the ankle torque (its
+// generalized forces are F (l1 + c2, c2) at upright), which the σ_τ filter does not
+// expect and follows only slowly. σ_push adds process noise along that direction; with
+// a gate > 0 it is used only in the steps whose angle innovation is beyond the gate
+// (normalized innovation squared ν_θᵀ S_θ⁻¹ ν_θ of the σ_τ filter, χ²(2) when the model
+// holds), so the filter follows a push at once and still filters sensor noise otherwise.
 #include <map>
 #include <memory>
 #include <string>
@@ -16,6 +22,7 @@
 
 #include "biped/control/controller.h"
 #include "biped/model/biped_model.h"
+#include "biped/plant/plant.h"
 
 namespace biped::learn {
 
@@ -24,6 +31,8 @@ struct EstimatorSpec {
   double sigma_theta = 0.002;  // rad, assumed sensor noise on θ1, θ2
   double sigma_omega = 0.05;   // rad/s, on ω1, ω2
   double sigma_torque = 0.5;   // N m, assumed process noise, as an ankle torque per step
+  double sigma_push = 0.0;     // N, assumed process noise as a horizontal force on the trunk
+  double gate = 0.0;           // 0: σ_push always; > 0: σ_push only when the angle NIS exceeds it
   bool active() const { return kind != "none"; }
 };
 
@@ -38,11 +47,18 @@ class StateEstimator {
   void prepare(double lo_kg, double hi_kg);
   // The command just sent (after the joint limits): the next prediction uses it.
   void commanded(const Torque2& u) { u_ = u; }
+  // Steps since reset() in which the gate opened (the push gain was used).
+  long gateOpenings() const { return openings_; }
+  // The steady-state gain used at told mass m (push: the gated push gain).
+  Eigen::Matrix4d gain(double mass, bool push = false) {
+    return push ? gains(mass).L_push : gains(mass).L;
+  }
 
  private:
   struct Gains {
-    Eigen::Matrix4d Ad, L;
+    Eigen::Matrix4d Ad, L, L_push;    // L_push: the gain with σ_push (gated filter only)
     Eigen::Matrix<double, 4, 2> Bd;
+    Eigen::Matrix2d S_theta_inv;      // inverse innovation covariance of the angles (L's filter)
   };
   const Gains& gains(double mass);
 
@@ -54,7 +70,12 @@ class StateEstimator {
   Torque2 u_ = Torque2::Zero();
   double last_mass_ = 0.0;
   bool first_ = true;
+  long openings_ = 0;
 };
+
+// The state increment over one control step dt of a unit horizontal force (1 N) on the
+// trunk, held over the step, for the plant linearized at upright (its current mass).
+Eigen::Vector4d pushResponse(Plant& plant, double dt);
 
 // A controller seen through an estimator: act() estimates, then asks `inner`.
 class EstimatingController final : public Controller {

@@ -56,6 +56,9 @@ struct CheckSpec {
   // The score also prefers a small residual limit cycle: score −= this × the mean
   // amplitude (rad) of the nominal-mass successes (0: success only).
   double amplitude_weight = 0.0;
+  // Also check the starting table (episode 0: the prior, or q_init) before training,
+  // so keep-best can keep it when no trained table checks better.
+  bool initial = false;
 };
 
 struct TrainConfig {
