@@ -35,10 +35,10 @@ reward: {failure: -1, step: 0, angle_cost: 0.01, rate_cost: 0.0001, torque_cost:
 failure: {theta1: 0.209, theta2: 0.1046}                       # rad, the paper's bounds
 initial: {theta1: 0.05, theta2: 0.05, omega1: 0.05, omega2: 0.05}  # uniform in +-
 trunk_mass: {random: true, min: 4, max: 8.5}                   # kg, new draw every episode
-check: {every: 10000, episodes: 100, masses: [4, 8.5], keep_best: true, randomized: 0, amplitude_weight: 1}
+check: {every: 10000, episodes: 100, masses: [4, 8.5], keep_best: true, randomized: 0, amplitude_weight: 1, initial: true}
 randomize:                   # the training plant only; the table's model stays --model
   push: {probability: 0.3, impulse: [0, 0.8], duration: 0.1, window: [0.5, 8]}   # N s, s: one random push in 30 % of episodes
-estimator: {kind: kalman, sigma_theta: 0.002, sigma_omega: 0.05, sigma_torque: 2}   # a Kalman filter in front of the table
+estimator: {kind: kalman, sigma_theta: 0.002, sigma_omega: 0.05, sigma_torque: 2, sigma_push: 8, gate: 13.8}   # a Kalman filter in front of the table
 progress_every: 1000
 checkpoint_every: 10000
 seed: 0                      # train --seed sets it

@@ -122,6 +122,7 @@ TrainConfig TrainConfig::defaults() {
   c.mass_max = 8.5;
   c.check = {10000, 100, {4.0, 8.5}, true};
   c.check.amplitude_weight = 1.0;
+  c.check.initial = true;  // the prior itself competes in keep-best
   c.randomize.push.probability = 0.3;
   c.randomize.push.impulse = {0.0, 0.8};
   c.randomize.push.duration = 0.1;
@@ -130,6 +131,10 @@ TrainConfig TrainConfig::defaults() {
   c.estimator.sigma_theta = 0.002;
   c.estimator.sigma_omega = 0.05;
   c.estimator.sigma_torque = 2.0;
+  // Gated push-aware filter: σ_push = the training pushes' largest force (0.8 N s over
+  // 0.1 s), gate = the χ²(2) 99.9 % quantile of the angle innovation.
+  c.estimator.sigma_push = 8.0;
+  c.estimator.gate = 13.8;
   c.progress_every = 1000;
   c.checkpoint_every = 10000;
   return c;
