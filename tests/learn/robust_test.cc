@@ -217,6 +217,9 @@ TEST(Randomize, ResolvedYamlReadsBackToTheSameSpec) {
   c.randomize = specFromYaml("model: {ankle.damping: {scale: [0.5, 2]}}\ndelay: [0, 0.01]\n");
   c.randomize.uncertainty = readUncertainty(path, paperModel(), 1.5);
   c.estimator.kind = "kalman";
+  c.estimator.sigma_push = 5.5;
+  c.estimator.gate = 9.2;
+  c.check.initial = true;
   c.interpolate = true;
   c.previous_command_edges = {-1, 0, 1};
   c.reward.torque_rate_cost = 0.5;
@@ -225,6 +228,9 @@ TEST(Randomize, ResolvedYamlReadsBackToTheSameSpec) {
   EXPECT_EQ(trainConfigToYaml(back), y);
   EXPECT_EQ(back.randomize.uncertainty.parameters, c.randomize.uncertainty.parameters);
   EXPECT_EQ(back.randomize.uncertainty.scale, 1.5);
+  EXPECT_EQ(back.estimator.sigma_push, 5.5);
+  EXPECT_EQ(back.estimator.gate, 9.2);
+  EXPECT_TRUE(back.check.initial);
 }
 
 // The training plant drives the shared actuator (plant/actuator.h, the scenario runner's
