@@ -30,6 +30,6 @@ reward: {failure: -1, step: 0, angle_cost: 0, rate_cost: 0, torque_cost: 0}
 failure: {theta1: 0.209, theta2: 0.1046}
 initial: {theta1: 0.05, theta2: 0.05, omega1: 0.05, omega2: 0.05}
 trunk_mass: {random: false}
-check: {every: 0, keep_best: false, amplitude_weight: 0}
+check: {every: 0, keep_best: false, amplitude_weight: 0, initial: false}
 randomize: {push: {probability: 0, impulse: [0, 0], window: [0.5, 4]}}   # the nominal plant only
-estimator: {kind: none, sigma_torque: 0.5}                             # the table sees the plant's state
+estimator: {kind: none, sigma_torque: 0.5, sigma_push: 0, gate: 0}                           # the table sees the plant's state

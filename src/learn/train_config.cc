@@ -158,6 +158,7 @@ TrainConfig TrainConfig::paper() {
   c.prior = "none";
   c.randomize = RandomizeSpec{};
   c.estimator = EstimatorSpec{};
+  c.check.initial = false;
   c.check.amplitude_weight = 0.0;
   c.ankle_levels = {-10.0, 10.0};
   c.knee_levels = {0.0};
@@ -469,15 +470,12 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
   o << "check: {every: " << c.check.every << ", episodes: " << c.check.episodes
     << ", masses: " << list(c.check.masses) << ", keep_best: " << (c.check.keep_best ? "true" : "false")
     << ", randomized: " << c.check.randomized << ", amplitude_weight: " << io::formatDouble(c.check.amplitude_weight)
-    << (c.check.initial ? ", initial: true" : "")  // written only when set: files of before read back the same
+    << ", initial: " << (c.check.initial ? "true" : "false")
     << "}   # score: success - amplitude_weight x residual amplitude (rad)\n";
   o << "randomize:\n" << randomizeToYaml(c.randomize, "  ");
   o << "estimator: {kind: " << c.estimator.kind << ", sigma_theta: " << f(c.estimator.sigma_theta)
-    << ", sigma_omega: " << f(c.estimator.sigma_omega) << ", sigma_torque: " << f(c.estimator.sigma_torque);
-  // The push terms are written only when set, so the files of before read back the same.
-  if (c.estimator.sigma_push > 0) o << ", sigma_push: " << f(c.estimator.sigma_push);
-  if (c.estimator.gate > 0) o << ", gate: " << f(c.estimator.gate);
-  o << "}\n";
+    << ", sigma_omega: " << f(c.estimator.sigma_omega) << ", sigma_torque: " << f(c.estimator.sigma_torque)
+    << ", sigma_push: " << f(c.estimator.sigma_push) << ", gate: " << f(c.estimator.gate) << "}\n";
   o << "progress_every: " << c.progress_every << "\n";
   o << "checkpoint_every: " << c.checkpoint_every << "\n";
   o << "seed: " << c.seed << "\n";
