@@ -8,9 +8,9 @@
 // and sensor noise σ_θ, σ_ω. With clean angles and noisy rates it recovers the rates
 // from the angles' motion. The same estimator serves the Q-table and LQR, so tables
 // can show where a gain comes from.
-// A push on the trunk enters along another direction than the ankle torque (its
-// generalized forces are F (l1 + c2, c2) at upright), which the σ_τ filter does not
-// expect and follows only slowly. σ_push adds process noise along that direction; with
+// A push on the trunk enters along another direction than the ankle torque (at upright
+// mostly ω2, pushResponse() below), which the σ_τ filter does not expect: it took the
+// push for sensor noise and followed it two control steps late, enough to fall. σ_push adds process noise along that direction; with
 // a gate > 0 it is used only in the steps whose angle innovation is beyond the gate
 // (normalized innovation squared ν_θᵀ S_θ⁻¹ ν_θ of the σ_τ filter, χ²(2) when the model
 // holds), so the filter follows a push at once and still filters sensor noise otherwise.
