@@ -122,6 +122,7 @@ TrainConfig TrainConfig::defaults() {
   c.mass_max = 8.5;
   c.check = {10000, 100, {4.0, 8.5}, true};
   c.check.amplitude_weight = 1.0;
+  c.check.initial = true;  // the prior itself competes in keep-best
   c.randomize.push.probability = 0.3;
   c.randomize.push.impulse = {0.0, 0.8};
   c.randomize.push.duration = 0.1;
@@ -130,6 +131,10 @@ TrainConfig TrainConfig::defaults() {
   c.estimator.sigma_theta = 0.002;
   c.estimator.sigma_omega = 0.05;
   c.estimator.sigma_torque = 2.0;
+  // Gated push-aware filter: σ_push = the training pushes' largest force (0.8 N s over
+  // 0.1 s), gate = the χ²(2) 99.9 % quantile of the angle innovation.
+  c.estimator.sigma_push = 8.0;
+  c.estimator.gate = 13.8;
   c.progress_every = 1000;
   c.checkpoint_every = 10000;
   return c;
@@ -153,6 +158,7 @@ TrainConfig TrainConfig::paper() {
   c.prior = "none";
   c.randomize = RandomizeSpec{};
   c.estimator = EstimatorSpec{};
+  c.check.initial = false;
   c.check.amplitude_weight = 0.0;
   c.ankle_levels = {-10.0, 10.0};
   c.knee_levels = {0.0};
@@ -362,6 +368,7 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
     c.check.keep_best = k.boolean("keep_best", base.check.keep_best);
     c.check.randomized = k.integer("randomized", base.check.randomized, 0);
     c.check.amplitude_weight = k.number("amplitude_weight", base.check.amplitude_weight, 0.0);
+    c.check.initial = k.boolean("initial", base.check.initial);
     if (c.check.keep_best && c.check.every == 0) k.fail("keep_best", "needs check.every > 0");
     k.finish();
   }
@@ -372,6 +379,8 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
     c.estimator.sigma_theta = e.number("sigma_theta", base.estimator.sigma_theta, 0.0);
     c.estimator.sigma_omega = e.number("sigma_omega", base.estimator.sigma_omega, 0.0);
     c.estimator.sigma_torque = e.number("sigma_torque", base.estimator.sigma_torque, 0.0);
+    c.estimator.sigma_push = e.number("sigma_push", base.estimator.sigma_push, 0.0);
+    c.estimator.gate = e.number("gate", base.estimator.gate, 0.0);
     if (c.estimator.active() && !(c.estimator.sigma_theta > 0 || c.estimator.sigma_omega > 0))
       e.fail("sigma_theta", "the filter needs a sensor noise > 0 on angles or rates");
     e.finish();
@@ -461,11 +470,12 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
   o << "check: {every: " << c.check.every << ", episodes: " << c.check.episodes
     << ", masses: " << list(c.check.masses) << ", keep_best: " << (c.check.keep_best ? "true" : "false")
     << ", randomized: " << c.check.randomized << ", amplitude_weight: " << io::formatDouble(c.check.amplitude_weight)
+    << ", initial: " << (c.check.initial ? "true" : "false")
     << "}   # score: success - amplitude_weight x residual amplitude (rad)\n";
   o << "randomize:\n" << randomizeToYaml(c.randomize, "  ");
   o << "estimator: {kind: " << c.estimator.kind << ", sigma_theta: " << f(c.estimator.sigma_theta)
     << ", sigma_omega: " << f(c.estimator.sigma_omega) << ", sigma_torque: " << f(c.estimator.sigma_torque)
-    << "}\n";
+    << ", sigma_push: " << f(c.estimator.sigma_push) << ", gate: " << f(c.estimator.gate) << "}\n";
   o << "progress_every: " << c.progress_every << "\n";
   o << "checkpoint_every: " << c.checkpoint_every << "\n";
   o << "seed: " << c.seed << "\n";
