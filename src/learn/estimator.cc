@@ -53,20 +53,22 @@ Eigen::Matrix4d steadyGain(const Eigen::Matrix4d& A, const Eigen::Matrix4d& W, c
   return gain;
 }
 
-}  // namespace
-
-Eigen::Vector4d pushResponse(Plant& plant, double dt) {
+// pushResponse() for a plant whose linearization at upright `lin` the caller already has.
+Eigen::Vector4d pushResponse(Plant& plant, LinearModel lin, double dt) {
   const double eps = 1e-3;  // N; the force enters linearly
   plant.setBodyForce(eps);
   const State4 up = plant.derivative(State4::Zero(), Torque2::Zero());
   plant.setBodyForce(-eps);
   const State4 down = plant.derivative(State4::Zero(), Torque2::Zero());
   plant.setBodyForce(0.0);
-  LinearModel lin = linearize(plant);
   lin.B.col(0) = (up - down) / (2 * eps);
   lin.B.col(1).setZero();
   return discretizeZoh(lin, dt).Bd.col(0);
 }
+
+}  // namespace
+
+Eigen::Vector4d pushResponse(Plant& plant, double dt) { return pushResponse(plant, linearize(plant), dt); }
 
 const StateEstimator::Gains& StateEstimator::gains(double mass) {
   const long key = std::lround(mass * 100.0);
@@ -83,14 +85,17 @@ const StateEstimator::Gains& StateEstimator::gains(double mass) {
   m.ankle.coulomb = m.knee.coulomb = 0.0;  // as LQR: the smoothed friction is no damping to count on
   AnalyticPlant p(m);
   p.reset(0.0, State4::Zero());
-  const DiscreteModel d = discretizeZoh(linearize(p), dt_);
+  const LinearModel lin = linearize(p);
+  const DiscreteModel d = discretizeZoh(lin, dt_);
   Gains g;
   g.Ad = d.Ad;
   g.Bd = d.Bd;
   const Eigen::Vector4d b = d.Bd.col(0);
   // The state increment per step of a unit horizontal force on the trunk, held over the
-  // step (from the plant itself: the knee may be passive, so B has no knee column).
-  const Eigen::Vector4d push = pushResponse(p, dt_);
+  // step (from the plant itself: the knee may be passive, so B has no knee column); only
+  // a filter with σ_push uses it.
+  const Eigen::Vector4d push =
+      spec_.sigma_push > 0 ? pushResponse(p, lin, dt_) : Eigen::Vector4d::Zero().eval();
   const Eigen::Matrix4d W = b * b.transpose() * (spec_.sigma_torque * spec_.sigma_torque) +
                             Eigen::Matrix4d::Identity() * 1e-12;
   const Eigen::Matrix4d Wp = W + push * push.transpose() * (spec_.sigma_push * spec_.sigma_push);

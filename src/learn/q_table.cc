@@ -45,10 +45,7 @@ size_t QTable::argmaxPreferred(const float* q) const {
 
 size_t QTable::greedy(size_t cell) const { return argmaxPreferred(row(cell)); }
 
-float QTable::maxValue(size_t cell) const {
-  const float* q = row(cell);
-  return *std::max_element(q, q + actions_.size());
-}
+float QTable::maxValue(size_t cell) const { return maxOf(row(cell)); }
 
 float QTable::value(const Features& f, size_t action) const {
   float v = 0.0f;
@@ -84,15 +81,14 @@ float QTable::maxOf(const float* q) const { return *std::max_element(q, q + acti
 size_t QTable::greedy(const Features& f) const {
   if (f.count == 1) return greedy(f.row[0]);
   float q[1024];
-  values(f, q);
-  return argmaxPreferred(q);
+  return greedy(f, q);
 }
 
 float QTable::maxValue(const Features& f) const {
   if (f.count == 1) return maxValue(f.row[0]);
   float q[1024];
   values(f, q);
-  return *std::max_element(q, q + actions_.size());
+  return maxOf(q);
 }
 
 uint64_t fnv1a64(const char* data, size_t n, uint64_t h) {
