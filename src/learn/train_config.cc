@@ -79,8 +79,12 @@ void TrainConfig::validate(const std::string& source) const {
     fail("estimator.kind", "'" + estimator.kind + "' (expected none or kalman)");
   if (estimator.active() && !(estimator.sigma_theta > 0 && estimator.sigma_omega > 0 && estimator.sigma_torque > 0))
     fail("estimator", "sigmas must be > 0");
+  if (!(estimator.sigma_push >= 0) || !finite(estimator.sigma_push)) fail("estimator.sigma_push", "must be >= 0 N");
+  if (!(estimator.gate >= 0) || !finite(estimator.gate)) fail("estimator.gate", "must be >= 0");
   if (check.every < 0) fail("check.every", "must be >= 0");
   if (check.every > 0 && check.episodes < 1) fail("check.episodes", "must be >= 1");
+  if (!(check.amplitude_weight >= 0) || !finite(check.amplitude_weight))
+    fail("check.amplitude_weight", "must be >= 0");
   if (progress_every < 1) fail("progress_every", "must be >= 1");
   if (checkpoint_every < 0) fail("checkpoint_every", "must be >= 0");
   if (seed < 0) fail("seed", "must be >= 0");

@@ -42,6 +42,11 @@ TEST(TrainConfigValidate, NamesTheFieldAtFault) {
             "training config: randomize.delay: needs 0 <= lo <= hi");
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.estimator.kind = "ekf"; }),
             "training config: estimator.kind: 'ekf' (expected none or kalman)");
+  EXPECT_EQ(errorOf([](TrainConfig& c) { c.estimator.sigma_push = -1; }),
+            "training config: estimator.sigma_push: must be >= 0 N");
+  EXPECT_EQ(errorOf([](TrainConfig& c) { c.estimator.gate = -1; }), "training config: estimator.gate: must be >= 0");
+  EXPECT_EQ(errorOf([](TrainConfig& c) { c.check.amplitude_weight = -0.5; }),
+            "training config: check.amplitude_weight: must be >= 0");
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.plant_options.substep = 0; }).rfind("training config: plant_options", 0), 0u);
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.axes[2].bins = 0; }).rfind("training config: state.mode3:", 0), 0u);
 }
