@@ -97,7 +97,7 @@ void run(const Args& a) {
     meta.set("controller", ctl_name);
     meta.set("episode", r.best_episode);
     report::writeEpisode(a.plots, tr, ctl_name + ", episode " + std::to_string(r.best_episode), b, meta);
-    std::printf("plots of the best episode in %s/\n", a.plots.c_str());
+    std::printf("plots of the best episode in %s\n", io::joinPath(a.plots, "").c_str());
   }
 }
 

@@ -9,6 +9,7 @@
 #include "biped/io/error.h"
 #include "biped/model/model_yaml.h"
 #include "cli/command.h"
+#include "biped/io/atomic_file.h"
 #include "cli/progress.h"
 #include "report/identify_output.h"
 
@@ -144,8 +145,8 @@ void run(const Args& a) {
   }
   if (!a.report.empty()) {
     report::writeIdentifyReport(r, logs, a.report, extra);
-    std::printf("report in %s/ (identify.json, ceres_summary.txt, torque_fit.svg, torque_residuals.svg%s%s)\n",
-                a.report.c_str(), r.has_output ? ", angle_fit.svg" : "", r.validation.done ? ", validation.svg" : "");
+    std::printf("report in %s (identify.json, ceres_summary.txt, torque_fit.svg, torque_residuals.svg%s%s)\n",
+                io::joinPath(a.report, "").c_str(), r.has_output ? ", angle_fit.svg" : "", r.validation.done ? ", validation.svg" : "");
   }
 }
 

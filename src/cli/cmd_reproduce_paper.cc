@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "cli/command.h"
+#include "biped/io/atomic_file.h"
 #include "biped/io/error.h"
 #include "biped/io/format.h"
 #include "biped/learn/reproduce.h"
@@ -74,8 +75,8 @@ void run(const Args& a, const std::string& command_line) {
                 io::formatGeneral(r.alpha, 3).c_str(), io::formatGeneral(r.gamma, 3).c_str(), r.trunk_mass,
                 r.seeds, r.success_rate, r.mean_balance_time, r.longest_episode_steps,
                 io::formatFixed(r.amplitude_theta1, 4).c_str(), io::formatFixed(r.amplitude_theta2, 4).c_str());
-  std::printf("wrote %s/{results.csv, results.md, README.md, fig_m*_theta*.svg, phase/, policies/}\n",
-              a.out.c_str());
+  std::printf("wrote %s{results.csv, results.md, README.md, fig_m*_theta*.svg, phase/, policies/}\n",
+              io::joinPath(a.out, "").c_str());
 }
 
 void setup(CLI::App& root) {

@@ -84,9 +84,9 @@ void run(const Args& a) {
     io::writeFileAtomic(io::joinPath(a.out, "config.yaml"),
                         "# biped robustness configuration, fully resolved\n" +
                             scenario::robustnessConfigYaml(cfg));
-    std::printf("wrote %s/{robustness.csv, robustness.md, robustness.json, robustness_levels.csv, "
+    std::printf("wrote %s{robustness.csv, robustness.md, robustness.json, robustness_levels.csv, "
                 "robustness.svg, robustness_levels.svg, config.yaml}\n",
-                a.out.c_str());
+                io::joinPath(a.out, "").c_str());
   }
 }
 

@@ -91,9 +91,9 @@ void run(const Args& a) {
                 a.runs, a.seed, metrics["survival_rate"].number(),
                 static_cast<int>(metrics["survivors"].number()), a.runs,
                 metrics["mean_balance_time"].number());
-  std::printf("wrote %s/{trajectory.csv, metrics.json, phase_theta1.svg, phase_theta2.svg, "
+  std::printf("wrote %s{trajectory.csv, metrics.json, phase_theta1.svg, phase_theta2.svg, "
               "time_series.svg, scenario.yaml}\n",
-              a.out.c_str());
+              io::joinPath(a.out, "").c_str());
 }
 
 void setup(CLI::App& root) {

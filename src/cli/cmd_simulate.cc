@@ -93,7 +93,8 @@ void run(const Args& a) {
     report::writeTrajectoryPlots(report::plotData(tr), a.plots, what, b);
     std::string dir = a.plots;
     while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
-    std::printf("plots in %s/ (phase_theta1.svg, phase_theta2.svg, time_series.svg)\n", dir.c_str());
+    std::printf("plots in %s (phase_theta1.svg, phase_theta2.svg, time_series.svg)\n",
+                io::joinPath(dir, "").c_str());
   }
 }
 

@@ -25,7 +25,8 @@ struct Args {
 void run(const Args& a) {
   if (!a.collect.empty()) {
     std::printf("%s", sweep::collect(a.collect).c_str());
-    std::printf("\nwrote %s/results.csv and %s/results.md\n", a.collect.c_str(), a.collect.c_str());
+    std::printf("\nwrote %sresults.csv and %sresults.md\n", io::joinPath(a.collect, "").c_str(),
+                io::joinPath(a.collect, "").c_str());
     return;
   }
   if (a.spec.empty()) throw InputError("sweep: give a SWEEP.yaml (or --collect DIR)");
@@ -63,9 +64,9 @@ void run(const Args& a) {
   bar.finish();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("\n%s", sweep::collect(a.out).c_str());
-  std::printf("\n%zu cells run (%zu already done) in %.1f s on %d threads; wrote %s/results.csv and "
-              "%s/results.md\n",
-              ran, spec.cellCount() - ran, s, threads, a.out.c_str(), a.out.c_str());
+  std::printf("\n%zu cells run (%zu already done) in %.1f s on %d threads; wrote %sresults.csv and "
+              "%sresults.md\n",
+              ran, spec.cellCount() - ran, s, threads, io::joinPath(a.out, "").c_str(), io::joinPath(a.out, "").c_str());
 }
 
 void setup(CLI::App& root) {
