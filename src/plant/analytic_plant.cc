@@ -6,6 +6,7 @@
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
 #include "plant/fast_trig.h"
+#include "plant/dormand_prince.h"
 #include "plant/verner7.h"
 
 namespace biped {
@@ -13,7 +14,8 @@ namespace biped {
 AnalyticPlant::AnalyticPlant(const BipedModel& model, const PlantOptions& options)
     : model_(model),
       substep_(options.substep),
-      vern7_(options.integrator == "vern7"),
+      vern7_(options.integrator == "vern7" || options.integrator == "dp5"),
+      dp5_(options.integrator == "dp5"),
       tolerance_(options.accuracy) {
   // ceil(dt / substep) below needs a finite, positive substep (0 would be undefined).
   if (!(substep_ > 0) || !std::isfinite(substep_))
@@ -105,8 +107,13 @@ Torque2 AnalyticPlant::step(const Torque2& tau_in, double dt) {
       throw InputError("analytic plant: step of " + io::formatDouble(dt) + " s at substep " +
                        io::formatDouble(substep_) + " s needs more than 4096 substeps");
     long evaluations = 0;
-    if (!verner7::integrate<4>(deriv, x.data(), dt, tolerance_, &substeps_,
-                               std::max(1, static_cast<int>(at_least)), 4096, &evaluations))
+    const int min_n = std::max(1, static_cast<int>(at_least));
+    const bool ok =
+        dp5_ ? dormand_prince::integrate<4>(deriv, x.data(), dt, tolerance_, &substeps_, min_n,
+                                            4096, &evaluations)
+             : verner7::integrate<4>(deriv, x.data(), dt, tolerance_, &substeps_, min_n, 4096,
+                                     &evaluations);
+    if (!ok)
       throw SimulationError("analytic plant: integrator could not meet accuracy " +
                             io::formatDouble(tolerance_) + " at t = " + std::to_string(t_) +
                             " s (state non-finite or too fast)");

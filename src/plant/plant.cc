@@ -20,8 +20,8 @@ void PlantOptions::validate(const std::string& source) const {
   auto fail = [&](const std::string& key, const std::string& what) {
     throw InputError(source + ": " + key + ": " + what);
   };
-  if (integrator != "vern7" && integrator != "rkm" && integrator != "rkf" && integrator != "rk3" && integrator != "rk2")
-    fail("integrator", "'" + integrator + "' (expected vern7, rkm, rkf, rk3 or rk2)");
+  if (integrator != "vern7" && integrator != "dp5" && integrator != "rkm" && integrator != "rkf" && integrator != "rk3" && integrator != "rk2")
+    fail("integrator", "'" + integrator + "' (expected vern7, dp5, rkm, rkf, rk3 or rk2)");
   // Simbody's integrators assert on an accuracy >= 1.
   if (!(accuracy >= 1e-14 && accuracy <= 0.5)) fail("accuracy", "must be in [1e-14, 0.5]");
   if (!(fixed_step >= 0) || !std::isfinite(fixed_step)) fail("fixed_step", "must be >= 0 s");

@@ -27,6 +27,7 @@
 
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
+#include "plant/dormand_prince.h"
 #include "plant/verner7.h"
 
 namespace biped {
@@ -317,7 +318,8 @@ struct SimbodyPlant::Impl {
   BipedModel model;
   uint64_t model_key = 0;  // modelHash(model), the pool's key
   PlantOptions options;
-  bool own = true;  // vern7: our stepping over Simbody's accelerations
+  bool own = true;  // vern7 or dp5: our stepping over Simbody's accelerations
+  bool dp5 = false;  // Dormand–Prince 5(4) instead of Verner 7(6)
   double tolerance = 1e-5;
   std::unique_ptr<LegSystem> leg;            // the current system
   std::unique_ptr<SimTK::Integrator> integ;  // Simbody's integrators
@@ -325,14 +327,15 @@ struct SimbodyPlant::Impl {
   long mass_changes = 0, systems_built = 0, evaluations = 0;
 
   Impl(const BipedModel& m, const PlantOptions& opt) : model(m), model_key(modelHash(m)), options(opt) {
-    own = options.integrator == "vern7";
+    own = options.integrator == "vern7" || options.integrator == "dp5";
+    dp5 = options.integrator == "dp5";
     if (!(options.accuracy > 0) || !std::isfinite(options.accuracy))
       throw InputError("simbody plant: accuracy must be a positive number, got " +
                        io::formatDouble(options.accuracy));
     tolerance = options.accuracy;
     if (own && options.fixed_step != 0)
       throw InputError("simbody plant: --fixed-step applies to Simbody's own integrators "
-                       "(rkm, rkf, rk3, rk2), not to vern7");
+                       "(rkm, rkf, rk3, rk2), not to " + options.integrator);
     if (own) {
       const long before = systemPool().built();
       leg = systemPool().take(m, model_key, m.initialTrunkMass());
@@ -362,7 +365,7 @@ struct SimbodyPlant::Impl {
     else if (name == "rk2") integ = std::make_unique<RungeKutta2Integrator>(leg->system);
     else
       throw InputError("unknown Simbody integrator '" + name +
-                       "' (expected vern7, rkm, rkf, rk3 or rk2)");
+                       "' (expected vern7, dp5, rkm, rkf, rk3 or rk2)");
     if (options.fixed_step > 0) integ->setFixedStepSize(options.fixed_step);
     integ->setAccuracy(options.accuracy);
     integ->setConstraintTolerance(std::min(1e-8, options.accuracy));
@@ -409,7 +412,7 @@ struct SimbodyPlant::Impl {
     ++systems_built;
   }
 
-  // One control step with vern7 (N = nq + nu: 4, or 6 with the knee rotor).
+  // One control step with vern7 or dp5 (N = nq + nu: 4, or 6 with the knee rotor).
   template <int N>
   void stepOwn(double dt) {
     SimTK::State& s = leg->state;
@@ -420,7 +423,11 @@ struct SimbodyPlant::Impl {
     LegSystem& L = *leg;
     auto f = [&L](const double* yy, double* d) { L.derivative<N>(yy, d); };
     // 4096 substeps of 5 µs: beyond that the motion is not worth following.
-    if (!verner7::integrate<N>(f, y, dt, tolerance, &substeps, 1, 4096, &evaluations)) {
+    const bool ok = dp5 ? dormand_prince::integrate<N>(f, y, dt, tolerance, &substeps, 1, 4096,
+                                                       &evaluations)
+                        : verner7::integrate<N>(f, y, dt, tolerance, &substeps, 1, 4096,
+                                                &evaluations);
+    if (!ok) {
       for (int i = 0; i < N / 2; ++i) s.updQ()[i] = y[i];  // back to the step's start
       for (int i = 0; i < N / 2; ++i) s.updU()[i] = y[N / 2 + i];
       throw SimulationError("simbody plant: integrator could not meet accuracy " +

@@ -125,6 +125,7 @@ BENCHMARK_CAPTURE(BM_AnalyticStep, rk4_1ms, std::string("rkm"), 0.001)->Unit(ben
 BENCHMARK_CAPTURE(BM_AnalyticStep, rk4_2ms_today, std::string("rkm"), 0.002)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_AnalyticStep, rk4_4ms, std::string("rkm"), 0.004)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_AnalyticStep, vern7_1e-5, std::string("vern7"), 0.02)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_AnalyticStep, dp5_1e-5, std::string("dp5"), 0.02)->Unit(benchmark::kMicrosecond);
 
 void BM_SimbodyStep(benchmark::State& st, std::string integrator, double accuracy, double fixed) {
   SimbodyPlant p(paper(), options(integrator, accuracy, 0.02, fixed));
@@ -134,6 +135,8 @@ BENCHMARK_CAPTURE(BM_SimbodyStep, rkm_1e-6, std::string("rkm"), 1e-6, 0.0)->Unit
 BENCHMARK_CAPTURE(BM_SimbodyStep, rkm_1e-5_today, std::string("rkm"), 1e-5, 0.0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_SimbodyStep, rkm_fixed_10ms, std::string("rkm"), 0.5, 0.01)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_SimbodyStep, vern7_1e-5, std::string("vern7"), 1e-5, 0.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SimbodyStep, dp5_1e-5, std::string("dp5"), 1e-5, 0.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SimbodyStep, dp5_1e-6, std::string("dp5"), 1e-6, 0.0)->Unit(benchmark::kMicrosecond);
 
 // One control step under the default policy (8.5 kg, 10 s episodes from the
 // evaluation's random starts): the step `evaluate` pays.
@@ -151,7 +154,7 @@ void BM_PolicyStep(benchmark::State& st, std::string kind, std::string integrato
     p->step(ctl->act({p->time(), p->state(), 8.5}), 0.02);
     benchmark::DoNotOptimize(p->state());
   }
-  if (sp && integrator == "vern7") st.counters["evals_per_step"] = double(sp->evaluations() - evals0) / k;
+  if (sp && (integrator == "vern7" || integrator == "dp5")) st.counters["evals_per_step"] = double(sp->evaluations() - evals0) / k;
   double mx, rms;
   policyLocalError(*p, &mx, &rms);
   st.counters["local_err_max"] = mx;
@@ -163,6 +166,10 @@ BENCHMARK_CAPTURE(BM_PolicyStep, simbody_rkm_1e-5_today, std::string("simbody"),
 BENCHMARK_CAPTURE(BM_PolicyStep, simbody_vern7_1e-5, std::string("simbody"), std::string("vern7"), 1e-5, 0.02)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PolicyStep, simbody_vern7_3e-6, std::string("simbody"), std::string("vern7"), 3e-6, 0.02)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PolicyStep, simbody_dp5_1e-5, std::string("simbody"), std::string("dp5"), 1e-5, 0.02)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PolicyStep, simbody_dp5_1e-6, std::string("simbody"), std::string("dp5"), 1e-6, 0.02)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PolicyStep, twin_rk4_2ms_today, std::string("analytic"), std::string("rkm"), 1e-5, 0.002)
     ->Unit(benchmark::kMicrosecond);
@@ -219,6 +226,10 @@ BENCHMARK_CAPTURE(BM_Evaluate200, rkm_1e-5_today, std::string("rkm"), 1e-5)
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(BM_Evaluate200, vern7_1e-5, std::string("vern7"), 1e-5)
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_Evaluate200, dp5_1e-5, std::string("dp5"), 1e-5)
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_Evaluate200, dp5_1e-6, std::string("dp5"), 1e-6)
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(BM_Evaluate200, vern7_1e-10_reference, std::string("vern7"), 1e-10)
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
@@ -244,6 +255,8 @@ void BM_WalkingCycle100(benchmark::State& st, std::string integrator, double acc
 BENCHMARK_CAPTURE(BM_WalkingCycle100, rkm_1e-5_today, std::string("rkm"), 1e-5)
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(BM_WalkingCycle100, vern7_1e-5, std::string("vern7"), 1e-5)
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_WalkingCycle100, dp5_1e-5, std::string("dp5"), 1e-5)
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(BM_WalkingCycle100, vern7_1e-10_reference, std::string("vern7"), 1e-10)
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);

@@ -218,3 +218,40 @@ namespace {
 
 }  // namespace
 }  // namespace biped
+
+namespace biped {
+namespace {
+
+// Both error-controlled integrators of our own, on both plants, follow Simbody's
+// 1e-10 reference through a switching open-loop torque sequence (0.3 s) to well within
+// what their tolerance asks.
+TEST(PlantAgreement, Dp5AndVern7FollowTheReferenceOnBothPlants) {
+  BipedModel m = parseModel(kRich, "rich.yaml");
+  PlantOptions ref;
+  ref.accuracy = 1e-10;
+  for (const std::string integrator : {"vern7", "dp5"}) {
+    for (const std::string kind : {"simbody", "analytic"}) {
+      PlantOptions o;
+      o.integrator = integrator;
+      o.accuracy = 1e-7;
+      o.substep = 0.02;
+      auto p = makePlant(kind, m, o);
+      SimbodyPlant r(m, ref);
+      const State4 x0(0.02, 0.01, 0, 0);
+      p->reset(0, x0);
+      r.reset(0, x0);
+      double worst = 0;
+      for (int k = 0; k < 15; ++k) {
+        const Torque2 tau(3.0 * std::sin(0.7 * k), -1.5 * std::cos(1.3 * k));
+        p->step(tau, 0.02);
+        r.step(tau, 0.02);
+        worst = std::max(worst, (p->state() - r.state()).cwiseAbs().maxCoeff());
+      }
+      EXPECT_NEAR(p->time(), 0.3, 1e-12) << integrator << " " << kind;
+      EXPECT_LT(worst, 1e-6) << integrator << " " << kind;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace biped

@@ -1,7 +1,7 @@
 #pragma once
 // The closed-form twin: the Lagrange equations of biped_dynamics.h, integrated with
-// Verner's 7(6) pair per control step (integrator "vern7", the default) or, as before,
-// classical RK4 at a fixed substep (any other integrator name). Far cheaper than
+// Verner's 7(6) pair per control step (integrator "vern7", the default), Dormand–Prince
+// 5(4) ("dp5"), or, as before, classical RK4 at a fixed substep (any other name). Far cheaper than
 // Simbody, so training runs on it; Simbody stays the reference the two are checked
 // against.
 #include "biped/plant/biped_dynamics.h"
@@ -29,7 +29,8 @@ class AnalyticPlant final : public Plant {
   void updateCoefficients();  // after a trunk-mass change
   BipedModel model_;
   double substep_;
-  bool vern7_ = true;     // else RK4 at substep_
+  bool vern7_ = true;     // else RK4 at substep_ (or dp5_)
+  bool dp5_ = false;      // Dormand–Prince 5(4), error-controlled like vern7
   double tolerance_;      // vern7's error tolerance (PlantOptions::accuracy)
   int substeps_ = 1;      // vern7: substeps per control step, adapted, reset per episode
   dynamics::Inertial<double> inertial_;
