@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "plant/equal_substeps.h"
+
 namespace biped::dormand_prince {
 
 // c_i, a_ij, and b_j − b̂_j for the estimate (b_j is the last row of a: FSAL).
@@ -51,51 +53,36 @@ void step(F&& f, const double* y, const double* k1, double h, double* y1, double
     err[i] = h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i]);
 }
 
-// Integrates y over `dt` in n equal steps, as verner7::integrate does (the same RMS
-// error norm, doubling n and starting over while a step fails, lowering it for the next
-// call when half as many would have passed; error ~ h^5 here), with the 7th evaluation
-// of each step reused as the next step's first. Returns false if n would exceed max_n
-// (y is then left unchanged).
+// The substep of rk::integrate.
+template <int N, class F>
+struct Stepper {
+  F& f;
+  double k0[N], k1[N];  // f at the start of the control step, and of the next substep
+  static constexpr double kHalving = 32.0;
+  int start(const double* y0) {
+    f(y0, k0);  // the same for every try of n
+    return 1;
+  }
+  void restart() {
+    for (int i = 0; i < N; ++i) k1[i] = k0[i];
+  }
+  int step(const double* ys, double h, double* next, double* err) {
+    double k7[N];
+    dormand_prince::step<N>(f, ys, k1, h, next, k7, err);
+    for (int i = 0; i < N; ++i) k1[i] = k7[i];
+    return 6;
+  }
+};
+
+// Integrates y over `dt` in n equal substeps of step(), n chosen by its error estimate
+// (rk::integrate, equal_substeps.h; error ~ h^5), with the 7th evaluation of each
+// substep reused as the next one's first. Returns false if n would exceed max_n (y is
+// then left unchanged).
 template <int N, class F>
 bool integrate(F&& f, double* y, double dt, double tol, int* n, int min_n, int max_n,
                long* evaluations) {
-  double k1[N], y0[N], ys[N], err[N], k0[N];
-  for (int i = 0; i < N; ++i) y0[i] = y[i];
-  f(y0, k0);  // f at the start: the same for every try of n
-  ++*evaluations;
-  if (*n < min_n) *n = min_n;
-  for (;;) {
-    const int steps = *n;
-    const double h = dt / steps;
-    double worst = 0;  // largest error / tolerance over the steps
-    for (int i = 0; i < N; ++i) ys[i] = y0[i];
-    for (int i = 0; i < N; ++i) k1[i] = k0[i];
-    bool ok = true;
-    for (int s = 0; s < steps && ok; ++s) {
-      double next[N], k7[N];
-      step<N>(f, ys, k1, h, next, k7, err);
-      *evaluations += 6;
-      // Hairer's RMS norm: sc_i = tol (1 + max(|y_i|, |y1_i|)), absolute and relative.
-      double sum = 0;
-      for (int i = 0; i < N; ++i) {
-        const double sc = tol * (1.0 + std::max(std::fabs(ys[i]), std::fabs(next[i])));
-        sum += (err[i] / sc) * (err[i] / sc);
-      }
-      const double r = std::sqrt(sum / N);
-      if (!(r <= worst)) worst = r;  // NaN propagates as a failure
-      if (!(worst <= 1.0)) ok = false;
-      for (int i = 0; i < N; ++i) ys[i] = next[i];
-      for (int i = 0; i < N; ++i) k1[i] = k7[i];
-    }
-    if (ok) {
-      for (int i = 0; i < N; ++i) y[i] = ys[i];
-      // Error scales as h^5: half the steps multiply it by 2^5 = 32; keep a margin.
-      if (steps / 2 >= min_n && worst * 32.0 < 0.5) *n = steps / 2;
-      return true;
-    }
-    if (steps * 2 > max_n) return false;
-    *n = steps * 2;
-  }
+  Stepper<N, F> stepper{f, {}, {}};
+  return rk::integrate<N>(stepper, y, dt, tol, n, min_n, max_n, evaluations);
 }
 
 }  // namespace biped::dormand_prince

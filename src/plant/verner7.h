@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "plant/equal_substeps.h"
+
 namespace biped::verner7 {
 
 // c_i, a_ij (only the nonzero ones are used), b_j, and b_j − b̂_j for the estimate.
@@ -78,49 +80,29 @@ void step(F&& f, const double* y, const double* k1, double h, double* y1, double
                   e9 * k9[i] + e10 * k10[i]);
 }
 
-// Integrates y over `dt` in n equal steps of step(), each with its error estimate,
-// choosing n: it starts from max(`n`, min_n) (`n` is the caller's memory), doubles it and starts
-// over while any step's error norm exceeds 1 (the RMS of e_i / (tol (1 + |y_i|))),
-// and afterwards lowers it (not below min_n) for the next call when half as many steps
-// would have passed. Equal steps land exactly on dt. Returns false if n would exceed
-// max_n (y is then left unchanged).
+// The substep of rk::integrate.
+template <int N, class F>
+struct Stepper {
+  F& f;
+  static constexpr double kHalving = 128.0;
+  int start(const double*) { return 0; }
+  void restart() {}
+  int step(const double* ys, double h, double* next, double* err) {
+    double k1[N];
+    f(ys, k1);
+    verner7::step<N>(f, ys, k1, h, next, err);
+    return 10;
+  }
+};
+
+// Integrates y over `dt` in n equal substeps of step(), n chosen by its error estimate
+// (rk::integrate, equal_substeps.h; error ~ h^7). Returns false if n would exceed max_n
+// (y is then left unchanged).
 template <int N, class F>
 bool integrate(F&& f, double* y, double dt, double tol, int* n, int min_n, int max_n,
                long* evaluations) {
-  double k1[N], y0[N], ys[N], err[N];
-  for (int i = 0; i < N; ++i) y0[i] = y[i];
-  if (*n < min_n) *n = min_n;
-  for (;;) {
-    const int steps = *n;
-    const double h = dt / steps;
-    double worst = 0;  // largest error / tolerance over the steps
-    for (int i = 0; i < N; ++i) ys[i] = y0[i];
-    bool ok = true;
-    for (int s = 0; s < steps && ok; ++s) {
-      f(ys, k1);
-      double next[N];
-      step<N>(f, ys, k1, h, next, err);
-      *evaluations += 10;
-      // Hairer's RMS norm: sc_i = tol (1 + max(|y_i|, |y1_i|)), absolute and relative.
-      double sum = 0;
-      for (int i = 0; i < N; ++i) {
-        const double sc = tol * (1.0 + std::max(std::fabs(ys[i]), std::fabs(next[i])));
-        sum += (err[i] / sc) * (err[i] / sc);
-      }
-      const double r = std::sqrt(sum / N);
-      if (!(r <= worst)) worst = r;  // NaN propagates as a failure
-      if (!(worst <= 1.0)) ok = false;
-      for (int i = 0; i < N; ++i) ys[i] = next[i];
-    }
-    if (ok) {
-      for (int i = 0; i < N; ++i) y[i] = ys[i];
-      // Error scales as h^7: half the steps multiply it by 2^7 = 128; keep a margin.
-      if (steps / 2 >= min_n && worst * 128.0 < 0.5) *n = steps / 2;
-      return true;
-    }
-    if (steps * 2 > max_n) return false;
-    *n = steps * 2;
-  }
+  Stepper<N, F> stepper{f};
+  return rk::integrate<N>(stepper, y, dt, tol, n, min_n, max_n, evaluations);
 }
 
 }  // namespace biped::verner7
