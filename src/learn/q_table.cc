@@ -13,6 +13,7 @@
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
 #include "io/yaml_fields.h"
+#include "learn/little_endian.h"
 
 namespace biped::learn {
 
@@ -103,22 +104,10 @@ namespace {
 
 const char kMagic[8] = {'B', 'Q', 'T', 'A', 'B', 'L', 'E', '\n'};
 
-void putU32(std::string& s, uint32_t v) {
-  for (int i = 0; i < 4; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-}
-void putU64(std::string& s, uint64_t v) {
-  for (int i = 0; i < 8; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-}
-uint32_t getU32(const std::string& s, size_t at) {
-  uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(static_cast<unsigned char>(s[at + i])) << (8 * i);
-  return v;
-}
-uint64_t getU64(const std::string& s, size_t at) {
-  uint64_t v = 0;
-  for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(static_cast<unsigned char>(s[at + i])) << (8 * i);
-  return v;
-}
+using le::getU32;
+using le::getU64;
+using le::putU32;
+using le::putU64;
 
 std::string num(double v) { return io::formatDouble(v); }
 

@@ -12,6 +12,7 @@
 
 #include "biped/io/atomic_file.h"
 #include "io/parallel.h"
+#include "learn/little_endian.h"
 #include "learn/training_env.h"
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
@@ -425,17 +426,9 @@ namespace {
 const char kCheckpointMagic[8] = {'B', 'Q', 'C', 'H', 'K', 'P', 'T', '\n'};
 constexpr uint32_t kCheckpointVersion = 2;  // 2: checks carry their amplitude
 
-void putU32(std::string& s, uint32_t v) {
-  for (int i = 0; i < 4; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-}
-void putU64(std::string& s, uint64_t v) {
-  for (int i = 0; i < 8; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-}
-uint64_t getU(const std::string& s, size_t at, int bytes) {
-  uint64_t v = 0;
-  for (int i = 0; i < bytes; ++i) v |= static_cast<uint64_t>(static_cast<unsigned char>(s[at + i])) << (8 * i);
-  return v;
-}
+using le::putU32;
+using le::putU64;
+uint64_t getU(const std::string& s, size_t at, int bytes) { return le::get(s, at, bytes); }
 void putFloats(std::string& s, const std::vector<float>& v) {
   putU64(s, v.size());
   const size_t at = s.size();
