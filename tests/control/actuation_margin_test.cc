@@ -99,5 +99,39 @@ TEST(ClosedLoopRadius, PredictsWhetherTheTwinBehindTheActuatorDecaysOrGrows) {
   EXPECT_GE(unstable, 2);
 }
 
+
+// Why the default policy survives less lag than LQR in the robustness benchmark (its
+// base scenario holds 8.5 kg from t = 1.5 s): its prior is the LQR of each trunk-mass
+// bin (8.25 kg at 8.5 kg), more aggressive there than LQR's one gain designed at the
+// mid mass 6.25 kg, and the linear lag margins on the 8.5 kg plant say where each falls
+// (measured: the policy survives 8 ms and falls at 10 ms, LQR survives 10 ms and falls
+// at 12 ms; docs/learn.md).
+double lagMargin(const LinearModel& lin, const Eigen::Matrix<double, 2, 4>& K, double dt) {
+  double ok = 0;
+  for (int i = 1; i <= 400; ++i) {
+    ActuationParams a;
+    a.lag = i * 1e-4;
+    if (closedLoopRadius(lin, K, dt, a) >= 1.0) break;
+    ok = a.lag;
+  }
+  return ok;
+}
+
+TEST(ClosedLoopRadius, AGainDesignedAtTheHeavyMassHasLessLagMarginThanTheMidMassGain) {
+  BipedModel m = paperModel();
+  m.trunk.mass = 8.5;
+  m.ankle.coulomb = m.knee.coulomb = 0.0;
+  AnalyticPlant p(m);
+  p.reset(0.0, State4::Zero());
+  const LinearModel lin = linearize(p);
+  const double dt = 0.02;
+  const double heavy = lagMargin(lin, LqrController::design(m, 8.25, dt).gain(), dt);
+  const double mid = lagMargin(lin, LqrController::design(m, 6.25, dt).gain(), dt);
+  EXPECT_GT(heavy, 0.008);  // 8.7 ms
+  EXPECT_LT(heavy, 0.010);
+  EXPECT_GT(mid, 0.010);  // 11.2 ms
+  EXPECT_LT(mid, 0.012);
+}
+
 }  // namespace
 }  // namespace biped
