@@ -193,6 +193,10 @@ void kernelIntegral(const KernelPieces& K, const TorqueSignal& sig, double t0, d
   }
   const double shift = t0 - d;  // absolute signal time = s + shift
   size_t j = sig.segment(K.a.front() + shift);  // knot index of the current sub-piece
+  // Before the first knot the signal is flat up to that knot. Once a piece has ended on
+  // it, it stays behind: lo = knot0 − shift, and lo + shift can round below knot0 again,
+  // which re-took the same empty piece for ever (uneven_study.sh 20 0.01, seed 5 (a)).
+  bool before = K.a.front() + shift < sig.knot[0];
   for (size_t p = 0; p < np; ++p) {
     const double a = K.a[p], b = K.a[p + 1];
     if (!(b > a)) continue;
@@ -202,8 +206,7 @@ void kernelIntegral(const KernelPieces& K, const TorqueSignal& sig, double t0, d
     while (true) {
       // Next knot strictly inside (lo, b] in local time.
       while (j + 1 < sig.knot.size() && sig.knot[j + 1] - shift <= lo) ++j;
-      // Before the first knot the signal is flat up to that knot.
-      const bool before = lo + shift < sig.knot[0];
+      before = before && lo + shift < sig.knot[0];
       const size_t nx = before ? 0 : j + 1;
       const bool has_next = nx < sig.knot.size() && sig.knot[nx] - shift < b;
       const double hi = has_next ? sig.knot[nx] - shift : b;
@@ -223,7 +226,8 @@ void kernelIntegral(const KernelPieces& K, const TorqueSignal& sig, double t0, d
       }
       if (!has_next) break;
       lo = hi;
-      if (!before) ++j;
+      if (before) before = false;  // the piece ended on the first knot (j stays 0)
+      else ++j;
     }
   }
   *value = F;

@@ -4,7 +4,10 @@
 // the logs these model (a logger clock, jitter, quantization, delayed actuation).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
 
 #include "biped/identify/differentiator.h"
 #include "biped/identify/recorder.h"
@@ -155,6 +158,55 @@ TEST(KernelIntegral, ShiftedSignalAndItsDelayDerivativeAreExact) {
       }
     }
   }
+}
+
+// A delayed signal read before its first knot (a row near the log's start with the
+// delay reaching back past the controller's first instant): the piece up to the first
+// knot ends at lo = knot0 − shift, and lo + shift can round below knot0 again. Found on
+// `uneven_study.sh 20 0.01` seed 5 (a), where equation error's first iteration never
+// ended: the loop took the same empty piece for ever. Run in a child with an alarm, so
+// a regression fails (SIGALRM) instead of hanging the suite; the value must also equal
+// the brute-force integral.
+TEST(KernelIntegral, ADelayReachingBeforeTheFirstKnotEnds) {
+  std::vector<double> t;
+  Rng rng(5);
+  for (double x = 0; x < 0.3; x += 0.004 + 0.002 * rng.uniform()) t.push_back(x);
+  TorqueSignal g;  // held, first knot before the first row (as heldSampledSignal builds it)
+  for (double x = -0.0013; x < 0.3; x += 0.005) {
+    g.knot.push_back(x);
+    g.value.push_back(std::sin(20 * x) + 0.2 * rng.normal());
+  }
+  size_t i = 0;
+  while (t[i] < 0.052) ++i;  // the first rows whose window lies inside the log
+  const LocalWeights lw = localPolynomialWeights(t, i, 0.05, 4);
+  const KernelPieces K = kernelPieces(t, i, lw, 2);
+  // The first delay on a fine sweep (10 ms and up) whose crossing of the first knot rounds
+  // back below it.
+  double d = 0.0;
+  for (int k = 0; k < 200000 && d == 0.0; ++k) {
+    const double dk = 0.01 + 1.234567e-9 * k;
+    const double shift = t[i] - dk, lo = g.knot[0] - shift;
+    if (lo > K.a.front() && lo < K.a.back() && lo + shift < g.knot[0]) d = dk;
+  }
+  ASSERT_GT(d, 0.0) << "no delay in the sweep rounds back";
+  double brute = 0;
+  for (size_t p = 0; p + 1 < K.a.size(); ++p) {
+    const int n = std::max(1, static_cast<int>((K.a[p + 1] - K.a[p]) / 1e-6));
+    const double h = (K.a[p + 1] - K.a[p]) / n;
+    for (int q = 0; q < n; ++q) {
+      const double sl = K.a[p] + (q + 0.5) * h;
+      const double k = K.ka[p] + (K.kb[p] - K.ka[p]) * (sl - K.a[p]) / (K.a[p + 1] - K.a[p]);
+      brute += h * k * g.at(t[i] + sl - d);
+    }
+  }
+  const auto run = [&] {
+    alarm(10);
+    double v = 0;
+    double dv = 0;
+    kernelIntegral(K, g, t[i], d, &v, &dv);
+    std::exit(std::fabs(v - brute) <= 1e-3 * (1 + std::fabs(v)) ? 0 : 1);
+  };
+  EXPECT_EXIT(run(), ::testing::ExitedWithCode(0), "");
 }
 
 RecordOptions uneven(uint64_t seed) {
