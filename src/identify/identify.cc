@@ -15,6 +15,27 @@ std::string g(double v, int prec = 6) {
   return buf;
 }
 
+// The warning of a fit Ceres did not see converge. Output error that stopped at its
+// iteration cap says how far the values still moved over its last iterations, in
+// standard errors: a creep of a few thousandths of an interval is not a fit to distrust,
+// a move of a sizeable fraction is.
+std::string notConverged(const FitResult& f) {
+  std::string w = f.method + " error fit did not converge (see the Ceres summary)";
+  if (f.creep_iterations <= 0 || f.creep_values.size() != f.uncertainty.params.size()) return w;
+  double worst = -1;
+  std::string at;
+  for (size_t i = 0; i < f.creep_values.size(); ++i) {
+    const ParameterEstimate& e = f.uncertainty.params[i];
+    if (!e.identifiable || !(e.std_error > 0)) continue;
+    const double r = std::fabs(f.creep_values[i]) / e.std_error;
+    if (r > worst) worst = r, at = e.path;
+  }
+  if (worst < 0) return w;
+  return w + ": it stopped at its iteration cap; over its last " + std::to_string(f.creep_iterations) +
+         " iterations the cost fell by " + g(-f.creep_cost, 3) + " and the values moved by at most " +
+         g(worst, 2) + " standard errors (" + at + ")";
+}
+
 std::string logNote(const PreparedLog& L) {
   const auto& s = L.smooth;
   std::string n = L.log.source + ": " + std::to_string(L.log.size()) + " rows, " +
@@ -182,7 +203,7 @@ IdentifyResult identify(const BipedModel& model, const std::vector<PreparedLog>&
   }
   for (const auto& w : f.uncertainty.warnings) r.warnings.push_back(w);
   for (const auto& x : fixed) r.warnings.push_back(x.path + " " + x.note);
-  if (!f.converged) r.warnings.push_back(f.method + " error fit did not converge (see the Ceres summary)");
+  if (!f.converged) r.warnings.push_back(notConverged(f));
 
   // Validation: residuals of the motion simulated with the fitted model.
   if (o.validate_model) {

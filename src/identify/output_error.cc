@@ -159,6 +159,36 @@ class Progress final : public ceres::IterationCallback {
   std::function<void(int, double)> f_;
 };
 
+// The joint parameters and the cost after every iteration of a solve (Ceres writes the
+// state back each iteration: Solver::Options::update_state_every_iteration).
+class Trail final : public ceres::IterationCallback {
+ public:
+  explicit Trail(const std::vector<double>* x) : x_(x) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    values_.push_back(*x_);
+    costs_.push_back(s.cost);
+    return ceres::SOLVER_CONTINUE;
+  }
+  void clear() {
+    values_.clear();
+    costs_.clear();
+  }
+  // Moves of the values and the cost over the last `n` iterations (fewer if not there).
+  int creep(int n, std::vector<double>* dv, double* dcost) const {
+    if (values_.size() < 2) return 0;
+    const size_t last = values_.size() - 1, from = last >= static_cast<size_t>(n) ? last - n : 0;
+    dv->assign(values_[last].size(), 0.0);
+    for (size_t i = 0; i < dv->size(); ++i) (*dv)[i] = values_[last][i] - values_[from][i];
+    *dcost = costs_[last] - costs_[from];
+    return static_cast<int>(last - from);
+  }
+
+ private:
+  const std::vector<double>* x_;
+  std::vector<std::vector<double>> values_;
+  std::vector<double> costs_;
+};
+
 struct SegmentResidual {
   const Segment* seg;
   const BipedModel* model;
@@ -469,6 +499,9 @@ FitResult fitOutputError(const BipedModel& model, const ParameterSet& ps,
   so.minimizer_progress_to_stdout = o.verbose;
   Progress progress(o.progress);
   if (o.progress) so.callbacks.push_back(&progress);
+  Trail trail(&x);
+  so.update_state_every_iteration = true;  // for the trail; the iterates are the same
+  so.callbacks.push_back(&trail);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   res.summary = "== output error (multiple shooting, " + std::to_string(segs.size()) +
@@ -499,6 +532,7 @@ FitResult fitOutputError(const BipedModel& model, const ParameterSet& ps,
       for (int c = 0; c < seg.channels; ++c)
         if (!err[li][c].empty()) seg.inv_sigma[c] = 1.0 / std::max(1.4826 * median(err[li][c]), 1e-12);
     }
+    trail.clear();  // the last solve's trail is the one reported
     ceres::Solve(so, &problem, &summary);
     res.summary += "== output error, re-weighted by its own residuals (pass " + std::to_string(pass + 1) +
                    ") ==\n" + summary.FullReport() + "\n";
@@ -512,6 +546,7 @@ FitResult fitOutputError(const BipedModel& model, const ParameterSet& ps,
         break;
       }
   res.converged = summary.termination_type == ceres::CONVERGENCE;
+  if (!res.converged) res.creep_iterations = trail.creep(10, &res.creep_values, &res.creep_cost);
   res.values = x;
   res.residuals = active;
   res.cost = summary.final_cost;

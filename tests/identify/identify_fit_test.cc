@@ -188,5 +188,31 @@ TEST(IdentifyFlags, RejectsUnknownFitPaths) {
   EXPECT_EQ(ParameterSet::parse("ankle.damping, knee.coulomb").size(), 2u);
 }
 
+
+TEST(IdentifyFlags, AnOutputErrorStoppedAtItsCapSaysHowFarTheValuesStillMoved) {
+  // Output error cut off after 3 iterations from the prior: the warning gives the move of
+  // the last iterations in standard errors, from the trail of the solve, and the fit is
+  // not called converged.
+  const BipedModel truth = paper(kTruth), prior = paper();
+  RecordOptions o = mustShowRecording(3);
+  o.duration_s = 6;
+  const RecordResult rec = record(truth, o);
+  IdentifyOptions io;
+  io.fit = "ankle.stiffness,ankle.damping,knee.damping";
+  io.method = "output";
+  io.validate_model = false;
+  io.output.max_iterations = 3;
+  const IdentifyResult r = identify(prior, {asLog(rec.measured, prior, true)}, io);
+  const FitResult& f = r.final();
+  ASSERT_FALSE(f.converged);
+  ASSERT_GT(f.creep_iterations, 0);
+  ASSERT_EQ(f.creep_values.size(), 3u);
+  bool said = false;
+  for (const auto& w : r.warnings)
+    said = said || (w.find("did not converge") != std::string::npos &&
+                    w.find("standard errors") != std::string::npos);
+  EXPECT_TRUE(said);
+}
+
 }  // namespace
 }  // namespace biped::identify

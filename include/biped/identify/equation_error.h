@@ -49,6 +49,12 @@ struct FitResult {
   // parameters, and per log both joints' torque signals with them in place.
   size_t free_commands = 0;
   std::vector<std::vector<TorqueSignal>> signals;
+  // Output error stopped at its iteration cap (not converged): how far each parameter
+  // (ParameterSet order) and the cost moved over its last `creep_iterations` iterations,
+  // so the caller can say whether the values were still moving by a visible amount.
+  int creep_iterations = 0;
+  std::vector<double> creep_values;
+  double creep_cost = 0.0;
 };
 
 FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
