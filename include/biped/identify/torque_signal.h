@@ -41,7 +41,6 @@ struct HeldCommandClock {
   double period_s = 0.0;     // 1 / controller rate
   double phase_s = 0.0;      // the controller's instants are phase + k · period
   size_t switches_unexplained = 0;  // rows where the column changed without an instant between
-  size_t commands_unseen = 0;       // controller instants no row saw (interpolated)
 };
 
 // zoh (held from each row) or sample (linear between rows).
