@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
@@ -38,11 +39,22 @@ TEST(ParallelFor, StateIsPerThread) {
 }
 
 TEST(ParallelFor, FirstErrorIsRethrownAndStopsTheRest) {
+  // Not a race against the clock: no index after 10 runs before index 10 has thrown,
+  // and each one after it takes a millisecond, so the other worker could only finish
+  // the remaining 99 989 if the stop never came (about 100 s).
   std::atomic<long> done{0};
+  std::atomic<bool> thrown{false};
   EXPECT_THROW(parallelFor(
                    100000, 2, [] { return 0; },
                    [&](long i, int&) {
-                     if (i == 10) throw std::runtime_error("index 10");
+                     if (i == 10) {
+                       thrown = true;
+                       throw std::runtime_error("index 10");
+                     }
+                     if (i > 10) {
+                       while (!thrown) std::this_thread::yield();
+                       std::this_thread::sleep_for(std::chrono::milliseconds(1));
+                     }
                      ++done;
                    }),
                std::runtime_error);
