@@ -12,15 +12,15 @@ trunk:                 # link 2, knee to the body mass
   com: 0.2        # m from the lower joint
   inertia: 0    # kg m^2 about the centre of mass
 ankle:                 # joint 1, angle theta1
-  stiffness: 2.4950300041872833   # N m/rad
-  damping: 0.1493181159925592     # N m s/rad
+  stiffness: 2.495023603169683   # N m/rad
+  damping: 0.1493183054598085     # N m s/rad
   coulomb: 0     # N m
   coulomb_velocity: 0.01  # rad/s, tanh smoothing
   armature: 0    # kg m^2
   torque_limit: 10  # N m, 0 = unactuated
 knee:                 # joint 2, relative angle theta2 - theta1
   stiffness: 0   # N m/rad
-  damping: 0.02993440100613696     # N m s/rad
+  damping: 0.02993462187989965     # N m s/rad
   coulomb: 0     # N m
   coulomb_velocity: 0.01  # rad/s, tanh smoothing
   armature: 0    # kg m^2

@@ -12,15 +12,15 @@ trunk:                 # link 2, knee to the body mass
   com: 0.2        # m from the lower joint
   inertia: 0    # kg m^2 about the centre of mass
 ankle:                 # joint 1, angle theta1
-  stiffness: 2.4967833370213324   # N m/rad
-  damping: 0.14972865708650268     # N m s/rad
+  stiffness: 2.496786690592577   # N m/rad
+  damping: 0.14972864732722346     # N m s/rad
   coulomb: 0     # N m
   coulomb_velocity: 0.01  # rad/s, tanh smoothing
   armature: 0    # kg m^2
   torque_limit: 10  # N m, 0 = unactuated
 knee:                 # joint 2, relative angle theta2 - theta1
   stiffness: 0   # N m/rad
-  damping: 0.02985468386128168     # N m s/rad
+  damping: 0.029854763737471663     # N m s/rad
   coulomb: 0     # N m
   coulomb_velocity: 0.01  # rad/s, tanh smoothing
   armature: 0    # kg m^2
