@@ -41,12 +41,14 @@ fuzz: deps
 test-slurm: build
 	@bash scripts/test-slurm.sh
 
-# The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer.
+# The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer (but FuzzSmoke,
+# its own clang build, and InstallExamples, which links a consumer against the installed,
+# instrumented libraries without the sanitizer runtime).
 test-sanitize: deps
 	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBIPED_SANITIZE=ON >/dev/null
 	@cmake --build build-asan -j$(JOBS)
 	@cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --output-on-failure -j$(JOBS) --timeout 1800 -E FuzzSmoke
+	  ctest --output-on-failure -j$(JOBS) --timeout 1800 -E 'FuzzSmoke|InstallExamples'
 
 clean:
 	rm -rf $(BUILD)
