@@ -45,7 +45,7 @@ void addPlantOptions(CLI::App* cmd, PlantArgs& args, const std::string& default_
                   "vern7 (Verner 7(6)) or dp5 (Dormand-Prince 5(4)), error-controlled, both "
                   "plants; or, as before them, Simbody's rkm, rkf, rk3, rk2 (the twin then uses "
                   "RK4 at --substep)")
-      ->check(CLI::IsMember({"vern7", "dp5", "rkm", "rkf", "rk3", "rk2"}))
+      ->check(CLI::IsMember(PlantOptions::integrators()))
       ->capture_default_str();
   cmd->add_option("--accuracy", args.options.accuracy, "Integrator error tolerance (vern7 and Simbody's)")
       ->check(CLI::Range(1e-14, 0.5))

@@ -230,7 +230,7 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
     FieldReader p = r.child("plant_options", true);
     c.plant_options.substep = p.positive("substep", base.plant_options.substep);
     c.plant_options.integrator =
-        p.choice("integrator", {"vern7", "dp5", "rkm", "rkf", "rk3", "rk2"}, base.plant_options.integrator);
+        p.choice("integrator", PlantOptions::integrators(), base.plant_options.integrator);
     c.plant_options.accuracy = p.positive("accuracy", base.plant_options.accuracy);
     c.plant_options.fixed_step = p.number("fixed_step", base.plant_options.fixed_step, 0.0);
     p.finish();

@@ -428,7 +428,6 @@ constexpr uint32_t kCheckpointVersion = 2;  // 2: checks carry their amplitude
 
 using le::putU32;
 using le::putU64;
-uint64_t getU(const std::string& s, size_t at, int bytes) { return le::get(s, at, bytes); }
 void putFloats(std::string& s, const std::vector<float>& v) {
   putU64(s, v.size());
   const size_t at = s.size();
@@ -479,10 +478,10 @@ void Trainer::restore(const std::string& s, const std::string& source) {
   auto fail = [&](const std::string& what) { throw InputError(source + ": " + what); };
   if (s.size() < 24 || std::memcmp(s.data(), kCheckpointMagic, 8) != 0)
     fail("not a biped training checkpoint");
-  if (getU(s, 8, 4) != kCheckpointVersion) fail("checkpoint format version not readable by this build");
-  if (getU(s, s.size() - 8, 8) != fnv1a64(s.data(), s.size() - 8))
+  if (le::get(s, 8, 4) != kCheckpointVersion) fail("checkpoint format version not readable by this build");
+  if (le::get(s, s.size() - 8, 8) != fnv1a64(s.data(), s.size() - 8))
     fail("corrupt checkpoint (checksum mismatch); delete it to start over");
-  const size_t hlen = getU(s, 12, 4);
+  const size_t hlen = le::get(s, 12, 4);
   if (16 + hlen + 8 > s.size()) fail("truncated checkpoint");
   YAML::Node root = io::parseYaml(s.substr(16, hlen), source);
   if (root["model_hash"].as<std::string>() != model_hash_)
@@ -495,7 +494,7 @@ void Trainer::restore(const std::string& s, const std::string& source) {
   size_t at = 16 + hlen;
   auto floats = [&](std::vector<float>& v) {
     if (at + 8 > s.size() - 8) fail("truncated checkpoint");
-    const size_t n = getU(s, at, 8);
+    const size_t n = le::get(s, at, 8);
     at += 8;
     if (at + 4 * n > s.size() - 8) fail("truncated checkpoint");
     v.resize(n);

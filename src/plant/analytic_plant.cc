@@ -14,14 +14,14 @@ namespace biped {
 AnalyticPlant::AnalyticPlant(const BipedModel& model, const PlantOptions& options)
     : model_(model),
       substep_(options.substep),
-      vern7_(options.integrator == "vern7" || options.integrator == "dp5"),
+      own_(options.integrator == "vern7" || options.integrator == "dp5"),
       dp5_(options.integrator == "dp5"),
       tolerance_(options.accuracy) {
   // ceil(dt / substep) below needs a finite, positive substep (0 would be undefined).
   if (!(substep_ > 0) || !std::isfinite(substep_))
     throw InputError("analytic plant: substep must be a positive number of seconds, got " +
                      io::formatDouble(substep_));
-  if (vern7_ && (!(tolerance_ > 0) || !std::isfinite(tolerance_)))
+  if (own_ && (!(tolerance_ > 0) || !std::isfinite(tolerance_)))
     throw InputError("analytic plant: accuracy must be a positive number, got " +
                      io::formatDouble(tolerance_));
   schedule_ = MassSchedule::fromModel(model_);
@@ -96,7 +96,7 @@ Torque2 AnalyticPlant::step(const Torque2& tau_in, double dt) {
     updateCoefficients();
   }
   State4 x = x_;
-  if (vern7_) {
+  if (own_) {
     auto deriv = [this, &tau](const double* y, double* d) {
       const State4 r = f(State4(y[0], y[1], y[2], y[3]), tau);
       for (int i = 0; i < 4; ++i) d[i] = r[i];

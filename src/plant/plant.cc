@@ -20,12 +20,22 @@ void PlantOptions::validate(const std::string& source) const {
   auto fail = [&](const std::string& key, const std::string& what) {
     throw InputError(source + ": " + key + ": " + what);
   };
-  if (integrator != "vern7" && integrator != "dp5" && integrator != "rkm" && integrator != "rkf" && integrator != "rk3" && integrator != "rk2")
-    fail("integrator", "'" + integrator + "' (expected vern7, dp5, rkm, rkf, rk3 or rk2)");
+  const auto& names = integrators();
+  if (std::find(names.begin(), names.end(), integrator) == names.end()) {
+    std::string list;
+    for (size_t i = 0; i < names.size(); ++i)
+      list += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+    fail("integrator", "'" + integrator + "' (expected " + list + ")");
+  }
   // Simbody's integrators assert on an accuracy >= 1.
   if (!(accuracy >= 1e-14 && accuracy <= 0.5)) fail("accuracy", "must be in [1e-14, 0.5]");
   if (!(fixed_step >= 0) || !std::isfinite(fixed_step)) fail("fixed_step", "must be >= 0 s");
   if (!(substep > 0) || !std::isfinite(substep)) fail("substep", "must be > 0 s");
+}
+
+const std::vector<std::string>& PlantOptions::integrators() {
+  static const std::vector<std::string> names = {"vern7", "dp5", "rkm", "rkf", "rk3", "rk2"};
+  return names;
 }
 
 std::unique_ptr<Plant> makePlant(const std::string& kind, const BipedModel& model,

@@ -29,8 +29,8 @@ class AnalyticPlant final : public Plant {
   void updateCoefficients();  // after a trunk-mass change
   BipedModel model_;
   double substep_;
-  bool vern7_ = true;     // else RK4 at substep_ (or dp5_)
-  bool dp5_ = false;      // Dormand–Prince 5(4), error-controlled like vern7
+  bool own_ = true;       // an error-controlled pair of ours (vern7 or dp5), else RK4 at substep_
+  bool dp5_ = false;      // that pair is Dormand–Prince 5(4), not Verner 7(6)
   double tolerance_;      // vern7's error tolerance (PlantOptions::accuracy)
   int substeps_ = 1;      // vern7: substeps per control step, adapted, reset per episode
   dynamics::Inertial<double> inertial_;

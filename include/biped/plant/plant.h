@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "biped/model/biped_model.h"
 #include "biped/model/mass_schedule.h"
@@ -36,6 +37,8 @@ struct PlantOptions {
   double substep = 0.02;
   // Throws InputError naming the option out of range.
   void validate(const std::string& source = "plant options") const;
+  // Every accepted `integrator` name (what validate, the CLI and the config readers take).
+  static const std::vector<std::string>& integrators();
 };
 
 class Plant {
