@@ -116,6 +116,21 @@ TEST(HeldSampled, AFastNoiselessCommandKeepsTheLineThroughItsNeighbours) {
   EXPECT_GT(unseen, 20u);
 }
 
+// ∫ K(s) g(t0 + s − d) ds by brute force: the midpoint rule on a 1 µs grid.
+double bruteKernelIntegral(const KernelPieces& K, const TorqueSignal& g, double t0, double d) {
+  double s = 0;
+  for (size_t p = 0; p + 1 < K.a.size(); ++p) {
+    const int n = std::max(1, static_cast<int>((K.a[p + 1] - K.a[p]) / 1e-6));
+    const double h = (K.a[p + 1] - K.a[p]) / n;
+    for (int q = 0; q < n; ++q) {
+      const double sl = K.a[p] + (q + 0.5) * h;
+      const double k = K.ka[p] + (K.kb[p] - K.ka[p]) * (sl - K.a[p]) / (K.a[p + 1] - K.a[p]);
+      s += h * k * g.at(t0 + sl - d);
+    }
+  }
+  return s;
+}
+
 TEST(KernelIntegral, ShiftedSignalAndItsDelayDerivativeAreExact) {
   // A kernel on uneven rows, a held and a linear signal with knots between the rows.
   std::vector<double> t;
@@ -132,20 +147,7 @@ TEST(KernelIntegral, ShiftedSignalAndItsDelayDerivativeAreExact) {
         g.knot.push_back(x);
         g.value.push_back(std::sin(20 * x) + 0.2 * rng.normal());
       }
-      // Brute force: midpoint rule on a 1 µs grid.
-      auto brute = [&](double d) {
-        double s = 0;
-        for (size_t p = 0; p + 1 < K.a.size(); ++p) {
-          const int n = std::max(1, static_cast<int>((K.a[p + 1] - K.a[p]) / 1e-6));
-          const double h = (K.a[p + 1] - K.a[p]) / n;
-          for (int q = 0; q < n; ++q) {
-            const double sl = K.a[p] + (q + 0.5) * h;
-            const double k = K.ka[p] + (K.kb[p] - K.ka[p]) * (sl - K.a[p]) / (K.a[p + 1] - K.a[p]);
-            s += h * k * g.at(t[i] + sl - d);
-          }
-        }
-        return s;
-      };
+      auto brute = [&](double d) { return bruteKernelIntegral(K, g, t[i], d); };
       for (double d : {0.0, 0.0031, -0.0072}) {
         double v = 0, dv = 0;
         kernelIntegral(K, g, t[i], d, &v, &dv);
@@ -189,16 +191,7 @@ TEST(KernelIntegral, ADelayReachingBeforeTheFirstKnotEnds) {
     if (lo > K.a.front() && lo < K.a.back() && lo + shift < g.knot[0]) d = dk;
   }
   ASSERT_GT(d, 0.0) << "no delay in the sweep rounds back";
-  double brute = 0;
-  for (size_t p = 0; p + 1 < K.a.size(); ++p) {
-    const int n = std::max(1, static_cast<int>((K.a[p + 1] - K.a[p]) / 1e-6));
-    const double h = (K.a[p + 1] - K.a[p]) / n;
-    for (int q = 0; q < n; ++q) {
-      const double sl = K.a[p] + (q + 0.5) * h;
-      const double k = K.ka[p] + (K.kb[p] - K.ka[p]) * (sl - K.a[p]) / (K.a[p + 1] - K.a[p]);
-      brute += h * k * g.at(t[i] + sl - d);
-    }
-  }
+  const double brute = bruteKernelIntegral(K, g, t[i], d);
   const auto run = [&] {
     alarm(10);
     double v = 0;

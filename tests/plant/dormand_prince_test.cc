@@ -1,37 +1,25 @@
 // Dormand–Prince 5(4) as transcribed: the solution converges at order 5, the error
 // estimate at order 4 (local errors h^6 and h^5), on the smooth nonlinear test equation
-// of verner7_test.cc; the last stage is f at the new point (FSAL); and integrate() lands
+// of rk_test_equation.h; the last stage is f at the new point (FSAL); and integrate() lands
 // on dt, keeps its tolerance, adapts the substeps and costs 1 + 6 n evaluations.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "plant/dormand_prince.h"
+#include "rk_test_equation.h"
 
 namespace biped {
 namespace {
 
-// y = (sin t, cos t, e^{-t}, 0.5 / (1 - 0.5 t)).
-void f(const double* y, double* d) {
-  d[0] = y[1];
-  d[1] = -y[0];
-  d[2] = -y[2];
-  d[3] = y[3] * y[3];
-}
+using rk_test::f;
 
 double localError(double h, double* est) {
-  const double y0[4] = {0.0, 1.0, 1.0, 0.5};
+  const double* y0 = rk_test::kY0;
   double k1[4], y1[4], k7[4], err[4];
   f(y0, k1);
   dormand_prince::step<4>(f, y0, k1, h, y1, k7, err);
-  const double exact[4] = {std::sin(h), std::cos(h), std::exp(-h), 0.5 / (1 - 0.5 * h)};
-  double e = 0, es = 0;
-  for (int i = 0; i < 4; ++i) {
-    e = std::max(e, std::fabs(y1[i] - exact[i]));
-    es = std::max(es, std::fabs(err[i]));
-  }
-  *est = es;
-  return e;
+  return rk_test::stepError(h, y1, err, est);
 }
 
 TEST(DormandPrince, OrderOfTheSolutionAndOfTheEstimate) {

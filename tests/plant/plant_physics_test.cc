@@ -38,6 +38,23 @@ double energyDrift(Plant& p, const State4& x0, double duration) {
   return worst / std::fabs(e0);
 }
 
+// Both plants from (0.02, 0.01, 0, 0) through the same switching open-loop torques for
+// 15 control steps of 20 ms (0.3 s): the largest difference of the first `rows` state
+// components (2: the angles; 4: angles and rates).
+double openLoopWorst(Plant& a, Plant& b, int rows) {
+  const State4 x0(0.02, 0.01, 0, 0);
+  a.reset(0, x0);
+  b.reset(0, x0);
+  double worst = 0;
+  for (int k = 0; k < 15; ++k) {
+    const Torque2 tau(3.0 * std::sin(0.7 * k), -1.5 * std::cos(1.3 * k));
+    a.step(tau, 0.02);
+    b.step(tau, 0.02);
+    worst = std::max(worst, (a.state() - b.state()).head(rows).cwiseAbs().maxCoeff());
+  }
+  return worst;
+}
+
 TEST(PlantEnergy, ConservedUnforcedUndampedOver10s) {
   // Springs stay on (conservative); every dissipative term off.
   const std::vector<std::string> lossless = {"ankle.damping=0", "knee.damping=0",
@@ -88,16 +105,7 @@ TEST(PlantAgreement, OpenLoopTorqueSequenceFor0p3s) {
   ref.accuracy = 1e-10;
   AnalyticPlant a(m, twin);
   SimbodyPlant s(m, ref);
-  const State4 x0(0.02, 0.01, 0, 0);
-  a.reset(0, x0);
-  s.reset(0, x0);
-  double worst = 0;
-  for (int k = 0; k < 15; ++k) {
-    const Torque2 tau(3.0 * std::sin(0.7 * k), -1.5 * std::cos(1.3 * k));
-    a.step(tau, 0.02);
-    s.step(tau, 0.02);
-    worst = std::max(worst, (a.state().head<2>() - s.state().head<2>()).cwiseAbs().maxCoeff());
-  }
+  const double worst = openLoopWorst(a, s, 2);
   EXPECT_NEAR(s.time(), 0.3, 1e-12);  // lands exactly on the control times
   EXPECT_LT(worst, 1e-6);
 }
@@ -216,12 +224,6 @@ TEST(PlantAgreement, TwinFastPathMatchesTheTemplatedEquations) {
 namespace biped {
 namespace {
 
-}  // namespace
-}  // namespace biped
-
-namespace biped {
-namespace {
-
 // Both error-controlled integrators of our own, on both plants, follow Simbody's
 // 1e-10 reference through a switching open-loop torque sequence (0.3 s) to well within
 // what their tolerance asks.
@@ -237,16 +239,7 @@ TEST(PlantAgreement, Dp5AndVern7FollowTheReferenceOnBothPlants) {
       o.substep = 0.02;
       auto p = makePlant(kind, m, o);
       SimbodyPlant r(m, ref);
-      const State4 x0(0.02, 0.01, 0, 0);
-      p->reset(0, x0);
-      r.reset(0, x0);
-      double worst = 0;
-      for (int k = 0; k < 15; ++k) {
-        const Torque2 tau(3.0 * std::sin(0.7 * k), -1.5 * std::cos(1.3 * k));
-        p->step(tau, 0.02);
-        r.step(tau, 0.02);
-        worst = std::max(worst, (p->state() - r.state()).cwiseAbs().maxCoeff());
-      }
+      const double worst = openLoopWorst(*p, r, 4);
       EXPECT_NEAR(p->time(), 0.3, 1e-12) << integrator << " " << kind;
       EXPECT_LT(worst, 1e-6) << integrator << " " << kind;
     }

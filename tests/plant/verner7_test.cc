@@ -6,32 +6,19 @@
 #include <cmath>
 
 #include "plant/verner7.h"
+#include "rk_test_equation.h"
 
 namespace biped {
 namespace {
 
-// y = (sin t, cos t, e^{-t}) from y' = (y1, -y0, -y2)... plus a nonlinear term that
-// keeps the solution: y3' = y3^2 with y3(0) = 0.5 -> y3 = 0.5 / (1 - 0.5 t).
-void f(const double* y, double* d) {
-  d[0] = y[1];
-  d[1] = -y[0];
-  d[2] = -y[2];
-  d[3] = y[3] * y[3];
-}
+using rk_test::f;
 
 double localError(double h, double* est) {
-  const double y0[4] = {0.0, 1.0, 1.0, 0.5};
+  const double* y0 = rk_test::kY0;
   double k1[4], y1[4], err[4];
   f(y0, k1);
   verner7::step<4>(f, y0, k1, h, y1, err);
-  const double exact[4] = {std::sin(h), std::cos(h), std::exp(-h), 0.5 / (1 - 0.5 * h)};
-  double e = 0, es = 0;
-  for (int i = 0; i < 4; ++i) {
-    e = std::max(e, std::fabs(y1[i] - exact[i]));
-    es = std::max(es, std::fabs(err[i]));
-  }
-  *est = es;
-  return e;
+  return rk_test::stepError(h, y1, err, est);
 }
 
 TEST(Verner7, OrderOfTheSolutionAndOfTheEstimate) {
