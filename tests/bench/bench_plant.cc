@@ -137,6 +137,7 @@ BENCHMARK_CAPTURE(BM_SimbodyStep, rkm_fixed_10ms, std::string("rkm"), 0.5, 0.01)
 BENCHMARK_CAPTURE(BM_SimbodyStep, vern7_1e-5, std::string("vern7"), 1e-5, 0.0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_SimbodyStep, dp5_1e-5, std::string("dp5"), 1e-5, 0.0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_SimbodyStep, dp5_1e-6, std::string("dp5"), 1e-6, 0.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SimbodyStep, dp5_3e-5, std::string("dp5"), 3e-5, 0.0)->Unit(benchmark::kMicrosecond);
 
 // One control step under the default policy (8.5 kg, 10 s episodes from the
 // evaluation's random starts): the step `evaluate` pays.
@@ -170,6 +171,12 @@ BENCHMARK_CAPTURE(BM_PolicyStep, simbody_vern7_3e-6, std::string("simbody"), std
 BENCHMARK_CAPTURE(BM_PolicyStep, simbody_dp5_1e-5, std::string("simbody"), std::string("dp5"), 1e-5, 0.02)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PolicyStep, simbody_dp5_1e-6, std::string("simbody"), std::string("dp5"), 1e-6, 0.02)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PolicyStep, simbody_dp5_3e-5, std::string("simbody"), std::string("dp5"), 3e-5, 0.02)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PolicyStep, simbody_dp5_1e-4, std::string("simbody"), std::string("dp5"), 1e-4, 0.02)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PolicyStep, simbody_dp5_3e-4, std::string("simbody"), std::string("dp5"), 3e-4, 0.02)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PolicyStep, twin_rk4_2ms_today, std::string("analytic"), std::string("rkm"), 1e-5, 0.002)
     ->Unit(benchmark::kMicrosecond);
@@ -227,6 +234,8 @@ BENCHMARK_CAPTURE(BM_Evaluate200, rkm_1e-5_today, std::string("rkm"), 1e-5)
 BENCHMARK_CAPTURE(BM_Evaluate200, vern7_1e-5, std::string("vern7"), 1e-5)
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(BM_Evaluate200, dp5_1e-5, std::string("dp5"), 1e-5)
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_Evaluate200, dp5_3e-5, std::string("dp5"), 3e-5)
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(BM_Evaluate200, dp5_1e-6, std::string("dp5"), 1e-6)
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
