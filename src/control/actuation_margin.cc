@@ -72,4 +72,29 @@ double closedLoopRadius(const LinearModel& lin, const Eigen::Matrix<double, 2, 4
   return es.eigenvalues().cwiseAbs().maxCoeff();
 }
 
+double lagMargin(const LinearModel& lin, const Eigen::Matrix<double, 2, 4>& K, double dt, double delay,
+                 double max_lag) {
+  auto stable = [&](double lag) {
+    ActuationParams a;
+    a.delay[0] = delay;
+    a.lag = lag;
+    return closedLoopRadius(lin, K, dt, a) < 1.0;
+  };
+  if (!stable(0.0)) return 0.0;
+  double lo = 0.0, hi = -1.0;
+  for (double lag = 5e-4; lag <= max_lag + 1e-12; lag += 5e-4) {
+    if (!stable(lag)) {
+      hi = lag;
+      break;
+    }
+    lo = lag;
+  }
+  if (hi < 0) return max_lag;
+  while (hi - lo > 1e-7) {
+    const double mid = 0.5 * (lo + hi);
+    (stable(mid) ? lo : hi) = mid;
+  }
+  return hi;
+}
+
 }  // namespace biped

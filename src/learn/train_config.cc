@@ -56,6 +56,8 @@ void TrainConfig::validate(const std::string& source) const {
   if (!(lambda >= 0 && lambda <= 1)) fail("learning.lambda", "must be in [0, 1]");
   if (!finite(q_init)) fail("learning.q_init", "must be finite");
   if (prior != "none" && prior != "lqr") fail("learning.prior", "'" + prior + "' (expected none or lqr)");
+  if (prior_gain != "per_bin" && prior_gain != "lag_margin" && prior_gain != "mid_mass")
+    fail("learning.prior_gain", "'" + prior_gain + "' (expected per_bin, lag_margin or mid_mass)");
   for (double v : {reward.failure, reward.step, reward.angle_cost, reward.rate_cost, reward.torque_cost,
                    reward.torque_rate_cost})
     if (!finite(v)) fail("reward", "every term must be finite");
@@ -330,6 +332,7 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
     c.lambda = l.number("lambda", base.lambda, 0.0, 1.0);
     c.q_init = l.number("q_init", base.q_init);
     c.prior = l.choice("prior", {"none", "lqr"}, base.prior);
+    c.prior_gain = l.choice("prior_gain", {"per_bin", "lag_margin", "mid_mass"}, base.prior_gain);
     l.finish();
   }
   {
@@ -460,6 +463,10 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
   o << "  lambda: " << f(c.lambda) << "            # Watkins Q(lambda); 0: one-step Q-learning\n";
   o << "  q_init: " << f(c.q_init) << "\n";
   o << "  prior: " << c.prior << "             # none | lqr\n";
+  // Named only when not the default, so that a per_bin config writes the bytes it wrote
+  // before the key existed (the policy file's header holds this YAML).
+  if (c.prior_gain != "per_bin")
+    o << "  prior_gain: " << c.prior_gain << "   # per_bin | lag_margin | mid_mass\n";
   o << "reward: {failure: " << f(c.reward.failure) << ", step: " << f(c.reward.step)
     << ", angle_cost: " << f(c.reward.angle_cost) << ", rate_cost: " << f(c.reward.rate_cost)
     << ", torque_cost: " << f(c.reward.torque_cost) << ", torque_rate_cost: " << f(c.reward.torque_rate_cost)

@@ -18,6 +18,7 @@
 #include "biped/io/error.h"
 #include "io/yaml_fields.h"
 #include "biped/learn/q_policy.h"
+#include "biped/control/actuation_margin.h"
 #include "biped/plant/linearize.h"
 #include "biped/model/mass_schedule.h"
 #include "biped/model/model_yaml.h"
@@ -82,54 +83,136 @@ QTable Trainer::initialTable() const {
 
 Trainer::~Trainer() = default;
 
+namespace {
+
+// The twin linearized at upright carrying `mass` kg (constant schedule, no Coulomb
+// friction: the design model of the prior and of LQR), and its ZOH discretization.
+struct LinearAt {
+  LinearModel lin;
+  DiscreteModel d;
+};
+
+LinearAt linearAt(const BipedModel& model, double mass, double dt) {
+  BipedModel m = model;
+  m.trunk.mass = mass;
+  m.phase.schedule = ScheduleKind::kConstant;
+  m.ankle.coulomb = m.knee.coulomb = 0.0;
+  auto plant = makePlant("analytic", m);
+  plant->reset(0.0, State4::Zero());
+  LinearAt out{linearize(*plant), {}};
+  out.d = discretizeZoh(out.lin, dt);
+  return out;
+}
+
+// S = Qw + γP of the discounted Riccati equation with torque cost R on the ankle.
+Eigen::Matrix4d discountedS(const DiscreteModel& d, const Eigen::Matrix4d& Qw, double R, double gamma) {
+  const Eigen::Vector4d B = d.Bd.col(0);
+  Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
+  for (int it2 = 0; it2 < 100000; ++it2) {
+    const Eigen::Matrix4d S = Qw + gamma * P;
+    const double den = R + B.dot(S * B);
+    const Eigen::Vector4d sb = S * B;
+    const Eigen::Matrix4d Pn = d.Ad.transpose() * (S - sb * sb.transpose() / den) * d.Ad;
+    const double change = (Pn - P).norm();
+    P = 0.5 * (Pn + Pn.transpose());
+    if (change <= 1e-13 * std::max(1e-300, P.norm())) break;
+  }
+  return Qw + gamma * P;
+}
+
+// The greedy feedback of Q0(x, a) = −[(Ax + Ba)ᵀ S (Ax + Ba) + R a²]: τ = −K x.
+Eigen::Matrix<double, 2, 4> greedyGain(const DiscreteModel& d, const Eigen::Matrix4d& S, double R) {
+  const Eigen::Vector4d B = d.Bd.col(0);
+  Eigen::Matrix<double, 2, 4> K = Eigen::Matrix<double, 2, 4>::Zero();
+  K.row(0) = (B.transpose() * S * d.Ad) / (R + B.dot(S * B));
+  return K;
+}
+
+}  // namespace
+
+std::vector<PriorBinDesign> Trainer::priorDesign() const {
+  const RewardSpec& w = config_.reward;
+  const double R = w.torque_cost + w.torque_rate_cost + 1e-6;
+  auto stateCost = [&](double g) {  // the reward's, the rate cost × g
+    return Eigen::Matrix4d(Eigen::Vector4d(w.angle_cost, w.angle_cost, g * w.rate_cost, g * w.rate_cost).asDiagonal());
+  };
+  const double mid = config_.random_mass ? 0.5 * (config_.mass_min + config_.mass_max) : model_.initialTrunkMass();
+  std::vector<double> centres = config_.mass_axis.centers();
+  if (centres.empty()) centres = {mid};
+  const LinearAt at_mid = linearAt(model_, mid, dt_);
+  const Eigen::Matrix<double, 2, 4> K_mid = greedyGain(at_mid.d, discountedS(at_mid.d, stateCost(1.0), R, config_.gamma), R);
+  std::vector<PriorBinDesign> out;
+  for (size_t b = 0; b < centres.size(); ++b) {
+    PriorBinDesign p;
+    p.mass = centres[b];
+    p.design_mass = config_.prior_gain == "mid_mass" ? mid : centres[b];
+    const LinearAt at = linearAt(model_, p.design_mass, dt_);
+    auto gainFor = [&](double g) { return greedyGain(at.d, discountedS(at.d, stateCost(g), R, config_.gamma), R); };
+    if (config_.prior_gain == "lag_margin" && centres.size() > 1 && w.rate_cost > 0) {
+      // At the bin's mass, the lag margin of the mid-mass design; more rate cost (more
+      // damping) gives the bin's design more (a larger torque cost gives less: measured).
+      const double need = lagMargin(at.lin, K_mid, dt_);
+      auto enough = [&](double g) { return lagMargin(at.lin, gainFor(g), dt_) >= need; };
+      if (!enough(1.0)) {
+        double lo_g = 1.0, hi_g = 2.0;
+        while (!enough(hi_g)) {
+          lo_g = hi_g;
+          hi_g *= 2.0;
+          if (hi_g > 1e4)
+            throw InputError("training config: learning.prior_gain: lag_margin: no rate cost up to 10^4 x the "
+                             "reward's gives the prior of the " + io::formatDouble(p.mass) +
+                             " kg bin the mid-mass design's lag margin");
+        }
+        while (hi_g / lo_g > 1.001) {
+          const double g = std::sqrt(lo_g * hi_g);
+          (enough(g) ? hi_g : lo_g) = g;
+        }
+        p.rate_factor = hi_g;
+      }
+    }
+    p.gain = gainFor(p.rate_factor);
+    out.push_back(p);
+  }
+  return out;
+}
+
 void Trainer::applyPrior(QTable& table) const {
   // Discounted LQR of the reward's quadratic costs (on the state after the step):
   // V(x) = −xᵀPx, P = AᵀSA − AᵀSB (R + BᵀSB)⁻¹ BᵀSA with S = Q + γP, and the prior
-  // Q0(x, a) = −[(Ax + Ba)ᵀ S (Ax + Ba) + R a² + R_Δ (a − a_prev)²] at each row's state.
+  // Q0(x, a) = −[(Ax + Ba)ᵀ S (Ax + Ba) + R a² + R_Δ (a − a_prev)²] at each row's state,
+  // designed per mass bin as learning.prior_gain says (priorDesign(): the mass of its
+  // model, and its factor on the rate cost of Q, 1 but for lag_margin).
   const RewardSpec& w = config_.reward;
-  const Eigen::Matrix4d Qw = Eigen::Vector4d(w.angle_cost, w.angle_cost, w.rate_cost, w.rate_cost).asDiagonal();
   const double R = w.torque_cost + w.torque_rate_cost + 1e-6;
   const double gamma = config_.gamma;
   const StateGrid& g = table.grid();
-  std::map<long, std::pair<DiscreteModel, Eigen::Matrix4d>> by_mass;  // mass (g) → (model, S)
-  auto design = [&](double mass) -> const std::pair<DiscreteModel, Eigen::Matrix4d>& {
-    const long key = std::lround(mass * 1000.0);
-    auto it = by_mass.find(key);
-    if (it != by_mass.end()) return it->second;
-    BipedModel m = model_;
-    m.trunk.mass = mass;
-    m.phase.schedule = ScheduleKind::kConstant;
-    m.ankle.coulomb = m.knee.coulomb = 0.0;
-    auto plant = makePlant("analytic", m);
-    plant->reset(0.0, State4::Zero());
-    const DiscreteModel d = discretizeZoh(linearize(*plant), dt_);
-    const Eigen::Vector4d B = d.Bd.col(0);
-    Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
-    for (int it2 = 0; it2 < 100000; ++it2) {
-      const Eigen::Matrix4d S = Qw + gamma * P;
-      const double den = R + B.dot(S * B);
-      const Eigen::Vector4d sb = S * B;
-      const Eigen::Matrix4d Pn = d.Ad.transpose() * (S - sb * sb.transpose() / den) * d.Ad;
-      const double change = (Pn - P).norm();
-      P = 0.5 * (Pn + Pn.transpose());
-      if (change <= 1e-13 * std::max(1e-300, P.norm())) break;
-    }
-    return by_mass.emplace(key, std::make_pair(d, Eigen::Matrix4d(Qw + gamma * P))).first->second;
+  const std::vector<PriorBinDesign> bins = priorDesign();
+  struct Design {
+    DiscreteModel d;
+    Eigen::Matrix4d S;
   };
-  std::vector<double> mass_centres = config_.mass_axis.centers();
+  std::vector<Design> designs;
+  for (const PriorBinDesign& p : bins) {
+    const DiscreteModel d = linearAt(model_, p.design_mass, dt_).d;
+    const Eigen::Matrix4d Qw =
+        Eigen::Vector4d(w.angle_cost, w.angle_cost, p.rate_factor * w.rate_cost, p.rate_factor * w.rate_cost).asDiagonal();
+    designs.push_back({d, discountedS(d, Qw, R, gamma)});
+  }
   const double mid = config_.random_mass ? 0.5 * (config_.mass_min + config_.mass_max) : model_.initialTrunkMass();
   const auto& actions = table.actions();
   for (size_t row = 0; row < g.cells(); ++row) {
     const auto b = g.bins(row);
-    const double mass = g.hasMassAxis() && b[4] < mass_centres.size() ? mass_centres[b[4]] : mid;
-    const auto& [d, S] = design(mass);
+    const bool in_axis = g.hasMassAxis() && b[4] < bins.size() && bins.size() > 1;
+    const size_t k = in_axis ? b[4] : 0;
+    const double mass = in_axis ? bins[k].mass : mid;
+    const Design& ds = in_axis ? designs[k] : designs[0];
     const State4 x = g.stateOf(g.rowCoordinates(row), mass);
     const double prev = g.rowPreviousCommand(row);
     float* q = table.row(row);
     for (size_t a = 0; a < actions.size(); ++a) {
-      const State4 xn = d.Ad * x + d.Bd * actions[a];
+      const State4 xn = ds.d.Ad * x + ds.d.Bd * actions[a];
       const double du = actions[a][0] - prev;
-      q[a] = static_cast<float>(config_.q_init - (xn.dot(S * xn) + (w.torque_cost + 1e-6) * actions[a][0] * actions[a][0] +
+      q[a] = static_cast<float>(config_.q_init - (xn.dot(ds.S * xn) + (w.torque_cost + 1e-6) * actions[a][0] * actions[a][0] +
                                                  w.torque_rate_cost * du * du));
     }
   }

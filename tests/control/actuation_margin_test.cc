@@ -106,7 +106,8 @@ TEST(ClosedLoopRadius, PredictsWhetherTheTwinBehindTheActuatorDecaysOrGrows) {
 // mid mass 6.25 kg, and the linear lag margins on the 8.5 kg plant say where each falls
 // (measured: the policy survives 8 ms and falls at 10 ms, LQR survives 10 ms and falls
 // at 12 ms; docs/learn.md).
-double lagMargin(const LinearModel& lin, const Eigen::Matrix<double, 2, 4>& K, double dt) {
+// lagMargin (the library's, bisected) against a plain scan of the radius in 0.1 ms steps.
+double scannedLagMargin(const LinearModel& lin, const Eigen::Matrix<double, 2, 4>& K, double dt) {
   double ok = 0;
   for (int i = 1; i <= 400; ++i) {
     ActuationParams a;
@@ -131,6 +132,12 @@ TEST(ClosedLoopRadius, AGainDesignedAtTheHeavyMassHasLessLagMarginThanTheMidMass
   EXPECT_LT(heavy, 0.010);
   EXPECT_GT(mid, 0.010);  // 11.2 ms
   EXPECT_LT(mid, 0.012);
+  for (double mass : {8.25, 6.25}) {
+    const auto K = LqrController::design(m, mass, dt).gain();
+    const double scanned = scannedLagMargin(lin, K, dt);
+    EXPECT_GT(lagMargin(lin, K, dt), scanned);
+    EXPECT_LE(lagMargin(lin, K, dt), scanned + 1e-4);
+  }
 }
 
 }  // namespace

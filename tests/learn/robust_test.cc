@@ -13,6 +13,7 @@
 
 #include <unistd.h>
 
+#include "biped/control/actuation_margin.h"
 #include "biped/control/lqr.h"
 #include "biped/io/atomic_file.h"
 #include "biped/io/error.h"
@@ -561,6 +562,60 @@ TEST(Trainer, LqrPriorMakesTheUntrainedTableBalance) {
   none.prior = "none";
   Trainer t0(none, paperModel());
   EXPECT_LT(t0.greedyEpisode(d, 8.5, State4(0.03, -0.02, 0, 0), Rng(1)), 20);
+}
+
+// learning.prior_gain: lag_margin raises each mass bin's rate cost until its prior's
+// gain has, on the linearized twin at the bin's mass, at least the lag margin of the
+// mid-mass design there; per_bin's heavy bin has less (why the policy's torque response
+// was one level below LQR's, docs/learn.md); mid_mass gives every bin the mid-mass gain.
+// Printed too: the margins at the bin's edges (clipped to the training mass range).
+TEST(Trainer, LagMarginPriorKeepsTheMidMassGainsLagMarginInEveryBin) {
+  const BipedModel model = paperModel();
+  auto linAt = [&](double mass) {
+    BipedModel m = model;
+    m.trunk.mass = mass;
+    m.phase.schedule = ScheduleKind::kConstant;
+    m.ankle.coulomb = m.knee.coulomb = 0.0;
+    AnalyticPlant p(m);
+    p.reset(0.0, State4::Zero());
+    return linearize(p);
+  };
+  TrainConfig c = TrainConfig::defaults();
+  c.episodes = 1;
+  const double dt = model.control_dt;
+  const std::vector<PriorBinDesign> per_bin = Trainer(c, model).priorDesign();
+  c.prior_gain = "lag_margin";
+  const std::vector<PriorBinDesign> margin = Trainer(c, model).priorDesign();
+  c.prior_gain = "mid_mass";
+  const std::vector<PriorBinDesign> mid = Trainer(c, model).priorDesign();
+  ASSERT_EQ(per_bin.size(), 3u);
+  ASSERT_EQ(margin.size(), 3u);
+  ASSERT_EQ(mid.size(), 3u);
+  const Eigen::Matrix<double, 2, 4> K_mid = per_bin[1].gain;  // the 6.25 kg bin = the mid mass
+  EXPECT_DOUBLE_EQ(per_bin[1].mass, 6.25);
+  const std::vector<std::vector<double>> served = {{4.0, 4.25, 5.25}, {5.25, 6.25, 7.25}, {7.25, 8.25, 8.5}};
+  for (size_t b = 0; b < 3; ++b) {
+    EXPECT_EQ(mid[b].gain, K_mid);
+    EXPECT_GE(margin[b].rate_factor, 1.0);
+    for (double m : served[b]) {
+      const LinearModel lin = linAt(m);
+      const double need = lagMargin(lin, K_mid, dt);
+      const double got = lagMargin(lin, margin[b].gain, dt);
+      const double had = lagMargin(lin, per_bin[b].gain, dt);
+      std::printf("bin %.2f kg at %.2f kg: factor %.4g, lag margin %.2f ms (per_bin %.2f, mid-mass gain %.2f); "
+                  "radius %.4f (per_bin %.4f, mid %.4f)\n",
+                  margin[b].mass, m, margin[b].rate_factor, 1e3 * got, 1e3 * had, 1e3 * need,
+                  closedLoopRadius(lin, margin[b].gain, dt, {}), closedLoopRadius(lin, per_bin[b].gain, dt, {}),
+                  closedLoopRadius(lin, K_mid, dt, {}));
+      if (m == margin[b].mass) EXPECT_GE(got, need - 1e-6) << margin[b].mass << " kg bin";
+      if (m == margin[b].mass && margin[b].rate_factor > 1.0) EXPECT_LT(got, need + 1e-4);  // the least that does
+    }
+  }
+  // The rule is not idle: the heavy bin's own design has less margin at 8.5 kg.
+  EXPECT_LT(lagMargin(linAt(8.5), per_bin[2].gain, dt), lagMargin(linAt(8.5), K_mid, dt) - 1e-3);
+  EXPECT_GT(margin[2].rate_factor, 1.0);
+  EXPECT_EQ(margin[1].rate_factor, 1.0);
+  EXPECT_EQ(margin[1].gain, K_mid);
 }
 
 TEST(Trainer, GreedyCheckAmplitudeIsTheEvaluatorsLimitCycle) {

@@ -19,4 +19,11 @@ namespace biped {
 double closedLoopRadius(const LinearModel& lin, const Eigen::Matrix<double, 2, 4>& K, double dt_s,
                         const ActuationParams& act);
 
+// The linear lag margin of the same loop: the smallest first-order lag (s) of the ankle
+// command, behind `delay` s of dead time, at which closedLoopRadius reaches 1 (found by a
+// scan in 0.5 ms steps, then bisection to 1e-7 s). 0 when the loop is unstable without
+// lag; `max_lag` when it is still stable there.
+double lagMargin(const LinearModel& lin, const Eigen::Matrix<double, 2, 4>& K, double dt_s,
+                 double delay_s = 0.0, double max_lag_s = 0.1);
+
 }  // namespace biped

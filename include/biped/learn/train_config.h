@@ -92,6 +92,15 @@ struct TrainConfig {
   // the controller's model, Q0(x, a) = r(x, a) + γ V(x'), added to q_init (a prior the
   // learning then corrects); "none": q_init everywhere.
   std::string prior = "none";
+  // Which gain each trunk-mass bin's LQR prior is designed for (learning.prior_gain):
+  // "per_bin": the LQR of the bin's own mass with the reward's torque cost;
+  // "lag_margin": the same with the rate cost of its design raised (by bisection, a
+  // factor up to 10⁴: more damping) until the gain's linear lag margin at the bin's mass
+  // (actuation_margin.h, the twin linearized at upright) is at least that of the
+  // mid-mass design there (a larger torque cost gives less margin on this plant);
+  // "mid_mass": every bin's prior is the mid-mass design (what LQR uses). Without a mass
+  // axis all three are the same.
+  std::string prior_gain = "per_bin";
 
   RewardSpec reward;
   FailureBounds failure;

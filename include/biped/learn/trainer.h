@@ -8,6 +8,7 @@
 // The Trainer owns the table and every counter a checkpoint needs. Episode e draws
 // its random numbers from the stream (seed, e) only, so a run resumed from a
 // checkpoint writes the same bytes as an uninterrupted run with the same seed.
+#include <Eigen/Core>
 #include <functional>
 #include <memory>
 #include <string>
@@ -52,6 +53,14 @@ struct EpisodeStats {
   bool failed = false;
 };
 
+// The LQR prior of one trunk-mass bin (learning.prior_gain, train_config.h).
+struct PriorBinDesign {
+  double mass = 0.0;          // kg, the bin's centre (the mid mass without a mass axis)
+  double design_mass = 0.0;   // kg, the mass its linearized model carries
+  double rate_factor = 1.0;   // on the reward's rate cost in the design (lag_margin raises it)
+  Eigen::Matrix<double, 2, 4> gain = Eigen::Matrix<double, 2, 4>::Zero();  // greedy τ = −K x
+};
+
 class Trainer {
  public:
   Trainer(const TrainConfig& config, const BipedModel& model);
@@ -80,6 +89,9 @@ class Trainer {
   Policy policy() const;
   // The table as it was before the first episode (q_init, or the prior).
   QTable initialTable() const;
+  // The LQR prior's design of every trunk-mass bin (one without a mass axis), as
+  // learning.prior_gain says.
+  std::vector<PriorBinDesign> priorDesign() const;
 
   // Checkpoint bytes (everything needed to continue) and their restore; restore
   // refuses a checkpoint of another config or model (InputError naming `source`).
