@@ -31,6 +31,7 @@ learning:
   lambda: 0                  # one-step Q-learning, the paper's update
   q_init: 0
   prior: lqr                 # initial values: the discounted LQR of the reward's quadratic costs
+  prior_gain: lag_margin     # each mass bin's prior gain keeps the mid-mass design's linear lag margin at the bin's mass (its rate cost raised)
 reward: {failure: -1, step: 0, angle_cost: 0.01, rate_cost: 0.0001, torque_cost: 0.0001, torque_rate_cost: 0}
 failure: {theta1: 0.209, theta2: 0.1046}                       # rad, the paper's bounds
 initial: {theta1: 0.05, theta2: 0.05, omega1: 0.05, omega2: 0.05}  # uniform in +-

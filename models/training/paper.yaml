@@ -26,6 +26,7 @@ learning:
   lambda: 0
   q_init: 0
   prior: none
+  prior_gain: per_bin        # (no mass axis and no prior: no effect)
 reward: {failure: -1, step: 0, angle_cost: 0, rate_cost: 0, torque_cost: 0}
 failure: {theta1: 0.209, theta2: 0.1046}
 initial: {theta1: 0.05, theta2: 0.05, omega1: 0.05, omega2: 0.05}

@@ -121,6 +121,9 @@ TrainConfig TrainConfig::defaults() {
   c.epsilon = {0.01, 0.0, "linear", 0.8};
   c.gamma = 0.99;
   c.prior = "lqr";
+  // Each mass bin's prior with at least the mid-mass design's linear lag margin at the
+  // bin's mass (the heavy bin's rate cost x 11; docs/learn.md, the linear margins).
+  c.prior_gain = "lag_margin";
   c.reward = {-1.0, 0.0, 0.01, 1e-4, 1e-4};
   c.initial = State4(0.05, 0.05, 0.05, 0.05);
   c.random_mass = true;
@@ -162,6 +165,7 @@ TrainConfig TrainConfig::paper() {
   c.interpolate = false;
   c.previous_command_edges.clear();
   c.prior = "none";
+  c.prior_gain = "per_bin";
   c.randomize = RandomizeSpec{};
   c.estimator = EstimatorSpec{};
   c.check.initial = false;
@@ -463,10 +467,7 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
   o << "  lambda: " << f(c.lambda) << "            # Watkins Q(lambda); 0: one-step Q-learning\n";
   o << "  q_init: " << f(c.q_init) << "\n";
   o << "  prior: " << c.prior << "             # none | lqr\n";
-  // Named only when not the default, so that a per_bin config writes the bytes it wrote
-  // before the key existed (the policy file's header holds this YAML).
-  if (c.prior_gain != "per_bin")
-    o << "  prior_gain: " << c.prior_gain << "   # per_bin | lag_margin | mid_mass\n";
+  o << "  prior_gain: " << c.prior_gain << "   # per_bin | lag_margin | mid_mass\n";
   o << "reward: {failure: " << f(c.reward.failure) << ", step: " << f(c.reward.step)
     << ", angle_cost: " << f(c.reward.angle_cost) << ", rate_cost: " << f(c.reward.rate_cost)
     << ", torque_cost: " << f(c.reward.torque_cost) << ", torque_rate_cost: " << f(c.reward.torque_rate_cost)

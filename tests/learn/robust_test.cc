@@ -582,7 +582,9 @@ TEST(Trainer, LagMarginPriorKeepsTheMidMassGainsLagMarginInEveryBin) {
   };
   TrainConfig c = TrainConfig::defaults();
   c.episodes = 1;
+  EXPECT_EQ(c.prior_gain, "lag_margin");  // the default
   const double dt = model.control_dt;
+  c.prior_gain = "per_bin";
   const std::vector<PriorBinDesign> per_bin = Trainer(c, model).priorDesign();
   c.prior_gain = "lag_margin";
   const std::vector<PriorBinDesign> margin = Trainer(c, model).priorDesign();

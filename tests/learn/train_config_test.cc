@@ -45,6 +45,14 @@ TEST(TrainConfigValidate, NamesTheFieldAtFault) {
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.estimator.sigma_push = -1; }),
             "training config: estimator.sigma_push: must be >= 0 N");
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.estimator.gate = -1; }), "training config: estimator.gate: must be >= 0");
+  EXPECT_EQ(errorOf([](TrainConfig& c) { c.prior_gain = "lqg"; }),
+            "training config: learning.prior_gain: 'lqg' (expected per_bin, lag_margin or mid_mass)");
+  EXPECT_THROW(parseTrainConfig("learning: {prior_gain: lqg}\n", "c.yaml"), InputError);
+  for (const char* v : {"per_bin", "lag_margin", "mid_mass"}) {
+    const TrainConfig c = parseTrainConfig(std::string("learning: {prior_gain: ") + v + "}\n", "c.yaml");
+    EXPECT_EQ(c.prior_gain, v);
+    EXPECT_EQ(parseTrainConfig(trainConfigToYaml(c), "c.yaml").prior_gain, v);
+  }
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.check.amplitude_weight = -0.5; }),
             "training config: check.amplitude_weight: must be >= 0");
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.plant_options.substep = 0; }).rfind("training config: plant_options", 0), 0u);
