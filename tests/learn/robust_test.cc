@@ -36,6 +36,15 @@ namespace {
 
 BipedModel paperModel() { return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml"); }
 
+// The design model of LQR and of the prior: `m` at a constant trunk mass, no Coulomb friction.
+BipedModel designModel(const BipedModel& m, double mass) {
+  BipedModel d = m;
+  d.trunk.mass = mass;
+  d.phase.schedule = ScheduleKind::kConstant;
+  d.ankle.coulomb = d.knee.coulomb = 0.0;
+  return d;
+}
+
 std::string tempPath(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("biped_robust_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
@@ -394,11 +403,7 @@ TEST(Estimator, RecoversRatesFromCleanAnglesUnderRateNoise) {
 TEST(Estimator, PushAwareFilterIsTheBetterOneWhenTheTrunkIsPushed) {
   const BipedModel m = paperModel();
   const double dt = 0.02, mass = 8.5, s_tau = 0.5, s_push = 4.0;
-  BipedModel lin = m;
-  lin.trunk.mass = mass;
-  lin.phase.schedule = ScheduleKind::kConstant;
-  lin.ankle.coulomb = lin.knee.coulomb = 0.0;
-  AnalyticPlant p(lin);
+  AnalyticPlant p(designModel(m, mass));
   p.reset(0.0, State4::Zero());
   const DiscreteModel d = discretizeZoh(linearize(p), dt);
   const Eigen::Vector4d push = pushResponse(p, dt);
@@ -572,11 +577,7 @@ TEST(Trainer, LqrPriorMakesTheUntrainedTableBalance) {
 TEST(Trainer, LagMarginPriorKeepsTheMidMassGainsLagMarginInEveryBin) {
   const BipedModel model = paperModel();
   auto linAt = [&](double mass) {
-    BipedModel m = model;
-    m.trunk.mass = mass;
-    m.phase.schedule = ScheduleKind::kConstant;
-    m.ankle.coulomb = m.knee.coulomb = 0.0;
-    AnalyticPlant p(m);
+    AnalyticPlant p(designModel(model, mass));
     p.reset(0.0, State4::Zero());
     return linearize(p);
   };
