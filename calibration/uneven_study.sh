@@ -9,6 +9,7 @@
 # after the logged command and ankle.delay is fitted too (e.g. `uneven_study.sh 20 0.01`).
 # CONVENTIONS: which of (a) held_sampled, (b) controller at the rows to run (both by
 # default; the summary covers those run, over the seeds whose fit finished).
+# IDENTIFY_ARGS: further options for every fit (e.g. IDENTIFY_ARGS="--continuity-angle 1e-5").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${BIPED:-$PWD/build/biped}
@@ -33,7 +34,7 @@ REC="$B record --model $M $TRUTH --duration 20 --rate 200 --log-rate 200 --log-j
     cut -d, -f1-3,6-8 "$OUT/$c$seed.full.csv" > "$OUT/$c$seed.csv"  # positions only
     timing=zoh; [ $c = a ] && timing=held_sampled
     $B identify --model $M --log "$OUT/$c$seed.csv" --fit $FIT --torque-timing $timing --controller-rate 200 \
-      --out "$OUT/$c$seed.cal.yaml" --report "$OUT/$c$seed.report" > "$OUT/$c$seed.txt" 2>&1
+      ${IDENTIFY_ARGS:-} --out "$OUT/$c$seed.cal.yaml" --report "$OUT/$c$seed.report" > "$OUT/$c$seed.txt" 2>&1
   done
 done
 python3 - "$OUT" "$SEEDS" "$DELAY" "$CONVENTIONS" <<'PY'
