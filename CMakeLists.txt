@@ -61,6 +61,11 @@ endfunction()
 
 add_subdirectory(src)
 
+# A diagnostic of docs/identify.md (round 5), built only when asked for:
+# cmake --build build --target uneven_noise_check.
+add_executable(uneven_noise_check EXCLUDE_FROM_ALL calibration/uneven_noise_check.cc)
+target_link_libraries(uneven_noise_check PRIVATE biped_all)
+
 # Install: headers, libraries, the program, and a package config so that another
 # project does find_package(biped) and links biped::biped (examples/ is one).
 install(DIRECTORY include/biped DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,10 +1,8 @@
-// Diagnostic of docs/identify.md "Round 5" (not built by CMake): on one log of
+// Diagnostic of docs/identify.md "Round 5" (built only on request:
+// `cmake --build build --target uneven_noise_check`, then build/uneven_noise_check): on one log of
 // calibration/uneven_study.sh (convention a, ankle 10 ms late), the output-error cost at
 // the truth, profiles of ankle.damping and ankle.delay, covariance variants, and fits of
-// the same true trajectory with other angle noise. Build from a configured tree:
-//   cd build/src && c++ -O2 -std=c++17 -DGFLAGS_IS_A_DLL=0 -DGLOG_CUSTOM_PREFIX_SUPPORT -I../../src -I../../include -isystem /usr/include/eigen3 \
-//     ../../calibration/uneven_noise_check.cc -o /tmp/uneven_noise_check \
-//     $(sed 's/.*-o ..\/biped //' CMakeFiles/biped.dir/link.txt)
+// the same true trajectory with other angle noise.
 // Usage (from the repository root; BIPED_MODEL overrides models/paper_biped.yaml):
 //        uneven_noise_check LOG all|profile|delay REWEIGHT          (REWEIGHT 0: fixed noise levels)
 //        uneven_noise_check LOG mc REWEIGHT SEED N [PERM env]       (SEED: the log's --seed)
