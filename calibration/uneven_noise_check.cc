@@ -37,6 +37,10 @@ static void print(const char* tag, const ParameterSet& ps, const FitResult& f) {
 }
 
 int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: uneven_noise_check LOG [all|profile|delay|mc] [REWEIGHT] ... (see the header)\n");
+    return 2;
+  }
   const std::string logpath = argv[1];
   const std::string mode = argc > 2 ? argv[2] : "all";
   const int reweight = argc > 3 ? std::atoi(argv[3]) : 0;
