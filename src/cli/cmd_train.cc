@@ -70,6 +70,12 @@ void run(const Args& a) {
                    io::formatDouble(config.randomize.delay.hi).c_str(), io::formatDouble(config.randomize.lag.lo).c_str(),
                    io::formatDouble(config.randomize.lag.hi).c_str());
   }
+  if (config.prior == "lqr" && config.prior_gain == "lag_margin")
+    for (const learn::PriorBinDesign& p : learn::Trainer(config, model).priorDesign())
+      if (p.mid_mass_fallback)
+        std::fprintf(stderr, "biped: warning: learning.prior_gain: lag_margin: no rate cost up to 10^4 x the reward's "
+                     "gives the %s kg bin's prior the mid-mass design's lag margin; that bin uses the mid-mass "
+                     "(%s kg) design\n", io::formatDouble(p.mass).c_str(), io::formatDouble(p.design_mass).c_str());
   if (a.seeds < 1) throw InputError("--seeds must be >= 1");
   if (a.seed < 0) throw InputError("--seed must be >= 0");
   std::vector<long> seeds;

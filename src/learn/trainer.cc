@@ -155,22 +155,23 @@ std::vector<PriorBinDesign> Trainer::priorDesign() const {
       auto enough = [&](double g) { return lagMargin(at.lin, gainFor(g), dt_) >= need; };
       if (!enough(1.0)) {
         double lo_g = 1.0, hi_g = 2.0;
-        while (!enough(hi_g)) {
+        while (hi_g <= 1e4 && !enough(hi_g)) {
           lo_g = hi_g;
           hi_g *= 2.0;
-          if (hi_g > 1e4)
-            throw InputError("training config: learning.prior_gain: lag_margin: no rate cost up to 10^4 x the "
-                             "reward's gives the prior of the " + io::formatDouble(p.mass) +
-                             " kg bin the mid-mass design's lag margin");
         }
-        while (hi_g / lo_g > 1.001) {
-          const double g = std::sqrt(lo_g * hi_g);
-          (enough(g) ? hi_g : lo_g) = g;
+        if (hi_g > 1e4) {
+          p.mid_mass_fallback = true;  // the mid-mass design has the margin by definition
+          p.design_mass = mid;
+        } else {
+          while (hi_g / lo_g > 1.001) {
+            const double g = std::sqrt(lo_g * hi_g);
+            (enough(g) ? hi_g : lo_g) = g;
+          }
+          p.rate_factor = hi_g;
         }
-        p.rate_factor = hi_g;
       }
     }
-    p.gain = gainFor(p.rate_factor);
+    p.gain = p.mid_mass_fallback ? K_mid : gainFor(p.rate_factor);
     out.push_back(p);
   }
   return out;

@@ -574,6 +574,33 @@ TEST(Trainer, LqrPriorMakesTheUntrainedTableBalance) {
 // mid-mass design there; per_bin's heavy bin has less (why the policy's torque response
 // was one level below LQR's, docs/learn.md); mid_mass gives every bin the mid-mass gain.
 // Printed too: the margins at the bin's edges (clipped to the training mass range).
+// A model where raising the rate cost cannot reach the margin (the default config's
+// 4–8.5 kg range on the DFKI pendulum, whose links weigh about 0.5 kg): that bin falls
+// back to the mid-mass design, which has the margin by definition, instead of refusing
+// to train; the other bins keep their own design, and the prior is still built.
+TEST(Trainer, LagMarginFallsBackToTheMidMassDesignWhereNoRateCostReachesIt) {
+  const BipedModel dfki = loadModel(std::string(BIPED_SOURCE_DIR) + "/models/dfki_c1.yaml");
+  TrainConfig c = TrainConfig::defaults();
+  c.episodes = 1;
+  const std::vector<PriorBinDesign> bins = Trainer(c, dfki).priorDesign();
+  ASSERT_EQ(bins.size(), 3u);
+  int fallbacks = 0;
+  for (const PriorBinDesign& b : bins) {
+    if (!b.mid_mass_fallback) continue;
+    ++fallbacks;
+    EXPECT_DOUBLE_EQ(b.design_mass, 6.25);
+    EXPECT_DOUBLE_EQ(b.rate_factor, 1.0);
+    EXPECT_EQ(b.gain, bins[1].gain);  // the 6.25 kg bin's own design = the mid-mass design
+  }
+  EXPECT_GE(fallbacks, 1);
+  EXPECT_FALSE(bins[1].mid_mass_fallback);
+  Trainer t(c, dfki);
+  t.run(1);
+  EXPECT_EQ(t.episode(), 1);
+  // On the paper model no bin falls back (the default policy's design).
+  for (const PriorBinDesign& b : Trainer(c, paperModel()).priorDesign()) EXPECT_FALSE(b.mid_mass_fallback);
+}
+
 TEST(Trainer, LagMarginPriorKeepsTheMidMassGainsLagMarginInEveryBin) {
   const BipedModel model = paperModel();
   auto linAt = [&](double mass) {

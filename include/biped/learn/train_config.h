@@ -97,7 +97,8 @@ struct TrainConfig {
   // "lag_margin": the same with the rate cost of its design raised (by bisection, a
   // factor up to 10⁴: more damping) until the gain's linear lag margin at the bin's mass
   // (actuation_margin.h, the twin linearized at upright) is at least that of the
-  // mid-mass design there (a larger torque cost gives less margin on this plant);
+  // mid-mass design there (a larger torque cost gives less margin on this plant), or the
+  // mid-mass design itself where no factor reaches it (`biped train` warns);
   // "mid_mass": every bin's prior is the mid-mass design (what LQR uses). Without a mass
   // axis all three are the same.
   std::string prior_gain = "per_bin";

@@ -59,6 +59,10 @@ struct PriorBinDesign {
   double design_mass = 0.0;   // kg, the mass its linearized model carries
   double rate_factor = 1.0;   // on the reward's rate cost in the design (lag_margin raises it)
   Eigen::Matrix<double, 2, 4> gain = Eigen::Matrix<double, 2, 4>::Zero();  // greedy τ = −K x
+  // lag_margin only: no rate cost up to 10⁴ × the reward's reached the margin, so the bin
+  // takes the mid-mass design itself, whose margin it is (e.g. the default config's mass
+  // range on another robot's model); `biped train` warns.
+  bool mid_mass_fallback = false;
 };
 
 class Trainer {
