@@ -71,7 +71,7 @@ void run(const Args& a) {
                    io::formatDouble(config.randomize.lag.hi).c_str());
   }
   if (config.prior == "lqr" && config.prior_gain == "lag_margin")
-    for (const learn::PriorBinDesign& p : learn::Trainer(config, model).priorDesign())
+    for (const learn::PriorBinDesign& p : learn::priorDesign(config, model))
       if (p.mid_mass_fallback)
         std::fprintf(stderr, "biped: warning: learning.prior_gain: lag_margin: no rate cost up to 10^4 x the reward's "
                      "gives the %s kg bin's prior the mid-mass design's lag margin; that bin uses the mid-mass "

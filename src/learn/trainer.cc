@@ -33,6 +33,12 @@ const std::vector<std::string>& progressColumns() {
 
 namespace {
 
+// The trunk mass the single designs are made at: the middle of the random range, else
+// the model's own.
+double designMidMass(const TrainConfig& c, const BipedModel& model) {
+  return c.random_mass ? 0.5 * (c.mass_min + c.mass_max) : model.initialTrunkMass();
+}
+
 StateGrid gridOf(const TrainConfig& c, const BipedModel& model) {
   std::array<std::vector<double>, 4> edges;
   for (int i = 0; i < 4; ++i) edges[i] = c.axes[i].resolve();
@@ -41,8 +47,7 @@ StateGrid gridOf(const TrainConfig& c, const BipedModel& model) {
     std::vector<double> masses = c.eigen_masses;
     if (masses.empty()) {
       if (c.mass_axis.enabled()) masses = c.mass_axis.centers();
-      else if (c.random_mass) masses = {0.5 * (c.mass_min + c.mass_max)};
-      else masses = {model.initialTrunkMass()};
+      else masses = {designMidMass(c, model)};
     }
     for (double m : masses) transforms.push_back(eigenTransform(model, m));
   }
@@ -130,29 +135,41 @@ Eigen::Matrix<double, 2, 4> greedyGain(const DiscreteModel& d, const Eigen::Matr
 
 }  // namespace
 
-std::vector<PriorBinDesign> Trainer::priorDesign() const {
-  const RewardSpec& w = config_.reward;
+namespace {
+
+// One bin's prior: what priorDesign reports, and the discrete model and S = Q + γP of
+// its discounted Riccati equation, which applyPrior evaluates at every row.
+struct BinDesign {
+  PriorBinDesign bin;
+  DiscreteModel d;
+  Eigen::Matrix4d S;
+};
+
+std::vector<BinDesign> designBins(const TrainConfig& config, const BipedModel& model) {
+  const double dt = config.dt > 0 ? config.dt : model.control_dt;
+  const RewardSpec& w = config.reward;
   const double R = w.torque_cost + w.torque_rate_cost + 1e-6;
   auto stateCost = [&](double g) {  // the reward's, the rate cost × g
     return Eigen::Matrix4d(Eigen::Vector4d(w.angle_cost, w.angle_cost, g * w.rate_cost, g * w.rate_cost).asDiagonal());
   };
-  const double mid = config_.random_mass ? 0.5 * (config_.mass_min + config_.mass_max) : model_.initialTrunkMass();
-  std::vector<double> centres = config_.mass_axis.centers();
+  const double mid = designMidMass(config, model);
+  std::vector<double> centres = config.mass_axis.centers();
   if (centres.empty()) centres = {mid};
-  const LinearAt at_mid = linearAt(model_, mid, dt_);
-  const Eigen::Matrix<double, 2, 4> K_mid = greedyGain(at_mid.d, discountedS(at_mid.d, stateCost(1.0), R, config_.gamma), R);
-  std::vector<PriorBinDesign> out;
+  const LinearAt at_mid = linearAt(model, mid, dt);
+  const Eigen::Matrix4d S_mid = discountedS(at_mid.d, stateCost(1.0), R, config.gamma);
+  const Eigen::Matrix<double, 2, 4> K_mid = greedyGain(at_mid.d, S_mid, R);
+  std::vector<BinDesign> out;
   for (size_t b = 0; b < centres.size(); ++b) {
     PriorBinDesign p;
     p.mass = centres[b];
-    p.design_mass = config_.prior_gain == "mid_mass" ? mid : centres[b];
-    const LinearAt at = linearAt(model_, p.design_mass, dt_);
-    auto gainFor = [&](double g) { return greedyGain(at.d, discountedS(at.d, stateCost(g), R, config_.gamma), R); };
-    if (config_.prior_gain == "lag_margin" && centres.size() > 1 && w.rate_cost > 0) {
+    p.design_mass = config.prior_gain == "mid_mass" ? mid : centres[b];
+    const LinearAt at = linearAt(model, p.design_mass, dt);
+    auto gainFor = [&](double g) { return greedyGain(at.d, discountedS(at.d, stateCost(g), R, config.gamma), R); };
+    if (config.prior_gain == "lag_margin" && centres.size() > 1 && w.rate_cost > 0) {
       // At the bin's mass, the lag margin of the mid-mass design; more rate cost (more
       // damping) gives the bin's design more (a larger torque cost gives less: measured).
-      const double need = lagMargin(at.lin, K_mid, dt_);
-      auto enough = [&](double g) { return lagMargin(at.lin, gainFor(g), dt_) >= need; };
+      const double need = lagMargin(at.lin, K_mid, dt);
+      auto enough = [&](double g) { return lagMargin(at.lin, gainFor(g), dt) >= need; };
       if (!enough(1.0)) {
         double lo_g = 1.0, hi_g = 2.0;
         while (hi_g <= 1e4 && !enough(hi_g)) {
@@ -171,9 +188,23 @@ std::vector<PriorBinDesign> Trainer::priorDesign() const {
         }
       }
     }
-    p.gain = p.mid_mass_fallback ? K_mid : gainFor(p.rate_factor);
-    out.push_back(p);
+    if (p.mid_mass_fallback) {
+      p.gain = K_mid;
+      out.push_back({p, at_mid.d, S_mid});
+    } else {
+      const Eigen::Matrix4d S = discountedS(at.d, stateCost(p.rate_factor), R, config.gamma);
+      p.gain = greedyGain(at.d, S, R);
+      out.push_back({p, at.d, S});
+    }
   }
+  return out;
+}
+
+}  // namespace
+
+std::vector<PriorBinDesign> priorDesign(const TrainConfig& config, const BipedModel& model) {
+  std::vector<PriorBinDesign> out;
+  for (const BinDesign& b : designBins(config, model)) out.push_back(b.bin);
   return out;
 }
 
@@ -181,32 +212,19 @@ void Trainer::applyPrior(QTable& table) const {
   // Discounted LQR of the reward's quadratic costs (on the state after the step):
   // V(x) = −xᵀPx, P = AᵀSA − AᵀSB (R + BᵀSB)⁻¹ BᵀSA with S = Q + γP, and the prior
   // Q0(x, a) = −[(Ax + Ba)ᵀ S (Ax + Ba) + R a² + R_Δ (a − a_prev)²] at each row's state,
-  // designed per mass bin as learning.prior_gain says (priorDesign(): the mass of its
+  // designed per mass bin as learning.prior_gain says (designBins: the mass of its
   // model, and its factor on the rate cost of Q, 1 but for lag_margin).
   const RewardSpec& w = config_.reward;
-  const double R = w.torque_cost + w.torque_rate_cost + 1e-6;
-  const double gamma = config_.gamma;
   const StateGrid& g = table.grid();
-  const std::vector<PriorBinDesign> bins = priorDesign();
-  struct Design {
-    DiscreteModel d;
-    Eigen::Matrix4d S;
-  };
-  std::vector<Design> designs;
-  for (const PriorBinDesign& p : bins) {
-    const DiscreteModel d = linearAt(model_, p.design_mass, dt_).d;
-    const Eigen::Matrix4d Qw =
-        Eigen::Vector4d(w.angle_cost, w.angle_cost, p.rate_factor * w.rate_cost, p.rate_factor * w.rate_cost).asDiagonal();
-    designs.push_back({d, discountedS(d, Qw, R, gamma)});
-  }
-  const double mid = config_.random_mass ? 0.5 * (config_.mass_min + config_.mass_max) : model_.initialTrunkMass();
+  const std::vector<BinDesign> designs = designBins(config_, model_);
+  const double mid = designMidMass(config_, model_);
   const auto& actions = table.actions();
   for (size_t row = 0; row < g.cells(); ++row) {
     const auto b = g.bins(row);
-    const bool in_axis = g.hasMassAxis() && b[4] < bins.size() && bins.size() > 1;
+    const bool in_axis = g.hasMassAxis() && b[4] < designs.size() && designs.size() > 1;
     const size_t k = in_axis ? b[4] : 0;
-    const double mass = in_axis ? bins[k].mass : mid;
-    const Design& ds = in_axis ? designs[k] : designs[0];
+    const double mass = in_axis ? designs[k].bin.mass : mid;
+    const BinDesign& ds = designs[k];
     const State4 x = g.stateOf(g.rowCoordinates(row), mass);
     const double prev = g.rowPreviousCommand(row);
     float* q = table.row(row);

@@ -582,7 +582,7 @@ TEST(Trainer, LagMarginFallsBackToTheMidMassDesignWhereNoRateCostReachesIt) {
   const BipedModel dfki = loadModel(std::string(BIPED_SOURCE_DIR) + "/models/dfki_c1.yaml");
   TrainConfig c = TrainConfig::defaults();
   c.episodes = 1;
-  const std::vector<PriorBinDesign> bins = Trainer(c, dfki).priorDesign();
+  const std::vector<PriorBinDesign> bins = priorDesign(c, dfki);
   ASSERT_EQ(bins.size(), 3u);
   int fallbacks = 0;
   for (const PriorBinDesign& b : bins) {
@@ -598,7 +598,7 @@ TEST(Trainer, LagMarginFallsBackToTheMidMassDesignWhereNoRateCostReachesIt) {
   t.run(1);
   EXPECT_EQ(t.episode(), 1);
   // On the paper model no bin falls back (the default policy's design).
-  for (const PriorBinDesign& b : Trainer(c, paperModel()).priorDesign()) EXPECT_FALSE(b.mid_mass_fallback);
+  for (const PriorBinDesign& b : priorDesign(c, paperModel())) EXPECT_FALSE(b.mid_mass_fallback);
 }
 
 TEST(Trainer, LagMarginPriorKeepsTheMidMassGainsLagMarginInEveryBin) {
@@ -613,11 +613,11 @@ TEST(Trainer, LagMarginPriorKeepsTheMidMassGainsLagMarginInEveryBin) {
   EXPECT_EQ(c.prior_gain, "lag_margin");  // the default
   const double dt = model.control_dt;
   c.prior_gain = "per_bin";
-  const std::vector<PriorBinDesign> per_bin = Trainer(c, model).priorDesign();
+  const std::vector<PriorBinDesign> per_bin = priorDesign(c, model);
   c.prior_gain = "lag_margin";
-  const std::vector<PriorBinDesign> margin = Trainer(c, model).priorDesign();
+  const std::vector<PriorBinDesign> margin = priorDesign(c, model);
   c.prior_gain = "mid_mass";
-  const std::vector<PriorBinDesign> mid = Trainer(c, model).priorDesign();
+  const std::vector<PriorBinDesign> mid = priorDesign(c, model);
   ASSERT_EQ(per_bin.size(), 3u);
   ASSERT_EQ(margin.size(), 3u);
   ASSERT_EQ(mid.size(), 3u);

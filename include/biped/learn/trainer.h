@@ -65,6 +65,10 @@ struct PriorBinDesign {
   bool mid_mass_fallback = false;
 };
 
+// The LQR prior's design of every trunk-mass bin (one without a mass axis), as
+// learning.prior_gain says: what a Trainer of (config, model) builds its prior from.
+std::vector<PriorBinDesign> priorDesign(const TrainConfig& config, const BipedModel& model);
+
 class Trainer {
  public:
   Trainer(const TrainConfig& config, const BipedModel& model);
@@ -93,9 +97,6 @@ class Trainer {
   Policy policy() const;
   // The table as it was before the first episode (q_init, or the prior).
   QTable initialTable() const;
-  // The LQR prior's design of every trunk-mass bin (one without a mass axis), as
-  // learning.prior_gain says.
-  std::vector<PriorBinDesign> priorDesign() const;
 
   // Checkpoint bytes (everything needed to continue) and their restore; restore
   // refuses a checkpoint of another config or model (InputError naming `source`).
