@@ -48,7 +48,7 @@ void addPlantOptions(CLI::App* cmd, PlantArgs& args, const std::string& default_
                   "RK4 at --substep)")
       ->check(CLI::IsMember(PlantOptions::integrators()))
       ->capture_default_str();
-  cmd->add_option("--accuracy", args.options.accuracy, "Integrator error tolerance (vern7 and Simbody's)")
+  cmd->add_option("--accuracy", args.options.accuracy, "Integrator error tolerance (vern7's, dp5's and Simbody's)")
       ->check(CLI::Range(1e-14, 0.5))
       ->capture_default_str();
   cmd->add_option("--fixed-step", args.options.fixed_step,

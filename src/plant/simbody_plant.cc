@@ -4,7 +4,7 @@
 #error "simbody_plant.cc must not be compiled with NDEBUG (Debian's Simbody 3.7 is built without it and its headers change layout with it)"
 #endif
 
-// The reference plant. Where the time goes (measured, docs/benchmarks.md): one Simbody
+// The reference plant. Where the time goes (measured, BENCHMARKS.md): one Simbody
 // derivative evaluation is ~50 000 instructions (vern7's path below, measured with
 // cachegrind: realize through Velocity 28 000, the inverse dynamics 10 000, M's two
 // columns 8 000) whatever the forces, so the cost of a control step is the number of
@@ -323,7 +323,7 @@ struct SimbodyPlant::Impl {
   double tolerance = 1e-5;
   std::unique_ptr<LegSystem> leg;            // the current system
   std::unique_ptr<SimTK::Integrator> integ;  // Simbody's integrators
-  int substeps = 1;                          // vern7: substeps per control step
+  int substeps = 1;                          // vern7 / dp5: substeps per control step
   long mass_changes = 0, systems_built = 0, evaluations = 0;
 
   Impl(const BipedModel& m, const PlantOptions& opt) : model(m), model_key(modelHash(m)), options(opt) {

@@ -31,8 +31,8 @@ class AnalyticPlant final : public Plant {
   double substep_;
   bool own_ = true;       // an error-controlled pair of ours (vern7 or dp5), else RK4 at substep_
   bool dp5_ = false;      // that pair is Dormand–Prince 5(4), not Verner 7(6)
-  double tolerance_;      // vern7's error tolerance (PlantOptions::accuracy)
-  int substeps_ = 1;      // vern7: substeps per control step, adapted, reset per episode
+  double tolerance_;      // vern7's / dp5's error tolerance (PlantOptions::accuracy)
+  int substeps_ = 1;      // vern7 / dp5: substeps per control step, adapted, reset per episode
   dynamics::Inertial<double> inertial_;
   dynamics::Joint<double> ankle_, knee_;
   double body_force_ = 0.0;  // N, horizontal, at the trunk's centre of mass
