@@ -5,10 +5,10 @@
 #endif
 
 // The reference plant. Where the time goes (measured, BENCHMARKS.md): one Simbody
-// derivative evaluation is ~50 000 instructions (vern7's path below, measured with
-// cachegrind: realize through Velocity 28 000, the inverse dynamics 10 000, M's two
-// columns 8 000) whatever the forces, so the cost of a control step is the number of
-// evaluations. Two ways to integrate:
+// derivative evaluation is ~36 000 instructions (vern7's path below, measured with
+// cachegrind; 51 000 before round 6, when it realized the whole system through
+// Velocity instead of the matter's kinematics only) whatever the forces, so the cost of
+// a control step is the number of evaluations. Two ways to integrate:
 // - "vern7" (default): Verner's 7(6) pair over Simbody's accelerations, in equal
 //   substeps per control step (one near upright: 10 evaluations), error-controlled;
 //   a trunk-mass change switches to a Simbody system built for that mass, kept for
@@ -235,7 +235,10 @@ struct LegSystem {
   }
 
   // dy/dt at y = (q, u) with the drive (motor torques, push) as set. Without
-  // constraints (no knee rotor): Simbody realizes the kinematics through Velocity, the
+  // constraints (no knee rotor): the matter subsystem realizes only the position and
+  // velocity kinematics (realize(Velocity) also walks every subsystem's stages and
+  // cost 28 000 of the evaluation's 51 000 instructions; the kinematics are all the
+  // inverse dynamics reads), q̇ = u (pin joints), the
   // leg's forces are added directly, and u̇ = M⁻¹ (f − c(q, u)) from Simbody's inverse
   // dynamics (the Coriolis and gyroscopic terms c) and Simbody's M (two multiplyByM
   // passes), solved as 2 × 2: the same multibody equations as realize(Acceleration),
@@ -252,7 +255,8 @@ struct LegSystem {
     SimTK::Vector& u = state.updU();
     for (int i = 0; i < nq; ++i) u[i] = y[nq + i];
     if (N == 4) {
-      system.realize(state, SimTK::Stage::Velocity);
+      matter.realizePositionKinematics(state);
+      matter.realizeVelocityKinematics(state);
       f_mob = 0;
       f_body = SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0));
       leg_forces->add(state, f_body, f_mob);
@@ -266,8 +270,8 @@ struct LegSystem {
       const double inv_det = 1.0 / (m00 * m11 - m01 * m01);
       dydt[2] = (m01 * residual[1] - m11 * residual[0]) * inv_det;
       dydt[3] = (m01 * residual[0] - m00 * residual[1]) * inv_det;
-      dydt[0] = state.getQDot()[0];
-      dydt[1] = state.getQDot()[1];
+      dydt[0] = y[2];
+      dydt[1] = y[3];
       return;
     } else {
       system.realize(state, SimTK::Stage::Dynamics);
