@@ -12,7 +12,8 @@
 // - "vern7" (default): Verner's 7(6) pair over Simbody's accelerations, in equal
 //   substeps per control step (one near upright: 10 evaluations), error-controlled;
 //   a trunk-mass change switches to a Simbody system built for that mass, kept for
-//   reuse (simbody #685: mass lives in the topology), instead of rebuilding one.
+//   reuse (simbody #685: mass lives in the topology), instead of rebuilding one; with
+//   knee armature, over the two coordinates the rotor's coupling leaves.
 // - "rkm", "rkf", "rk3", "rk2": Simbody's own integrators, exactly as before vern7
 //   (RKM at accuracy 1e-5 takes ~18 evaluations per control step under a policy's
 //   switching torque; each mass change rebuilds the topology and re-initializes).
@@ -23,6 +24,7 @@
 #include <cmath>
 #include <cstdio>
 #include <list>
+#include <stdexcept>
 #include <string>
 
 #include "biped/io/csv.h"
@@ -148,9 +150,12 @@ struct LegSystem {
   LegForces* leg_forces = nullptr;  // owned by `forces`
   SimTK::State state;      // vern7: the plant's state lives here
   // Scratch of the derivative evaluation (no allocation per evaluation).
-  SimTK::Vector udot, f_mob, no_udot, residual;
-  SimTK::Vector unit0, unit1, m_col0, m_col1;  // (1, 0), (0, 1) and M times them
-  SimTK::Vector_<SimTK::SpatialVec> f_body, a_gb;
+  SimTK::Vector f_mob, no_udot, residual;
+  // The columns of J, which maps (u1, u2) to the tree's u: (1, 0) and (0, 1), or with
+  // the knee rotor (1, 0, 0) and (0, 1, 1); and M times them.
+  SimTK::Vector unit0, unit1, m_col0, m_col1;
+  SimTK::Vector_<SimTK::SpatialVec> f_body;
+  int rotor_q = -1, rotor_u = -1;  // the rotor's q and u in the state (-1: no rotor)
 
   LegSystem(const BipedModel& m, uint64_t key, double mass) : trunk_mass(mass), model_key(key) {
     using namespace SimTK;
@@ -190,15 +195,22 @@ struct LegSystem {
     f_mob.resize(nu);
     no_udot.resize(nu);
     no_udot = 0;
-    if (nu == 2) {
-      unit0.resize(2);
-      unit1.resize(2);
-      m_col0.resize(2);
-      m_col1.resize(2);
-      unit0 = 0;
-      unit1 = 0;
-      unit0[0] = 1;
-      unit1[1] = 1;
+    // derivative() and setTreeQU() index q and u directly: shank first, then the knee.
+    if (shank.getFirstQIndex(state) != 0 || trunk.getFirstQIndex(state) != 1 ||
+        shank.getFirstUIndex(state) != 0 || trunk.getFirstUIndex(state) != 1)
+      throw std::logic_error("simbody plant: unexpected q/u layout");
+    unit0.resize(nu);
+    unit1.resize(nu);
+    m_col0.resize(nu);
+    m_col1.resize(nu);
+    unit0 = 0;
+    unit1 = 0;
+    unit0[shank.getFirstUIndex(state)] = 1;
+    unit1[trunk.getFirstUIndex(state)] = 1;
+    if (constrained()) {
+      rotor_q = knee_rotor.getFirstQIndex(state);
+      rotor_u = knee_rotor.getFirstUIndex(state);
+      unit1[rotor_u] = 1;  // the rotor turns with the knee
     }
     f_body.resize(matter.getNumBodies());
   }
@@ -212,6 +224,18 @@ struct LegSystem {
   }
 
   bool constrained() const { return knee_rotor.isInSubsystem(); }
+
+  // The tree's q and u from y = (θ1, knee angle, their rates), the rotor on the knee.
+  void setTreeQU(SimTK::State& s, const double* y) const {
+    SimTK::Vector& q = s.updQ();
+    q[0] = y[0];
+    q[1] = y[1];
+    if (rotor_q >= 0) q[rotor_q] = y[1];
+    SimTK::Vector& u = s.updU();
+    u[0] = y[2];
+    u[1] = y[3];
+    if (rotor_u >= 0) u[rotor_u] = y[3];
+  }
 
   void setQU(SimTK::State& s, const State4& x) const {
     shank.setOneQ(s, SimTK::MobilizerQIndex(0), x[0]);
@@ -234,53 +258,43 @@ struct LegSystem {
     return x;
   }
 
-  // dy/dt at y = (q, u) with the drive (motor torques, push) as set. Without
-  // constraints (no knee rotor): the matter subsystem realizes only the position and
-  // velocity kinematics (realize(Velocity) also walks every subsystem's stages and
-  // cost 28 000 of the evaluation's 51 000 instructions; the kinematics are all the
-  // inverse dynamics reads), q̇ = u (pin joints), the
-  // leg's forces are added directly, and u̇ = M⁻¹ (f − c(q, u)) from Simbody's inverse
-  // dynamics (the Coriolis and gyroscopic terms c) and Simbody's M (two multiplyByM
-  // passes), solved as 2 × 2: the same multibody equations as realize(Acceleration),
-  // cheaper than the O(n) M⁻¹ operator, whose articulated-body inertias cost more than
-  // the two passes at n = 2. With the rotor's
-  // constraint: realize through Dynamics and Simbody's constrained forward dynamics.
-  // Time is not touched: no force of the leg depends on it, and leaving it keeps the
-  // Time stage valid.
-  template <int N>
+  // dy/dt at y = (θ1, knee angle, their rates) with the drive (motor torques, push) as
+  // set. The matter subsystem realizes only the position and velocity kinematics
+  // (realize(Velocity) also walks every subsystem's stages, 28 000 of an evaluation's
+  // 51 000 instructions; the kinematics are all the inverse dynamics reads), q̇ = u (pin
+  // joints), the leg's forces are added directly, and u̇ = M⁻¹ (f − c(q, u)) from
+  // Simbody's inverse dynamics (the Coriolis and gyroscopic terms c) and Simbody's M (two
+  // multiplyByM passes), solved as 2 × 2: the same multibody equations as
+  // realize(Acceleration), cheaper than the O(n) M⁻¹ operator, whose articulated-body
+  // inertias cost more than the two passes at n = 2. The knee rotor's coupling (rotor
+  // angle = knee angle) is linear with a constant J, so the reduced equations are
+  // Jᵀ M J u̇ = Jᵀ (f − c) exactly (no J̇ term, and the coupling's force drops out of
+  // them): the rotor's u is the knee's and its row adds to the knee's. Time is not
+  // touched: no force of the leg depends on it, and leaving it keeps the Time stage valid.
   void derivative(const double* y, double* dydt) {
-    constexpr int nq = N / 2;
-    SimTK::Vector& q = state.updQ();
-    for (int i = 0; i < nq; ++i) q[i] = y[i];
-    SimTK::Vector& u = state.updU();
-    for (int i = 0; i < nq; ++i) u[i] = y[nq + i];
-    if (N == 4) {
-      matter.realizePositionKinematics(state);
-      matter.realizeVelocityKinematics(state);
-      f_mob = 0;
-      f_body = SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0));
-      leg_forces->add(state, f_body, f_mob);
-      // residual = c − f; u̇ = M⁻¹ (f − c) with M from Simbody (two O(n) passes) and
-      // the 2 × 2 solve by hand: cheaper than the articulated-body inertias that
-      // multiplyByMInv needs for every new q.
-      matter.calcResidualForceIgnoringConstraints(state, f_mob, f_body, no_udot, residual);
-      matter.multiplyByM(state, unit0, m_col0);  // M's columns, into kept vectors (calcM
-      matter.multiplyByM(state, unit1, m_col1);  // allocates its own each call)
-      const double m00 = m_col0[0], m01 = m_col1[0], m11 = m_col1[1];
-      const double inv_det = 1.0 / (m00 * m11 - m01 * m01);
-      dydt[2] = (m01 * residual[1] - m11 * residual[0]) * inv_det;
-      dydt[3] = (m01 * residual[0] - m00 * residual[1]) * inv_det;
-      dydt[0] = y[2];
-      dydt[1] = y[3];
-      return;
-    } else {
-      system.realize(state, SimTK::Stage::Dynamics);
-      matter.calcAcceleration(state, system.getMobilityForces(state, SimTK::Stage::Dynamics),
-                              system.getRigidBodyForces(state, SimTK::Stage::Dynamics), udot, a_gb);
+    setTreeQU(state, y);
+    matter.realizePositionKinematics(state);
+    matter.realizeVelocityKinematics(state);
+    f_mob = 0;
+    f_body = SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0));
+    leg_forces->add(state, f_body, f_mob);
+    // residual = c − f; u̇ = (Jᵀ M J)⁻¹ Jᵀ (f − c) with M from Simbody (two O(n) passes,
+    // on J's columns) and the 2 × 2 solve by hand: cheaper than the articulated-body
+    // inertias that multiplyByMInv needs for every new q.
+    matter.calcResidualForceIgnoringConstraints(state, f_mob, f_body, no_udot, residual);
+    matter.multiplyByM(state, unit0, m_col0);  // M J's columns, into kept vectors (calcM
+    matter.multiplyByM(state, unit1, m_col1);  // allocates its own each call)
+    double m00 = m_col0[0], m01 = m_col1[0], m11 = m_col1[1];
+    double r0 = residual[0], r1 = residual[1];
+    if (rotor_u >= 0) {
+      m11 += m_col1[rotor_u];
+      r1 += residual[rotor_u];
     }
-    const SimTK::Vector& qdot = state.getQDot();
-    for (int i = 0; i < nq; ++i) dydt[i] = qdot[i];
-    for (int i = 0; i < nq; ++i) dydt[nq + i] = udot[i];
+    const double inv_det = 1.0 / (m00 * m11 - m01 * m01);
+    dydt[2] = (m01 * r1 - m11 * r0) * inv_det;
+    dydt[3] = (m01 * r0 - m00 * r1) * inv_det;
+    dydt[0] = y[2];
+    dydt[1] = y[3];
   }
 };
 
@@ -416,36 +430,26 @@ struct SimbodyPlant::Impl {
     ++systems_built;
   }
 
-  // One control step with vern7 or dp5 (N = nq + nu: 4, or 6 with the knee rotor).
-  template <int N>
+  // One control step with vern7 or dp5 over y = (θ1, knee angle, their rates); the knee
+  // rotor, if any, follows the knee exactly (LegSystem::derivative).
   void stepOwn(double dt) {
     SimTK::State& s = leg->state;
     const double t0 = s.getTime();
-    double y[N];
-    for (int i = 0; i < N / 2; ++i) y[i] = s.getQ()[i];
-    for (int i = 0; i < N / 2; ++i) y[N / 2 + i] = s.getU()[i];
+    double y[4] = {s.getQ()[0], s.getQ()[1], s.getU()[0], s.getU()[1]};
     LegSystem& L = *leg;
-    auto f = [&L](const double* yy, double* d) { L.derivative<N>(yy, d); };
+    auto f = [&L](const double* yy, double* d) { L.derivative(yy, d); };
     // 4096 substeps of 5 µs: beyond that the motion is not worth following.
-    const bool ok = dp5 ? dormand_prince::integrate<N>(f, y, dt, tolerance, &substeps, 1, 4096,
+    const bool ok = dp5 ? dormand_prince::integrate<4>(f, y, dt, tolerance, &substeps, 1, 4096,
                                                        &evaluations)
-                        : verner7::integrate<N>(f, y, dt, tolerance, &substeps, 1, 4096,
+                        : verner7::integrate<4>(f, y, dt, tolerance, &substeps, 1, 4096,
                                                 &evaluations);
+    L.setTreeQU(s, y);  // on failure y is the step's start
     if (!ok) {
-      for (int i = 0; i < N / 2; ++i) s.updQ()[i] = y[i];  // back to the step's start
-      for (int i = 0; i < N / 2; ++i) s.updU()[i] = y[N / 2 + i];
       throw SimulationError("simbody plant: integrator could not meet accuracy " +
                             io::formatDouble(tolerance) + " at t = " + std::to_string(t0) +
                             " s (state non-finite or too fast)");
     }
-    for (int i = 0; i < N / 2; ++i) s.updQ()[i] = y[i];
-    for (int i = 0; i < N / 2; ++i) s.updU()[i] = y[N / 2 + i];
     s.updTime() = t0 + dt;
-    if (N == 6) {
-      // The rotor coupling drifts by the integration error: put q, u back on it.
-      leg->system.realize(s, SimTK::Stage::Position);
-      leg->system.project(s, 1e-10);
-    }
   }
 };
 
@@ -486,8 +490,7 @@ Torque2 SimbodyPlant::step(const Torque2& tau_in, double dt) {
   impl_->setTrunkMass(schedule_.massAt(t0, x0[0], x0[1]));
   impl_->leg->setDrive(impl_->advanced(), tau[0], tau[1]);
   if (impl_->own) {
-    if (impl_->leg->constrained()) impl_->stepOwn<6>(dt);
-    else impl_->stepOwn<4>(dt);
+    impl_->stepOwn(dt);
   } else {
     SimTK::Integrator& integ = *impl_->integ;
     const double t_next = t0 + dt;

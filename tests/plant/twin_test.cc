@@ -121,16 +121,10 @@ TEST(SimbodySystems, PooledSystemsGiveTheSameBitsAsFreshOnes) {
 namespace biped {
 namespace {
 
-TEST(SimbodyFastDerivative, StepsLikeSimbodysOwnRealizeAcceleration) {
-  // vern7 evaluates u̇ as M⁻¹ (f − c) from Simbody's inverse dynamics and M⁻¹ operator;
-  // RKM goes through realize(Acceleration). Both tight: they must follow the same
-  // motion (every force term: springs, dampers, friction, torques, a push).
-  const BipedModel m = parseModel(R"(
-shank: {length: 0.25, mass: 0.8, com: 0.12, inertia: 0.004}
-trunk: {length: 0.3, mass: 3.0, com: 0.18, inertia: 0.02}
-ankle: {stiffness: 2.0, damping: 0.05, coulomb: 0.05, armature: 0.001, torque_limit: 10}
-knee: {stiffness: 1.0, damping: 0.03, coulomb: 0.02, torque_limit: 5}
-)", "unconstrained.yaml");
+// Steps `m` 50 control steps on the fast derivative (vern7, tight) and on Simbody's
+// RKM through realize(Acceleration) (tight), under switching torques and a push;
+// returns the largest angle or rate difference, and the two energies at the end.
+double fastAgainstRkm(const BipedModel& m, double* energy_fast, double* energy_rkm) {
   PlantOptions fast, ref;
   fast.accuracy = 1e-12;
   ref.integrator = "rkm";
@@ -148,8 +142,53 @@ knee: {stiffness: 1.0, damping: 0.03, coulomb: 0.02, torque_limit: 5}
     b.step(tau, 0.02);
     worst = std::max(worst, (a.state() - b.state()).cwiseAbs().maxCoeff());
   }
-  EXPECT_LT(worst, 1e-9);
-  EXPECT_NEAR(a.energy(), b.energy(), 1e-9);
+  *energy_fast = a.energy();
+  *energy_rkm = b.energy();
+  return worst;
+}
+
+TEST(SimbodyFastDerivative, StepsLikeSimbodysOwnRealizeAcceleration) {
+  // vern7 evaluates u̇ as M⁻¹ (f − c) from Simbody's inverse dynamics and M;
+  // RKM goes through realize(Acceleration). Both tight: they must follow the same
+  // motion (every force term: springs, dampers, friction, torques, a push).
+  const BipedModel m = parseModel(R"(
+shank: {length: 0.25, mass: 0.8, com: 0.12, inertia: 0.004}
+trunk: {length: 0.3, mass: 3.0, com: 0.18, inertia: 0.02}
+ankle: {stiffness: 2.0, damping: 0.05, coulomb: 0.05, armature: 0.001, torque_limit: 10}
+knee: {stiffness: 1.0, damping: 0.03, coulomb: 0.02, torque_limit: 5}
+)", "unconstrained.yaml");
+  double e_fast, e_rkm;
+  EXPECT_LT(fastAgainstRkm(m, &e_fast, &e_rkm), 1e-9);
+  EXPECT_NEAR(e_fast, e_rkm, 1e-9);
+}
+
+TEST(SimbodyFastDerivative, KneeRotorReducedExactlyLikeSimbodysConstrainedDynamics) {
+  // With knee armature Simbody has a rotor coupled to the knee angle: RKM integrates
+  // the three bodies with the coupling constraint (realize(Acceleration), projection);
+  // vern7 the two-coordinate reduction Jᵀ M J u̇ = Jᵀ (f − c). Same motion, same energy
+  // (the rotor's ½ a q̇_knee² included).
+  const BipedModel m = parseModel(R"(
+shank: {length: 0.25, mass: 0.8, com: 0.12, inertia: 0.004}
+trunk: {length: 0.3, mass: 3.0, com: 0.18, inertia: 0.02}
+ankle: {stiffness: 2.0, damping: 0.05, coulomb: 0.05, armature: 0.001, torque_limit: 10}
+knee: {stiffness: 1.0, damping: 0.03, coulomb: 0.02, armature: 0.004, torque_limit: 5}
+)", "rotor.yaml");
+  double e_fast, e_rkm;
+  EXPECT_LT(fastAgainstRkm(m, &e_fast, &e_rkm), 1e-9);
+  EXPECT_NEAR(e_fast, e_rkm, 1e-9);
+  // The rotor matters: without it the motion differs by far more than the tolerance.
+  BipedModel no_rotor = m;
+  no_rotor.knee.armature = 0;
+  PlantOptions fast;
+  fast.accuracy = 1e-12;
+  SimbodyPlant with(m, fast), without(no_rotor, fast);
+  with.reset(0, State4(0.2, -0.1, 0.5, -1.0));
+  without.reset(0, State4(0.2, -0.1, 0.5, -1.0));
+  for (int k = 0; k < 50; ++k) {
+    with.step(Torque2(0, 2), 0.02);
+    without.step(Torque2(0, 2), 0.02);
+  }
+  EXPECT_GT((with.state() - without.state()).cwiseAbs().maxCoeff(), 1e-3);
 }
 
 }  // namespace
