@@ -33,18 +33,21 @@ Eigen::Matrix<double, 2, 4> solveDlqr(const DiscreteModel& d, const LqrWeights& 
   throw std::runtime_error("LQR: the discrete Riccati iteration did not converge");
 }
 
-LqrController LqrController::design(const BipedModel& model, double design_mass, double dt,
-                                    const LqrWeights& w, const std::string& plant_kind) {
+LinearModel designLinearization(const BipedModel& model, double design_mass,
+                                const std::string& plant_kind) {
   BipedModel m = model;
   m.trunk.mass = design_mass;
   m.phase.schedule = ScheduleKind::kConstant;
-  // Linearized, smoothed Coulomb friction is a damping f/v_f that holds only within
-  // ±v_f (0.01 rad/s); designing on it gives gains that chatter. Design without it.
   m.ankle.coulomb = 0.0;
   m.knee.coulomb = 0.0;
   auto plant = makePlant(plant_kind, m);
   plant->reset(0.0, State4::Zero());
-  const DiscreteModel d = discretizeZoh(linearize(*plant), dt);
+  return linearize(*plant);
+}
+
+LqrController LqrController::design(const BipedModel& model, double design_mass, double dt,
+                                    const LqrWeights& w, const std::string& plant_kind) {
+  const DiscreteModel d = discretizeZoh(designLinearization(model, design_mass, plant_kind), dt);
   const bool actuated[2] = {model.ankle.torque_limit > 0, model.knee.torque_limit > 0};
   return LqrController(solveDlqr(d, w, actuated));
 }

@@ -269,15 +269,8 @@ double unbalanceableActuationShare(const RandomizeSpec& s, const BipedModel& mod
     Eigen::Matrix<double, 2, 4> K;
   };
   std::vector<Loop> loops;
-  for (double mass : masses) {
-    BipedModel m = model;
-    m.trunk.mass = mass;
-    m.phase.schedule = ScheduleKind::kConstant;
-    m.ankle.coulomb = m.knee.coulomb = 0.0;  // as the LQR design
-    auto plant = makePlant("analytic", m);
-    plant->reset(0.0, State4::Zero());
-    loops.push_back({linearize(*plant), LqrController::design(model, mass, dt).gain()});
-  }
+  for (double mass : masses)
+    loops.push_back({designLinearization(model, mass), LqrController::design(model, mass, dt).gain()});
   constexpr int kGrid = 16;
   int bad = 0;
   for (int i = 0; i < kGrid; ++i)

@@ -19,6 +19,7 @@
 #include "io/yaml_fields.h"
 #include "biped/learn/q_policy.h"
 #include "biped/control/actuation_margin.h"
+#include "biped/control/lqr.h"
 #include "biped/plant/linearize.h"
 #include "biped/model/mass_schedule.h"
 #include "biped/model/model_yaml.h"
@@ -90,21 +91,15 @@ Trainer::~Trainer() = default;
 
 namespace {
 
-// The twin linearized at upright carrying `mass` kg (constant schedule, no Coulomb
-// friction: the design model of the prior and of LQR), and its ZOH discretization.
+// LQR's design model at `mass` kg (designLinearization: the twin at upright, no Coulomb
+// friction), and its ZOH discretization.
 struct LinearAt {
   LinearModel lin;
   DiscreteModel d;
 };
 
 LinearAt linearAt(const BipedModel& model, double mass, double dt) {
-  BipedModel m = model;
-  m.trunk.mass = mass;
-  m.phase.schedule = ScheduleKind::kConstant;
-  m.ankle.coulomb = m.knee.coulomb = 0.0;
-  auto plant = makePlant("analytic", m);
-  plant->reset(0.0, State4::Zero());
-  LinearAt out{linearize(*plant), {}};
+  LinearAt out{designLinearization(model, mass), {}};
   out.d = discretizeZoh(out.lin, dt);
   return out;
 }
@@ -133,9 +128,6 @@ Eigen::Matrix<double, 2, 4> greedyGain(const DiscreteModel& d, const Eigen::Matr
   return K;
 }
 
-}  // namespace
-
-namespace {
 
 // One bin's prior: what priorDesign reports, and the discrete model and S = Q + γP of
 // its discounted Riccati equation, which applyPrior evaluates at every row.

@@ -19,13 +19,18 @@ struct LqrWeights {
 Eigen::Matrix<double, 2, 4> solveDlqr(const DiscreteModel& d, const LqrWeights& w,
                                       const bool actuated[2]);
 
+// The design model of LQR (and of the Q-learning prior): a fresh plant of `kind` built
+// from `model` with the trunk mass fixed at `design_mass` and Coulomb friction left out
+// (its linearized, smoothed slope is a damping f/v_f that holds only within ±v_f, 0.01
+// rad/s; gains designed on it chatter), linearized at upright.
+LinearModel designLinearization(const BipedModel& model, double design_mass,
+                                const std::string& plant_kind = "analytic");
+
 // τ = −K x, with K designed on `plant` at its current trunk mass.
 class LqrController final : public Controller {
  public:
   explicit LqrController(const Eigen::Matrix<double, 2, 4>& K) : K_(K) {}
-  // Linearizes and designs on a fresh plant of `kind` built from `model` with the
-  // trunk mass fixed at `design_mass` and Coulomb friction left out (its smoothed
-  // slope is not a damping the controller can count on).
+  // Designs on designLinearization(model, design_mass, plant_kind), discretized at dt.
   static LqrController design(const BipedModel& model, double design_mass, double dt_s,
                               const LqrWeights& w = {}, const std::string& plant_kind = "analytic");
 
