@@ -81,12 +81,11 @@ int main(int argc, char** argv) {
     for (int r = from; r < n; ++r) {
       MotionLog L = base;
       Rng g = Rng::stream(777, 5, static_cast<uint64_t>(ro.seed * 100 + (r < 0 ? 0 : r)));
-      for (size_t i = 0; i < L.size(); ++i) {
-        const double e1 = L.theta1[i] - rr.truth.samples[i].x[0], e2 = L.theta2[i] - rr.truth.samples[i].x[1];
+      const size_t N = L.size();
+      // The log's own noise at row k of channel c (its angle minus the true one).
+      auto E = [&](size_t k, int c) { return (c == 0 ? base.theta1[k] : base.theta2[k]) - rr.truth.samples[k].x[c]; };
+      for (size_t i = 0; i < N; ++i) {
         // r = -1: the log's own noise, sign flipped (the same law); r >= 0: fresh noise
-        (void)e1; (void)e2;
-        const size_t N = L.size();
-        auto E = [&](size_t k, int c) { return (c == 0 ? base.theta1[k] : base.theta2[k]) - rr.truth.samples[k].x[c]; };
         double a1, a2;
         if (std::getenv("PERM")) {
           const int pm = std::atoi(std::getenv("PERM"));
