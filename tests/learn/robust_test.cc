@@ -603,11 +603,7 @@ TEST(Trainer, LagMarginFallsBackToTheMidMassDesignWhereNoRateCostReachesIt) {
 
 TEST(Trainer, LagMarginPriorKeepsTheMidMassGainsLagMarginInEveryBin) {
   const BipedModel model = paperModel();
-  auto linAt = [&](double mass) {
-    AnalyticPlant p(designModel(model, mass));
-    p.reset(0.0, State4::Zero());
-    return linearize(p);
-  };
+  auto linAt = [&](double mass) { return designLinearization(model, mass); };
   TrainConfig c = TrainConfig::defaults();
   c.episodes = 1;
   EXPECT_EQ(c.prior_gain, "lag_margin");  // the default
