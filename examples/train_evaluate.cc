@@ -18,7 +18,7 @@ knee: {}
 )", "train_evaluate model");
 
   biped::learn::TrainConfig config = biped::learn::TrainConfig::defaults();
-  config.episodes = 30000;  // the default is 100000; this is enough to balance often
+  config.episodes = 20;  // 20 episodes, each after a planning sweep (the default: 400)
   config.seed = 1;
   biped::learn::Trainer trainer(config, model);
   trainer.run(config.episodes);

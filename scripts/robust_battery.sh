@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The learned controller's must-show battery (issue 10, docs/learn.md), on the Simbody
+# The learned controller's battery (docs/learn.md), on the Simbody
 # plant, for one controller, with one summary row at the end:
 #   1. biped robustness (dsp_to_ssp base, 21 levels per category): the six scores and
 #      their mean (LQR is run beside a policy; its row is printed too),
@@ -9,7 +9,8 @@
 # Usage: scripts/robust_battery.sh CONTROLLER OUTDIR [MODEL]
 #   CONTROLLER: a policy.qtable, lqr, or lqr+kalman[:SIGMA_THETA,SIGMA_OMEGA,SIGMA_TORQUE]
 #   (LQR behind the state estimator a policy may use). BIPED=path/to/biped to use
-#   another build; RUNS / EPISODES / SEED change the budget (defaults 100 / 200 / 1).
+#   another build; RUNS / EPISODES / SEED change the budget (defaults 100 / 200 / 1);
+#   MASSES the evaluate step's trunk masses (default "8.5 4").
 set -euo pipefail
 CTL=${1:?usage: robust_battery.sh CONTROLLER OUTDIR [MODEL]}
 OUT=${2:?usage: robust_battery.sh CONTROLLER OUTDIR [MODEL]}
@@ -18,6 +19,7 @@ BIPED=${BIPED:-build/biped}
 RUNS=${RUNS:-100}
 EPISODES=${EPISODES:-200}
 SEED=${SEED:-1}
+MASSES=${MASSES:-8.5 4}   # kg, the trunk masses of the evaluate step (another robot: its phase masses)
 mkdir -p "$OUT"
 
 # The controller options of every subcommand.
@@ -50,7 +52,7 @@ for sc in dsp_to_ssp ssp_to_dsp walking_cycle push_recovery noisy_sensors model_
   row+=" $(fmt "$(num "$OUT/scenario_$sc/metrics.json" survival_rate)") |"
 done
 
-for m in 8.5 4; do
+for m in $MASSES; do
   echo "evaluate at $m kg ..." >&2
   "$BIPED" evaluate --model "$MODEL" "${args[@]}" --set "trunk.mass=$m" --episodes "$EPISODES" \
     --threads 2 --json "$OUT/evaluate_$m.json" >/dev/null

@@ -1,11 +1,11 @@
-# The project's default training config: the best working tabular Q-learning
-# configuration measured (docs/learn.md). `biped train` without --config uses
-# exactly these values (a test keeps this file and the built-in defaults equal).
+# The project's default training config (docs/learn.md). `biped train` without --config
+# uses exactly these values (a test keeps this file and the built-in defaults equal).
 #   biped train --model models/paper_biped.yaml --seed 1 --out runs/default
+#   biped train --model models/paper_biped.yaml --seed 1 --set learning.prior=none --out runs/learned
 plant: analytic              # train on the closed-form twin (about 50x cheaper than Simbody)
 plant_options: {substep: 0.02}       # s, largest step of the twin (vern7: error-controlled, at least dt/substep substeps)
 dt: 0                        # s; 0: the model's control_dt (0.02)
-episodes: 100000
+episodes: 400                # each after one planning sweep (learning.planning)
 max_steps: 500               # 10 s episodes; reaching the end is a truncation, not a failure
 state:
   # Eigen coordinates: z = V^-1 x, the modes of the plant linearized at upright (at the
@@ -25,21 +25,29 @@ actions:
   ankle: [-10, -6, -4, -2.5, -1.5, -1, -0.75, -0.5, -0.35, -0.2, -0.1, -0.05, -0.025, 0, 0.025, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1, 1.5, 2.5, 4, 6, 10]
   knee: [0]                  # passive knee, as in the paper
 learning:
-  alpha: {start: 0.2, end: 0.05, shape: exponential, over: 1}
+  # The values are learned by the planning sweeps; the episodes' own updates are off
+  # (on top of the sweeps they enlarge the residual cycle: docs/learn.md).
+  alpha: {start: 0, end: 0, shape: constant, over: 1}
   epsilon: {start: 0.01, end: 0, shape: linear, over: 0.8}
   gamma: 0.99
   lambda: 0                  # one-step Q-learning, the paper's update
   q_init: 0
   prior: lqr                 # initial values: the discounted LQR of the reward's quadratic costs
   prior_gain: lag_margin     # each mass bin's prior gain keeps the mid-mass design's linear lag margin at the bin's mass (its rate cost raised)
+  # Planning sweeps on the twin: before every episode, the Q-learning update on one
+  # simulated control step from a state drawn in every row's cell, for every action.
+  planning: {every: 1, sweeps: 1, alpha: {start: 0.5, end: 0.1, shape: linear, over: 1}, states: sampled, actuation: false}
 reward: {failure: -1, step: 0, angle_cost: 0.01, rate_cost: 0.0001, torque_cost: 0.0001, torque_rate_cost: 0}
 failure: {theta1: 0.209, theta2: 0.1046}                       # rad, the paper's bounds
 initial: {theta1: 0.05, theta2: 0.05, omega1: 0.05, omega2: 0.05}  # uniform in +-
 trunk_mass: {random: true, min: 4, max: 8.5}                   # kg, new draw every episode
-check: {every: 10000, episodes: 100, masses: [4, 8.5], keep_best: true, randomized: 0, amplitude_weight: 1, initial: true}
+# The trunk-mass range, the mass axis and the check masses become the model's phase
+# masses, and the ankle levels scale with its torque limit (written for 10 N m).
+adapt_to_model: true
+check: {every: 20, episodes: 100, masses: [4, 8.5], keep_best: true, randomized: 100, amplitude_weight: 1, initial: true}
 randomize:                   # the training plant only; the table's model stays --model
   push: {probability: 0.3, impulse: [0, 0.8], duration: 0.1, window: [0.5, 8]}   # N s, s: one random push in 30 % of episodes
 estimator: {kind: kalman, sigma_theta: 0.002, sigma_omega: 0.05, sigma_torque: 2, sigma_push: 8, gate: 13.8}   # a Kalman filter in front of the table
-progress_every: 1000
-checkpoint_every: 10000
+progress_every: 20
+checkpoint_every: 100
 seed: 0                      # train --seed sets it

@@ -27,10 +27,12 @@ learning:
   q_init: 0
   prior: none
   prior_gain: per_bin        # (no mass axis and no prior: no effect)
+  planning: {every: 0}       # the paper's update on its own experience only
 reward: {failure: -1, step: 0, angle_cost: 0, rate_cost: 0, torque_cost: 0}
 failure: {theta1: 0.209, theta2: 0.1046}
 initial: {theta1: 0.05, theta2: 0.05, omega1: 0.05, omega2: 0.05}
 trunk_mass: {random: false}
-check: {every: 0, keep_best: false, amplitude_weight: 0, initial: false}
+adapt_to_model: false        # the paper's values as they stand
+check: {every: 0, keep_best: false, amplitude_weight: 0, initial: false, randomized: 0}
 randomize: {push: {probability: 0, impulse: [0, 0], window: [0.5, 4]}}   # the nominal plant only
 estimator: {kind: none, sigma_torque: 0.5, sigma_push: 0, gate: 0}                           # the table sees the plant's state

@@ -41,7 +41,7 @@ void run(const Args& a) {
   // "config.x=v" and bare training-config paths go to the config, model paths to the model.
   auto routed = routeSets(a.model.sets, {"config"}, "config");
   const BipedModel model = loadModel(a.model.path, routed["model"]);
-  learn::TrainConfig config = learn::loadTrainConfig(a.config, routed["config"]);
+  learn::TrainConfig config = learn::adaptToModel(learn::loadTrainConfig(a.config, routed["config"]), model);
   config.seed = a.seed;
   if (!a.uncertainty.empty()) {
     config.randomize.uncertainty = learn::readUncertainty(a.uncertainty, model, a.uncertainty_scale);

@@ -46,7 +46,8 @@ void TrainConfig::validate(const std::string& source) const {
   if (knee_levels.empty()) fail("actions.knee", "needs at least one torque level");
   for (double v : ankle_levels) if (!finite(v)) fail("actions.ankle", "levels must be finite");
   for (double v : knee_levels) if (!finite(v)) fail("actions.knee", "levels must be finite");
-  if (!(alpha.start > 0 && alpha.start <= 1)) fail("learning.alpha.start", "must be in (0, 1]");
+  if (!(alpha.start >= 0 && alpha.start <= 1))
+    fail("learning.alpha.start", "must be in [0, 1] (0: the episodes do not update the table)");
   if (!(alpha.end >= 0 && alpha.end <= 1)) fail("learning.alpha.end", "must be in [0, 1]");
   if (!(epsilon.start >= 0 && epsilon.start <= 1)) fail("learning.epsilon.start", "must be in [0, 1]");
   if (!(epsilon.end >= 0 && epsilon.end <= 1)) fail("learning.epsilon.end", "must be in [0, 1]");
@@ -55,6 +56,11 @@ void TrainConfig::validate(const std::string& source) const {
   if (!(gamma >= 0 && gamma <= 1)) fail("learning.gamma", "must be in [0, 1]");
   if (!(lambda >= 0 && lambda <= 1)) fail("learning.lambda", "must be in [0, 1]");
   if (!finite(q_init)) fail("learning.q_init", "must be finite");
+  if (planning.every < 0) fail("learning.planning.every", "must be >= 0");
+  if (planning.sweeps < 1) fail("learning.planning.sweeps", "must be >= 1");
+  if (!(planning.alpha.start > 0 && planning.alpha.start <= 1)) fail("learning.planning.alpha.start", "must be in (0, 1]");
+  if (!(planning.alpha.end >= 0 && planning.alpha.end <= 1)) fail("learning.planning.alpha.end", "must be in [0, 1]");
+  if (!(planning.alpha.over > 0 && planning.alpha.over <= 1)) fail("learning.planning.alpha.over", "must be in (0, 1]");
   if (prior != "none" && prior != "lqr") fail("learning.prior", "'" + prior + "' (expected none or lqr)");
   if (prior_gain != "per_bin" && prior_gain != "lag_margin" && prior_gain != "mid_mass")
     fail("learning.prior_gain", "'" + prior_gain + "' (expected per_bin, lag_margin or mid_mass)");
@@ -99,14 +105,15 @@ TrainConfig TrainConfig::defaults() {
   TrainConfig c;
   c.plant = "analytic";
   c.plant_options.substep = 0.02;  // vern7: one substep per 20 ms step where that meets its tolerance
-  c.episodes = 100000;
+  c.episodes = 400;  // each after one planning sweep
   c.max_steps = 500;
   c.coordinates = Coordinates::kEigen;
-  // The robust ingredients (docs/learn.md, the ablation): multilinear Q between the
-  // nodes of a finer grid, a trunk-mass axis, 27 torque levels (fine near 0), values
-  // initialised from the discounted LQR of the reward's own quadratic costs, a Kalman
-  // filter in front of the table, random body pushes in training, and greedy checks
-  // that prefer the smaller residual limit cycle.
+  // The ingredients (docs/learn.md, the ablation): multilinear Q between the nodes of a
+  // fine eigen grid, a trunk-mass axis, 27 torque levels (fine near 0), planning sweeps
+  // on the twin (the values are learned there), values initialised from the discounted
+  // LQR of the reward's own quadratic costs (learning.prior=none: from nothing), a
+  // Kalman filter in front of the table, and greedy checks on nominal and randomized
+  // plants that prefer the smaller residual limit cycle. The recipe follows the model.
   c.axes[0] = {40, 0.1, 1.12, {}};   // fast unstable mode (knee folding), rad
   c.axes[1] = {40, 0.05, 1.12, {}};  // slow unstable mode (leaning), rad
   c.axes[2] = {4, 0.06, 1.0, {}};    // slow stable mode
@@ -117,9 +124,16 @@ TrainConfig TrainConfig::defaults() {
   c.mass_axis.max = 9.25;
   c.ankle_levels = {-10, -6, -4, -2.5, -1.5, -1, -0.75, -0.5, -0.35, -0.2, -0.1, -0.05, -0.025, 0,
                     0.025, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1, 1.5, 2.5, 4, 6, 10};
-  c.alpha = {0.2, 0.05, "exponential", 1.0};
+  // The episodes' own updates are off: on top of the sweeps they enlarge the residual
+  // cycle (docs/learn.md, the ablation); the sweeps learn the values.
+  c.alpha = {0.0, 0.0, "constant", 1.0};
   c.epsilon = {0.01, 0.0, "linear", 0.8};
   c.gamma = 0.99;
+  c.planning.every = 1;
+  c.planning.sweeps = 1;
+  c.planning.alpha = {0.5, 0.1, "linear", 1.0};
+  c.planning.states = PlanningStates::kSampled;
+  c.adapt_to_model = true;
   c.prior = "lqr";
   // Each mass bin's prior with at least the mid-mass design's linear lag margin at the
   // bin's mass (the heavy bin's rate cost x 11; docs/learn.md, the linear margins).
@@ -129,7 +143,8 @@ TrainConfig TrainConfig::defaults() {
   c.random_mass = true;
   c.mass_min = 4.0;
   c.mass_max = 8.5;
-  c.check = {10000, 100, {4.0, 8.5}, true};
+  c.check = {20, 100, {4.0, 8.5}, true};
+  c.check.randomized = 100;  // plants drawn like training's, from validation streams
   c.check.amplitude_weight = 1.0;
   c.check.initial = true;  // the prior itself competes in keep-best
   c.randomize.push.probability = 0.3;
@@ -144,8 +159,8 @@ TrainConfig TrainConfig::defaults() {
   // 0.1 s), gate = the χ²(2) 99.9 % quantile of the angle innovation.
   c.estimator.sigma_push = 8.0;
   c.estimator.gate = 13.8;
-  c.progress_every = 1000;
-  c.checkpoint_every = 10000;
+  c.progress_every = 20;
+  c.checkpoint_every = 100;
   return c;
 }
 
@@ -181,6 +196,9 @@ TrainConfig TrainConfig::paper() {
   c.random_mass = false;
   c.check.every = 0;
   c.check.keep_best = false;
+  c.check.randomized = 0;
+  c.planning.every = 0;  // the paper's update on its own experience only
+  c.adapt_to_model = false;
   return c;
 }
 
@@ -328,7 +346,7 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
   {
     FieldReader l = r.child("learning", true);
     c.alpha = readSchedule(l.child("alpha", true), base.alpha);
-    if (!(c.alpha.start > 0 && c.alpha.start <= 1)) l.fail("alpha", "alpha.start must be in (0, 1]");
+    if (!(c.alpha.start >= 0 && c.alpha.start <= 1)) l.fail("alpha", "alpha.start must be in [0, 1]");
     if (c.alpha.end > 1) l.fail("alpha", "alpha.end must be <= 1");
     c.epsilon = readSchedule(l.child("epsilon", true), base.epsilon);
     if (c.epsilon.start > 1 || c.epsilon.end > 1) l.fail("epsilon", "epsilon must be in [0, 1]");
@@ -337,6 +355,20 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
     c.q_init = l.number("q_init", base.q_init);
     c.prior = l.choice("prior", {"none", "lqr"}, base.prior);
     c.prior_gain = l.choice("prior_gain", {"per_bin", "lag_margin", "mid_mass"}, base.prior_gain);
+    {
+      FieldReader pl = l.child("planning", true);
+      c.planning.every = pl.integer("every", base.planning.every, 0, 1000000000L);
+      c.planning.sweeps = pl.integer("sweeps", base.planning.sweeps, 1, 1000000L);
+      c.planning.alpha = readSchedule(pl.child("alpha", true), base.planning.alpha);
+      if (!(c.planning.alpha.start > 0 && c.planning.alpha.start <= 1) || c.planning.alpha.end > 1)
+        pl.fail("alpha", "alpha.start must be in (0, 1] and alpha.end <= 1");
+      c.planning.actuation = pl.boolean("actuation", base.planning.actuation);
+      c.planning.states = pl.choice("states", {"nodes", "sampled"},
+                                    base.planning.states == PlanningStates::kNodes ? "nodes" : "sampled") == "nodes"
+                              ? PlanningStates::kNodes
+                              : PlanningStates::kSampled;
+      pl.finish();
+    }
     l.finish();
   }
   {
@@ -347,6 +379,9 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
     c.reward.rate_cost = w.number("rate_cost", base.reward.rate_cost, 0.0);
     c.reward.torque_cost = w.number("torque_cost", base.reward.torque_cost, 0.0);
     c.reward.torque_rate_cost = w.number("torque_rate_cost", base.reward.torque_rate_cost, 0.0);
+    c.reward.rate_cost_lag_margin =
+        w.choice("rate_cost_per_bin", {"none", "lag_margin"}, base.reward.rate_cost_lag_margin ? "lag_margin" : "none") ==
+        "lag_margin";
     w.finish();
   }
   {
@@ -396,10 +431,36 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
       e.fail("sigma_theta", "the filter needs a sensor noise > 0 on angles or rates");
     e.finish();
   }
+  c.adapt_to_model = r.boolean("adapt_to_model", base.adapt_to_model);
   c.progress_every = r.integer("progress_every", base.progress_every, 1);
   c.checkpoint_every = r.integer("checkpoint_every", base.checkpoint_every, 0);
   c.seed = r.integer("seed", base.seed, 0);
   r.finish();
+  return c;
+}
+
+TrainConfig adaptToModel(const TrainConfig& config, const BipedModel& model) {
+  if (!config.adapt_to_model) return config;
+  TrainConfig c = config;
+  c.adapt_to_model = false;
+  const double a = model.phase.trunk_mass_double_support, b = model.phase.trunk_mass_single_support;
+  const double lo = std::min(a, b), hi = std::max(a, b);
+  c.random_mass = true;
+  c.mass_min = lo;
+  c.mass_max = hi;
+  c.check.masses = lo < hi ? std::vector<double>{lo, hi} : std::vector<double>{lo};
+  if (c.mass_axis.enabled() && c.mass_axis.edges.empty()) {
+    if (hi > lo) {
+      const double margin = (hi - lo) / 6.0;
+      c.mass_axis.min = lo - margin;
+      c.mass_axis.max = hi + margin;
+    } else {
+      c.mass_axis = MassAxisSpec{};  // one phase mass: nothing to tell apart
+    }
+  }
+  const double scale = model.ankle.torque_limit / 10.0;
+  if (scale > 0 && scale != 1.0)
+    for (double& v : c.ankle_levels) v *= scale;
   return c;
 }
 
@@ -468,10 +529,16 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
   o << "  q_init: " << f(c.q_init) << "\n";
   o << "  prior: " << c.prior << "             # none | lqr\n";
   o << "  prior_gain: " << c.prior_gain << "   # per_bin | lag_margin | mid_mass\n";
+  o << "  planning: {every: " << c.planning.every << ", sweeps: " << c.planning.sweeps
+    << ", alpha: {start: " << f(c.planning.alpha.start) << ", end: " << f(c.planning.alpha.end)
+    << ", shape: " << c.planning.alpha.shape << ", over: " << f(c.planning.alpha.over) << "}"
+    << ", states: " << (c.planning.states == PlanningStates::kNodes ? "nodes" : "sampled")
+    << ", actuation: " << (c.planning.actuation ? "true" : "false")
+    << "}   # sweeps on the model: episodes between (0: none), sweeps each, step size, states, delay and lag\n";
   o << "reward: {failure: " << f(c.reward.failure) << ", step: " << f(c.reward.step)
     << ", angle_cost: " << f(c.reward.angle_cost) << ", rate_cost: " << f(c.reward.rate_cost)
     << ", torque_cost: " << f(c.reward.torque_cost) << ", torque_rate_cost: " << f(c.reward.torque_rate_cost)
-    << "}\n";
+    << (c.reward.rate_cost_lag_margin ? ", rate_cost_per_bin: lag_margin" : "") << "}\n";
   o << "failure: {theta1: " << f(c.failure.theta1) << ", theta2: " << f(c.failure.theta2)
     << "}   # rad\n";
   o << "initial: {theta1: " << f(c.initial[0]) << ", theta2: " << f(c.initial[1])
@@ -488,6 +555,8 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
   o << "estimator: {kind: " << c.estimator.kind << ", sigma_theta: " << f(c.estimator.sigma_theta)
     << ", sigma_omega: " << f(c.estimator.sigma_omega) << ", sigma_torque: " << f(c.estimator.sigma_torque)
     << ", sigma_push: " << f(c.estimator.sigma_push) << ", gate: " << f(c.estimator.gate) << "}\n";
+  o << "adapt_to_model: " << (c.adapt_to_model ? "true" : "false")
+    << "   # trunk-mass range, mass axis, check masses, torque levels from the model\n";
   o << "progress_every: " << c.progress_every << "\n";
   o << "checkpoint_every: " << c.checkpoint_every << "\n";
   o << "seed: " << c.seed << "\n";

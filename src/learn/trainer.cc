@@ -13,6 +13,8 @@
 #include "biped/io/atomic_file.h"
 #include "io/parallel.h"
 #include "learn/little_endian.h"
+#include "learn/planning.h"
+#include "learn/reward.h"
 #include "learn/training_env.h"
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
@@ -64,8 +66,12 @@ StateGrid gridOf(const TrainConfig& c, const BipedModel& model) {
 
 }  // namespace
 
+namespace {
+std::vector<double> rewardRateFactors(const TrainConfig& config, const BipedModel& model);
+}  // namespace
+
 Trainer::Trainer(const TrainConfig& config, const BipedModel& model)
-    : config_(config), model_(model), model_hash_(modelHashHex(model)) {
+    : config_(adaptToModel(config, model)), model_(model), model_hash_(modelHashHex(model)) {
   config_.validate();
   dt_ = config_.dt > 0 ? config_.dt : model_.control_dt;
   env_ = std::make_unique<TrainingEnv>(model_, config_.plant, config_.plant_options, dt_);
@@ -79,6 +85,7 @@ Trainer::Trainer(const TrainConfig& config, const BipedModel& model)
   if (config_.failure.violated(State4::Zero()))
     throw InputError("training config: the failure bounds exclude the upright state");
   if (config_.prior == "lqr") applyPrior(table_);
+  rate_factors_ = rewardRateFactors(config_, model_);
 }
 
 QTable Trainer::initialTable() const {
@@ -192,11 +199,23 @@ std::vector<BinDesign> designBins(const TrainConfig& config, const BipedModel& m
   return out;
 }
 
+// The reward's rate-cost factor per mass bin: the lag-margin design's with
+// reward.rate_cost_lag_margin, else 1.
+std::vector<double> rewardRateFactors(const TrainConfig& config, const BipedModel& model) {
+  std::vector<double> f(std::max<size_t>(1, config.mass_axis.centers().size()), 1.0);
+  if (!config.reward.rate_cost_lag_margin) return f;
+  TrainConfig margin = config;
+  margin.prior_gain = "lag_margin";
+  const std::vector<BinDesign> designs = designBins(margin, model);
+  for (size_t b = 0; b < designs.size() && b < f.size(); ++b) f[b] = designs[b].bin.rate_factor;
+  return f;
+}
+
 }  // namespace
 
 std::vector<PriorBinDesign> priorDesign(const TrainConfig& config, const BipedModel& model) {
   std::vector<PriorBinDesign> out;
-  for (const BinDesign& b : designBins(config, model)) out.push_back(b.bin);
+  for (const BinDesign& b : designBins(adaptToModel(config, model), model)) out.push_back(b.bin);
   return out;
 }
 
@@ -246,9 +265,20 @@ State4 Trainer::observe(const State4& y, double told_mass) {
 
 EpisodeStats Trainer::step() {
   // The starting table's check, before any update (check.initial).
-  if (episode_ == 0 && checks_.empty() && config_.check.initial && config_.check.every > 0) greedyCheck();
+  // The starting table's check, before any update: on record always (the learning's
+  // share is the trained table's check against it), a keep-best candidate with check.initial.
+  if (episode_ == 0 && checks_.empty() && config_.check.every > 0) greedyCheck(config_.check.initial);
   const long e = episode_;
   const uint64_t seed = static_cast<uint64_t>(config_.seed);
+  if (config_.planning.active() && e % config_.planning.every == 0) {
+    for (long s = 0; s < config_.planning.sweeps; ++s) {
+      const long sweep = (e / config_.planning.every) * config_.planning.sweeps + s;
+      Rng pr = Rng::stream(seed, kPlanning, static_cast<uint64_t>(sweep));
+      const double at = static_cast<double>(e) / static_cast<double>(config_.episodes);
+      planningSweep(table_, *env_, nominal_draw_, config_, static_cast<float>(config_.planning.alpha.at(at)),
+                    rate_factors_, pr);
+    }
+  }
   Rng rng = Rng::stream(seed, kTrainEpisode, static_cast<uint64_t>(e));
   const double progress = static_cast<double>(e) / static_cast<double>(config_.episodes);
   const float alpha = static_cast<float>(config_.alpha.at(progress));
@@ -307,10 +337,7 @@ EpisodeStats Trainer::step() {
         r = rw.failure;
         target = static_cast<float>(r);
       } else {
-        const double du = command[0] - prev;
-        r = rw.step - rw.angle_cost * (x[0] * x[0] + x[1] * x[1]) -
-            rw.rate_cost * (x[2] * x[2] + x[3] * x[3]) - rw.torque_cost * command[0] * command[0] -
-            rw.torque_rate_cost * du * du;
+        r = stepReward(rw, x, command[0], prev, rateFactor(env_->toldMass(x)));
         y = env_->measure();
         const double m = env_->toldMass(y);
         grid.features(observe(y, m), m, command[0], f2);
@@ -434,7 +461,7 @@ long Trainer::greedyEpisode(const EpisodeDraw& draw, double told, const State4& 
   return config_.max_steps;
 }
 
-void Trainer::greedyCheck() {
+void Trainer::greedyCheck(bool candidate) {
   CheckRow row;
   row.episode = episode_;
   std::vector<double> masses = config_.check.masses;
@@ -487,7 +514,7 @@ void Trainer::greedyCheck() {
   row.amplitude = survivors ? amplitude / survivors : 0.0;
   row.score = success / sets + 1e-3 * fraction / sets - config_.check.amplitude_weight * row.amplitude;
   checks_.push_back(row);
-  if (config_.check.keep_best && row.score >= best_score_) {
+  if (candidate && config_.check.keep_best && row.score >= best_score_) {
     best_score_ = row.score;
     best_episode_ = episode_;
     best_env_steps_ = env_steps_;

@@ -26,6 +26,9 @@ class TrainingEnv {
   // <= 0, the mass of its model's phase schedule (the plant: its own model's, with the
   // phase masses scaled by draw.trunk_scale). `noise` seeds the per-step noise.
   void begin(const EpisodeDraw& draw, double told_mass, const State4& x0, const Rng& noise);
+  // After begin: the actuator as if `held` had been commanded before t = 0 and had acted
+  // since (delay and lag settled), so the first step's command takes effect late.
+  void holdBefore(const Torque2& held) { act_.reset(plant_->clampTorque(held)); }
   // The trunk mass the robot is told it carries now, from the measured state y.
   double toldMass(const State4& y) const {
     return told_constant_ > 0 ? told_constant_ : told_schedule_.massAt(plant_->time(), y[0], y[1]);

@@ -36,6 +36,12 @@ void Actuator::reset() {
   lag_state_.setZero();
 }
 
+void Actuator::reset(const Torque2& held) {
+  history_.clear();
+  history_.push_back({-1e9, held});
+  lag_state_ = held;
+}
+
 void Actuator::command(double t_s, const Torque2& u) {
   // A command issued at the instant of the previous one replaces it.
   if (!history_.empty() && std::fabs(history_.back().t - t_s) < kSameInstant) {

@@ -469,6 +469,12 @@ class SectionBuilder {
         guarded(f, "could not plot", [&] {
           figure(learningCurveSvg(io::CsvTable::read(f.string()), rel_), "learning curves from progress.csv");
         });
+    for (auto& f : sec_.files)
+      if (name(f) == "checks.csv")
+        guarded(f, "could not plot", [&] {
+          figure(validationCurveSvg(io::CsvTable::read(f.string()), rel_),
+                 "validation curves from checks.csv (greedy checks on the training plant)");
+        });
     std::vector<fs::path> svgs;
     for (auto& f : sec_.files)
       if (f.extension() == ".svg") svgs.push_back(f);

@@ -405,6 +405,27 @@ std::string learningCurveSvg(const io::CsvTable& progress, const std::string& wh
   return stackSvg(panels, withWhat("Learning curves", what));
 }
 
+std::string validationCurveSvg(const io::CsvTable& checks, const std::string& what) {
+  const auto& ep = checks.column("episode");
+  std::vector<SvgPlot> panels;
+  SvgPlot sc("Greedy check score (episode 0: the starting table)", "episode", "score [-]");
+  sc.size(720, 240);
+  sc.add(S("score", ep, checks.column("score"), "#1f77b4", true, false, 2.0));
+  sc.legend(LegendPlace::kNone);
+  panels.push_back(sc);
+  SvgPlot su("Greedy check success", "episode", "success [-]");
+  su.size(720, 260);
+  const char* colours[] = {"#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
+  size_t k = 0;
+  for (const std::string& n : checks.names())
+    if (n.rfind("success", 0) == 0) {
+      std::string label = n == "success" ? "success" : n.substr(8);
+      su.add(S(label, ep, checks.column(n), colours[k++ % 5], true, false, 1.5));
+    }
+  panels.push_back(su);
+  return stackSvg(panels, withWhat("Validation curves", what));
+}
+
 std::string fitSvg(const std::string& title, const std::vector<double>& t,
                    const std::vector<double>& measured, const std::vector<double>& predicted,
                    const std::string& quantity, const std::string& time_label) {

@@ -44,6 +44,23 @@ std::vector<std::string> checkNames(const learn::TrainConfig& c) {
   return names;
 }
 
+// One check as JSON: episode, score, success per check set, amplitude.
+io::Json checkJson(const learn::CheckRow& row, const learn::TrainConfig& c) {
+  io::Json j = io::Json::object();
+  j.set("episode", row.episode);
+  j.set("score", row.score);
+  io::Json per = io::Json::object();
+  const auto names = checkNames(c);
+  for (size_t m = 0; m < row.success.size() && m < names.size(); ++m) {
+    std::string key = names[m];
+    if (key.size() > 3 && key.compare(key.size() - 3, 3, " kg") == 0) key.resize(key.size() - 3);
+    per.set(key, row.success[m]);
+  }
+  j.set("success", per);
+  j.set("amplitude", row.amplitude);
+  return j;
+}
+
 }  // namespace
 
 void writeTrainerFiles(const learn::Trainer& t, const std::string& dir) {
@@ -95,6 +112,14 @@ io::Json trainSummaryJson(const std::vector<std::unique_ptr<learn::Trainer>>& tr
   s.set("longest_episode_steps", t.longestEpisode());
   s.set("estimator", c.estimator.kind);
   s.set("prior", c.prior);
+  {
+    // Sweeps happen before every episode e with e % every == 0.
+    const long sweeps = c.planning.active()
+                            ? ((t.episode() + c.planning.every - 1) / c.planning.every) * c.planning.sweeps
+                            : 0;
+    s.set("planning_sweeps", sweeps);
+    s.set("planning_updates", sweeps * static_cast<long>(t.table().cells() * t.table().actionCount()));
+  }
   s.set("randomized", c.randomize.active());
   if (c.randomize.uncertainty.active()) {
     const auto& u = c.randomize.uncertainty;
@@ -123,6 +148,12 @@ io::Json trainSummaryJson(const std::vector<std::unique_ptr<learn::Trainer>>& tr
     io::Json all = io::Json::array();
     for (const auto& tr : trainers) all.push(learn::checkScore(*tr));
     s.set("best_check_score_by_seed", all);
+    // The learning's share: the starting table's check against the written table's.
+    if (const learn::CheckRow* start = t.startCheck()) {
+      s.set("start_table_check", checkJson(*start, c));
+      s.set("trained_table_check", checkJson(*chosen, c));
+      s.set("learning_gain", chosen->score - start->score);
+    }
   }
   s.set("model", info.model);
   s.set("model_hash", info.model_hash);
@@ -181,6 +212,12 @@ std::string trainSummaryText(const std::vector<std::unique_ptr<learn::Trainer>>&
       s += b;
     }
     s += "\n";
+    if (const learn::CheckRow* start = t.startCheck()) {
+      std::snprintf(b, sizeof b, "learning's share: check score %.4f of the starting table (%s) -> %.4f of the written one (episode %ld)",
+                    start->score, c.prior == "lqr" ? "the LQR prior" : "no prior", chosen->score, chosen->episode);
+      s += b;
+      s += chosen->episode == 0 ? "; training did not improve on the starting table\n" : "\n";
+    }
   }
   s += "wrote " + io::joinPath(out, "{policy.qtable, progress.csv, config.yaml, summary.json}") + "\n";
   return s;

@@ -19,6 +19,7 @@ BipedModel paper() { return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/p
 void BM_QLearningUpdate(benchmark::State& st) {
   learn::TrainConfig cfg = learn::TrainConfig::defaults();
   cfg.episodes = 1;
+  cfg.planning = learn::PlanningSpec{};  // the table's layout only
   learn::Trainer t(cfg, paper());
   learn::QTable q = t.table();  // the default grid and actions
   std::vector<State4> xs(1024);
@@ -49,6 +50,7 @@ void BM_TrainingEpisode(benchmark::State& st) {
   const bool paper_cfg = st.range(0) == 0;
   learn::TrainConfig cfg = paper_cfg ? learn::TrainConfig::paper() : learn::TrainConfig::defaults();
   cfg.episodes = 1000000;
+  cfg.planning = learn::PlanningSpec{};  // the episode's own cost (planning sweeps: BM_PlanningSweep)
   cfg.check.every = 0;
   cfg.check.keep_best = false;
   cfg.progress_every = 1000000;
@@ -66,8 +68,9 @@ void BM_TrainingEpisode(benchmark::State& st) {
 BENCHMARK(BM_TrainingEpisode)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // The whole default training run (`biped train --model models/paper_biped.yaml --seed 1`
-// with the default config, greedy checks included, no files): the issue's "training
-// ≤ 3 minutes wall on this 2-core machine" row. One iteration (minutes).
+// with the default config, planning sweeps and greedy checks included, no files): the
+// "training the default config <= 10 minutes wall on this 2-core machine" row. One
+// iteration (minutes).
 //   build/biped_bench --benchmark_filter=BM_TrainDefaultConfig
 void BM_TrainDefaultConfig(benchmark::State& st) {
   learn::TrainConfig cfg = learn::TrainConfig::defaults();
@@ -85,5 +88,24 @@ void BM_TrainDefaultConfig(benchmark::State& st) {
   st.SetLabel("default config, seed 1");
 }
 BENCHMARK(BM_TrainDefaultConfig)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+// One planning sweep of the default config (every row of the 40x40x4x4 x3 table, each of
+// the 27 actions: one twin step and one Q-learning update each), from no prior.
+void BM_PlanningSweep(benchmark::State& st) {
+  learn::TrainConfig cfg = learn::TrainConfig::defaults();
+  cfg.seed = 1;
+  cfg.prior = "none";
+  cfg.check.every = 0;
+  cfg.check.keep_best = false;
+  cfg.episodes = 1000000;
+  cfg.planning.every = 1;
+  cfg.max_steps = 1;  // the episodes between the sweeps as short as they go
+  learn::Trainer t(cfg, paper());
+  for (auto _ : st) benchmark::DoNotOptimize(t.step());
+  const double updates = static_cast<double>(t.table().cells() * t.table().actionCount());
+  st.counters["updates_per_s"] = benchmark::Counter(updates * st.iterations(), benchmark::Counter::kIsRate);
+  st.SetLabel(t.table().grid().shape() + " x " + std::to_string(t.table().actionCount()) + " actions");
+}
+BENCHMARK(BM_PlanningSweep)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
 
 }  // namespace

@@ -12,6 +12,7 @@ using namespace biped;
 void BM_TrainSeeds(benchmark::State& st) {
   const BipedModel m = loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml");
   learn::TrainConfig cfg = learn::TrainConfig::defaults();
+  cfg.planning = learn::PlanningSpec{};  // episodes only: their throughput
   // A real workload (late episodes run the full 10 s): with a few thousand short
   // episodes the fixed costs and the uneven seeds hide the scaling.
   cfg.episodes = 30000;

@@ -16,6 +16,7 @@ using namespace biped;
 void BM_TrainThroughput(benchmark::State& st, std::string integrator, double substep) {
   const BipedModel m = loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml");
   learn::TrainConfig cfg = learn::TrainConfig::defaults();
+  cfg.planning = learn::PlanningSpec{};  // episodes only: their throughput
   cfg.seed = 1;
   cfg.episodes = 30000;
   cfg.check.every = 0;

@@ -120,7 +120,7 @@ namespace {
 
 TEST(BadInput, PolicyFilesTruncatedTamperedOrUnfitAreRefused) {
   const std::string dir = testing::tempDir("badpolicy");
-  auto r = testing::runBiped("train --model models/paper_biped.yaml --seed 2 --set episodes=30 --out " + dir + "/p");
+  auto r = testing::runBiped("train --model models/paper_biped.yaml --seed 2 --set episodes=30 --set learning.planning.every=0 --out " + dir + "/p");
   ASSERT_EQ(r.code, 0) << r.out;
   const std::string good = testing::slurp(dir + "/p/policy.qtable");
   ASSERT_GT(good.size(), 1000u);

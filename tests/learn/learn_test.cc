@@ -35,6 +35,11 @@ StateGrid paperGrid() {
 // A few hundred short episodes on a small grid: a second or less.
 TrainConfig tinyConfig() {
   TrainConfig c = TrainConfig::defaults();
+  c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
+  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.check.every = 10000;
+  c.progress_every = 1000;
+  c.check.randomized = 0;
   c.episodes = 300;
   c.max_steps = 100;
   c.axes[0] = {6, 0.1, 1.3, {}};

@@ -224,6 +224,11 @@ TEST(Randomize, ResolvedYamlReadsBackToTheSameSpec) {
   const std::string path = tempPath("identify_cov2.json");
   writeText(path, kIdentifyCov);
   TrainConfig c = TrainConfig::defaults();
+  c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
+  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.check.every = 10000;
+  c.progress_every = 1000;
+  c.check.randomized = 0;
   c.randomize = specFromYaml("model: {ankle.damping: {scale: [0.5, 2]}}\ndelay: [0, 0.01]\n");
   c.randomize.uncertainty = readUncertainty(path, paperModel(), 1.5);
   c.estimator.kind = "kalman";
@@ -339,6 +344,11 @@ TEST(Features, MultilinearWeightsInterpolateBetweenNodes) {
 
 TEST(Policy, InterpolatedTableWithPreviousCommandRoundTrips) {
   TrainConfig c = TrainConfig::defaults();
+  c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
+  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.check.every = 10000;
+  c.progress_every = 1000;
+  c.check.randomized = 0;
   c.episodes = 200;
   c.max_steps = 50;
   c.interpolate = true;
@@ -496,6 +506,11 @@ TEST(Estimator, GateOpensOnAPushAndRarelyOtherwise) {
 // for falling, failure 0 against −0.05 per step survived, learned with α 1).
 TEST(Trainer, KeepBestKeepsTheStartingTableWhenTrainingSpoilsIt) {
   TrainConfig c = TrainConfig::defaults();
+  c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
+  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.check.every = 10000;
+  c.progress_every = 1000;
+  c.check.randomized = 0;
   c.episodes = 300;
   c.max_steps = 200;
   c.alpha = {1.0, 1.0, "constant", 1.0};
@@ -514,17 +529,25 @@ TEST(Trainer, KeepBestKeepsTheStartingTableWhenTrainingSpoilsIt) {
   EXPECT_GT(t.checks()[0].score, t.checks()[1].score);
   EXPECT_EQ(t.bestEpisode(), 0);
   EXPECT_EQ(t.policy().table.values(), t.initialTable().values());
-  // Without the initial check the trained (worse) table is all keep-best has.
+  // Without the initial check the trained (worse) table is all keep-best has; the
+  // starting table's check is still on record (the learning's share), not a candidate.
   c.check.initial = false;
   Trainer u(c, paperModel());
   u.run(c.episodes);
-  ASSERT_EQ(u.checks().size(), 1u);
+  ASSERT_EQ(u.checks().size(), 2u);
+  ASSERT_NE(u.startCheck(), nullptr);
+  EXPECT_EQ(u.startCheck()->score, t.checks()[0].score);
   EXPECT_EQ(u.bestEpisode(), 300);
   EXPECT_NE(u.policy().table.values(), u.initialTable().values());
 }
 
 TEST(Trainer, RandomizedTrainingIsDeterministic) {
   TrainConfig c = TrainConfig::defaults();
+  c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
+  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.check.every = 10000;
+  c.progress_every = 1000;
+  c.check.randomized = 0;
   c.episodes = 400;
   c.max_steps = 60;
   c.axes[0] = {8, 0.1, 1.2, {}};
@@ -552,6 +575,11 @@ TEST(Trainer, RandomizedTrainingIsDeterministic) {
 
 TEST(Trainer, LqrPriorMakesTheUntrainedTableBalance) {
   TrainConfig c = TrainConfig::defaults();
+  c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
+  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.check.every = 10000;
+  c.progress_every = 1000;
+  c.check.randomized = 0;
   c.episodes = 1;
   c.prior = "lqr";
   c.interpolate = true;
@@ -581,7 +609,13 @@ TEST(Trainer, LqrPriorMakesTheUntrainedTableBalance) {
 TEST(Trainer, LagMarginFallsBackToTheMidMassDesignWhereNoRateCostReachesIt) {
   const BipedModel dfki = loadModel(std::string(BIPED_SOURCE_DIR) + "/models/dfki_c1.yaml");
   TrainConfig c = TrainConfig::defaults();
+  c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
+  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.check.every = 10000;
+  c.progress_every = 1000;
+  c.check.randomized = 0;
   c.episodes = 1;
+  c.adapt_to_model = false;  // the paper's mass range on a robot it does not fit
   const std::vector<PriorBinDesign> bins = priorDesign(c, dfki);
   ASSERT_EQ(bins.size(), 3u);
   int fallbacks = 0;
@@ -605,6 +639,11 @@ TEST(Trainer, LagMarginPriorKeepsTheMidMassGainsLagMarginInEveryBin) {
   const BipedModel model = paperModel();
   auto linAt = [&](double mass) { return designLinearization(model, mass); };
   TrainConfig c = TrainConfig::defaults();
+  c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
+  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.check.every = 10000;
+  c.progress_every = 1000;
+  c.check.randomized = 0;
   c.episodes = 1;
   EXPECT_EQ(c.prior_gain, "lag_margin");  // the default
   const double dt = model.control_dt;
@@ -648,6 +687,11 @@ TEST(Trainer, GreedyCheckAmplitudeIsTheEvaluatorsLimitCycle) {
   // The check's residual amplitude is what evaluate reports for the same table, start
   // and plant; with amplitude_weight the score pays for it.
   TrainConfig c = TrainConfig::defaults();
+  c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
+  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.check.every = 10000;
+  c.progress_every = 1000;
+  c.check.randomized = 0;
   c.episodes = 1;
   c.prior = "lqr";
   c.interpolate = true;
@@ -677,6 +721,11 @@ TEST(Trainer, GreedyCheckAmplitudeIsTheEvaluatorsLimitCycle) {
 
 TEST(Trainer, AnUnreadableCheckpointIsAnErrorNotARestart) {
   TrainConfig c = TrainConfig::defaults();
+  c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
+  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.check.every = 10000;
+  c.progress_every = 1000;
+  c.check.randomized = 0;
   c.episodes = 20;
   c.max_steps = 20;
   c.check.every = 0;

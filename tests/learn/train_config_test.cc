@@ -34,8 +34,12 @@ TEST(TrainConfigValidate, ShippedConfigsPass) {
 TEST(TrainConfigValidate, NamesTheFieldAtFault) {
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.episodes = 0; }), "training config: episodes: must be >= 1");
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.gamma = 1.5; }), "training config: learning.gamma: must be in [0, 1]");
-  EXPECT_EQ(errorOf([](TrainConfig& c) { c.alpha.start = 0; }),
-            "training config: learning.alpha.start: must be in (0, 1]");
+  EXPECT_EQ(errorOf([](TrainConfig& c) { c.alpha.start = -0.1; }),
+            "training config: learning.alpha.start: must be in [0, 1] (0: the episodes do not update the table)");
+  EXPECT_EQ(errorOf([](TrainConfig& c) { c.planning.alpha.start = 0; }),
+            "training config: learning.planning.alpha.start: must be in (0, 1]");
+  EXPECT_EQ(errorOf([](TrainConfig& c) { c.planning.sweeps = 0; }),
+            "training config: learning.planning.sweeps: must be >= 1");
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.ankle_levels.clear(); }),
             "training config: actions.ankle: needs at least one torque level");
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.randomize.delay = {0.01, 0.005}; }),

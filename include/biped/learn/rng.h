@@ -16,6 +16,7 @@ enum RngPurpose : uint64_t {
   kRandomizeNoise = 5, // per-step sensor and torque noise of one training episode
   kCheckDraw = 6,      // the randomized plants of the greedy checks (validation, apart from training)
   kCheckNoise = 7,     // their per-step noise
+  kPlanning = 8,       // the trunk masses of one planning sweep
 };
 
 }  // namespace biped::learn

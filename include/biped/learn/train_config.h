@@ -38,6 +38,11 @@ struct RewardSpec {
   double rate_cost = 0.0;    // s²/rad² per step
   double torque_cost = 0.0;  // 1/(N m)² per step
   double torque_rate_cost = 0.0;  // 1/(N m)² per step, on the change of the command
+  // Each trunk-mass bin's rate cost raised by the factor that gives the LQR of these
+  // costs at the bin's mass the linear lag margin of the mid-mass design (the rule of
+  // learning.prior_gain: lag_margin, applied to what the table learns, not to its
+  // initial values): a reward that asks for the damping a lagging motor needs.
+  bool rate_cost_lag_margin = false;
 };
 
 // Greedy checks of the table during training, on the training plant: `episodes`
@@ -59,6 +64,27 @@ struct CheckSpec {
   // Also check the starting table (episode 0: the prior, or q_init) before training,
   // so keep-best can keep it when no trained table checks better.
   bool initial = false;
+};
+
+// Planning updates (Dyna-style, on the known model): the Q-learning update applied to
+// transitions simulated on the training plant, one control step from the state of every
+// table row (its node or box centre, or a state drawn in its cell) under every action,
+// the trunk mass drawn within the row's mass bin. A sweep visits every (row, action) once, in row order (each update
+// reads the values the sweep has already written).
+enum class PlanningStates {
+  kNodes,    // the row's own node (box centre), the update on that row alone
+  kSampled,  // a state drawn uniformly in the row's cell, the update through its features
+};
+struct PlanningSpec {
+  PlanningStates states = PlanningStates::kSampled;
+  long every = 0;       // episodes between sweeps, the first before episode 0; 0: none
+  long sweeps = 1;      // sweeps each time
+  Schedule alpha{0.5, 0.5, "constant", 1.0};  // step size of the planning updates over the episodes
+  // Each row's transitions under a delay and a lag drawn from randomize.delay and
+  // randomize.lag, the actuator holding what the table commands at that state before
+  // the step (a loop already running), so the values learn that a command acts late.
+  bool actuation = false;
+  bool active() const { return every > 0 && sweeps > 0; }
 };
 
 struct TrainConfig {
@@ -102,6 +128,7 @@ struct TrainConfig {
   // "mid_mass": every bin's prior is the mid-mass design (what LQR uses). Without a mass
   // axis all three are the same.
   std::string prior_gain = "per_bin";
+  PlanningSpec planning;  // learning.planning
 
   RewardSpec reward;
   FailureBounds failure;
@@ -118,6 +145,12 @@ struct TrainConfig {
   // A state estimator in front of the table, in training and wherever the policy runs.
   EstimatorSpec estimator;
 
+  // The recipe follows the robot (adaptToModel): the trunk-mass range and the check
+  // masses become the model's two phase masses, the mass axis that range widened by a
+  // sixth of it on each side, and the ankle levels (written for a 10 N m motor) scale
+  // with the model's ankle torque limit. False: the values as given.
+  bool adapt_to_model = false;
+
   CheckSpec check;
   long progress_every = 100;   // episodes per progress.csv row
   long checkpoint_every = 0;   // episodes between checkpoints; 0: none
@@ -130,6 +163,10 @@ struct TrainConfig {
   static TrainConfig defaults();  // the project's best working configuration
   static TrainConfig paper();     // the paper's configuration (Table 1, ±10 N m, ...)
 };
+
+// `config` with adapt_to_model resolved against `model` (then false): what a Trainer
+// trains with and config.yaml records. Unchanged when adapt_to_model is false.
+TrainConfig adaptToModel(const TrainConfig& config, const BipedModel& model);
 
 // Reads a config document's text (`source` names it in errors) with --set overrides;
 // every absent key takes the value of `base`.

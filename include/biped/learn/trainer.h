@@ -83,6 +83,8 @@ class Trainer {
   const QTable& table() const { return table_; }
   const std::vector<ProgressRow>& progress() const { return rows_; }
   const std::vector<CheckRow>& checks() const { return checks_; }
+  // The starting table's check (episode 0, before any update), if checks are on.
+  const CheckRow* startCheck() const { return checks_.empty() || checks_[0].episode != 0 ? nullptr : &checks_[0]; }
   long bestEpisode() const { return best_episode_; }
   double bestScore() const { return best_score_; }
 
@@ -115,10 +117,15 @@ class Trainer {
                      double* amplitude = nullptr);
 
  private:
-  void greedyCheck();
+  // `candidate`: keep-best may keep this table (the starting table's check is one only
+  // with check.initial).
+  void greedyCheck(bool candidate = true);
   // q receives every action's value at f (actionCount() floats).
   size_t select(const Features& f, Rng& rng, double epsilon, bool* exploratory, float* q);
   void applyPrior(QTable& table) const;
+  double rateFactor(double told_mass) const {
+    return rate_factors_.size() == 1 ? rate_factors_[0] : rate_factors_[table_.grid().massBin(told_mass)];
+  }
   // The estimate (or the measurement) the table sees.
   State4 observe(const State4& y, double told_mass);
 
@@ -142,6 +149,8 @@ class Trainer {
   double best_score_ = -1;
   long best_episode_ = -1;
   long best_env_steps_ = 0;
+  // The reward's rate-cost factor per mass bin (reward.rate_cost_lag_margin; else 1).
+  std::vector<double> rate_factors_;
   // Q(λ) trace: (entry index, eligibility)
   std::vector<std::pair<size_t, float>> trace_;
 };

@@ -30,6 +30,9 @@ class Actuator {
 
   // Forgets every command (zero torque acts until the first one takes effect).
   void reset();
+  // Forgets every command but `held`, as if it had been commanded long ago and acted
+  // since (the lag settled at it): a step taken from a closed loop already running.
+  void reset(const Torque2& held);
   // A command issued at time t_s, held until the next command.
   void command(double t_s, const Torque2& u);
 

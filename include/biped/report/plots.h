@@ -77,6 +77,10 @@ std::string bipedFigureSvg(const TrajectoryData& d, const BipedGeometry& g, cons
 // per episode (raw, faint, and a moving average) and epsilon. Throws InputError
 // naming the file and the missing column.
 std::string learningCurveSvg(const io::CsvTable& progress, const std::string& what = "");
+// The greedy checks of a training run (checks.csv): the check score and the success on
+// every check set (trunk masses, randomized plants) against episodes; episode 0 is the
+// starting table, so the learning's share reads off the curve.
+std::string validationCurveSvg(const io::CsvTable& checks, const std::string& what = "");
 
 // Identification fit: measured vs predicted (e.g. torque) over time, with the
 // residual below. `quantity` names the signal with its unit, e.g. "tau1 [N m]".

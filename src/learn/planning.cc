@@ -1,0 +1,125 @@
+// Planning sweeps on the known model (learn/planning.h).
+#include "learn/planning.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "biped/io/error.h"
+#include "learn/reward.h"
+
+namespace biped::learn {
+
+namespace {
+
+// The trunk-mass interval a row's mass bin covers within the training range (kg); a
+// single value without a random mass (0: the model's schedule).
+std::pair<double, double> rowMassRange(const StateGrid& g, size_t mass_bin, const TrainConfig& c) {
+  if (!c.random_mass) return {0.0, 0.0};
+  double lo = c.mass_min, hi = c.mass_max;
+  if (g.hasMassAxis()) {
+    const std::vector<double>& e = g.edges(4);
+    if (mass_bin > 0) lo = std::max(lo, e[mass_bin - 1]);
+    if (mass_bin < e.size()) hi = std::min(hi, e[mass_bin]);
+    if (lo > hi) {  // a bin outside the training range: its nearest training mass
+      const double m = mass_bin == 0 ? c.mass_min : c.mass_max;
+      lo = hi = m;
+    }
+  }
+  return {lo, hi};
+}
+
+// The grid coordinate interval row index k covers along an axis with edges e: for an
+// interpolating grid the node's half-cells on both sides, for a box grid the box; the
+// outermost ones reach half (nodes) or one (boxes) neighbouring width outward.
+std::pair<double, double> axisInterval(const std::vector<double>& e, size_t k, bool nodes) {
+  const size_t n = e.size();
+  if (n == 0) return {0.0, 0.0};
+  if (n == 1) return {e[0], e[0]};
+  if (nodes) {
+    const double lo = k > 0 ? 0.5 * (e[k - 1] + e[k]) : e[0] - 0.5 * (e[1] - e[0]);
+    const double hi = k + 1 < n ? 0.5 * (e[k] + e[k + 1]) : e[n - 1] + 0.5 * (e[n - 1] - e[n - 2]);
+    return {lo, hi};
+  }
+  const double lo = k > 0 ? e[k - 1] : e[0] - (e[1] - e[0]);
+  const double hi = k < n ? e[k] : e[n - 1] + (e[n - 1] - e[n - 2]);
+  return {lo, hi};
+}
+
+}  // namespace
+
+PlanningSweepStats planningSweep(QTable& table, TrainingEnv& env, const EpisodeDraw& draw,
+                                 const TrainConfig& config, float alpha,
+                                 const std::vector<double>& rate_factors, Rng& rng) {
+  const StateGrid& grid = table.grid();
+  const auto& actions = table.actions();
+  const size_t na = table.actionCount();
+  const float gamma = static_cast<float>(config.gamma);
+  const float failure = static_cast<float>(config.reward.failure);
+  std::vector<float> qn(na);
+  const bool sampled = config.planning.states == PlanningStates::kSampled;
+  Features f1, f2;
+  EpisodeDraw row_draw = draw;
+  Torque2 held = Torque2::Zero();
+  PlanningSweepStats st;
+  double change = 0.0;
+  for (size_t row = 0; row < grid.cells(); ++row) {
+    const auto bins = grid.bins(row);
+    const auto range = rowMassRange(grid, bins[4], config);
+    const double told = range.first < range.second ? rng.uniform(range.first, range.second) : range.first;
+    std::array<double, 4> z = grid.rowCoordinates(row);
+    if (sampled)
+      for (int i = 0; i < 4; ++i) {
+        const auto iv = axisInterval(grid.edges(i), bins[i], grid.interpolates());
+        if (iv.first < iv.second) z[i] = rng.uniform(iv.first, iv.second);
+      }
+    const State4 x = grid.stateOf(z, told);
+    const double prev = grid.rowPreviousCommand(row);
+    const double rate_factor = rate_factors[std::min(bins[4], rate_factors.size() - 1)];
+    float* q = table.row(row);
+    const bool outside = config.failure.violated(x);
+    const bool actuated = config.planning.actuation && !outside;
+    if (sampled || actuated) grid.features(x, told, prev, f1);
+    if (actuated) {
+      row_draw.delay = config.randomize.delay.active() ? rng.uniform(config.randomize.delay.lo, config.randomize.delay.hi) : 0.0;
+      row_draw.lag = config.randomize.lag.active() ? rng.uniform(config.randomize.lag.lo, config.randomize.lag.hi) : 0.0;
+      held = actions[table.greedy(f1)];
+    }
+    for (size_t a = 0; a < na; ++a) {
+      float target = failure;
+      if (!outside) {
+        env.begin(actuated ? row_draw : draw, told, x, Rng::stream(rng.next(), 0, 0));
+        if (actuated) env.holdBefore(held);
+        bool failed = false;
+        try {
+          env.step(actions[a]);
+          failed = config.failure.violated(env.state());
+        } catch (const SimulationError&) {
+          failed = true;
+        }
+        if (!failed) {
+          const State4 x2 = env.state();
+          const double r = stepReward(config.reward, x2, actions[a][0], prev, rate_factor);
+          grid.features(x2, env.toldMass(x2), actions[a][0], f2);
+          table.values(f2, qn.data());
+          target = static_cast<float>(r) + gamma * table.maxOf(qn.data());
+        }
+      }
+      if (sampled) {
+        // The episodes' update: the error at x spread over the rows x reads.
+        const float delta = target - table.value(f1, a);
+        for (int c = 0; c < f1.count; ++c) table.row(f1.row[c])[a] += alpha * delta * f1.weight[c];
+        change += std::fabs(alpha * delta);
+      } else {
+        const float delta = target - q[a];
+        q[a] += alpha * delta;
+        change += std::fabs(alpha * delta);
+      }
+      ++st.updates;
+    }
+  }
+  st.mean_abs_change = st.updates ? change / st.updates : 0.0;
+  return st;
+}
+
+}  // namespace biped::learn

@@ -1,0 +1,155 @@
+// Planning sweeps (learning.planning): the update is the Q-learning update on the
+// model's own transition; from no prior they make a small table balance where the
+// same budget without them learns nothing; the recipe adapts to the robot's model.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "biped/learn/q_policy.h"
+#include "biped/learn/trainer.h"
+#include "biped/model/model_yaml.h"
+#include "biped/plant/analytic_plant.h"
+#include "learn/planning.h"
+
+namespace biped::learn {
+namespace {
+
+BipedModel paperModel(std::vector<std::string> sets = {}) {
+  return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml", sets);
+}
+
+// A 16 x 16 x 4 x 4 table at one trunk mass, 11 levels, no filter, no pushes: the
+// learning alone, from no prior, in a few seconds.
+TrainConfig smallConfig() {
+  TrainConfig c = TrainConfig::defaults();
+  c.adapt_to_model = false;
+  c.prior = "none";
+  c.episodes = 200;
+  c.max_steps = 250;
+  c.axes[0] = {16, 0.1, 1.2, {}};
+  c.axes[1] = {16, 0.05, 1.2, {}};
+  c.mass_axis = MassAxisSpec{};
+  c.random_mass = false;
+  c.ankle_levels = {-10, -4, -1.5, -0.5, -0.1, 0, 0.1, 0.5, 1.5, 4, 10};
+  c.estimator = EstimatorSpec{};
+  c.randomize = RandomizeSpec{};
+  c.alpha = {1e-9, 1e-9, "constant", 1.0};  // the episodes' own updates off: planning alone
+  c.planning.every = 1;
+  c.planning.alpha = {0.5, 0.5, "constant", 1.0};
+  c.check = {50, 20, {8.5}, true};
+  c.check.initial = true;
+  c.seed = 1;
+  return c;
+}
+
+TEST(Planning, FromNoPriorASmallTableLearnsToBalanceWhereEpisodesAloneDoNot) {
+  const BipedModel m = paperModel();
+  TrainConfig c = smallConfig();
+  Trainer planned(c, m);
+  planned.run(c.episodes);
+  ASSERT_NE(planned.startCheck(), nullptr);
+  EXPECT_EQ(planned.startCheck()->success[0], 0.0);  // the empty table falls
+  double best = 0.0;
+  for (const CheckRow& r : planned.checks()) best = std::max(best, r.success[0]);
+  EXPECT_GE(best, 0.9);
+  EXPECT_GT(planned.bestEpisode(), 0);
+  c.planning.every = 0;
+  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning on their own, same episodes
+  Trainer episodes_only(c, m);
+  episodes_only.run(c.episodes);
+  for (const CheckRow& r : episodes_only.checks()) EXPECT_LT(r.success[0], 0.5) << "episode " << r.episode;
+}
+
+TEST(Planning, NodeUpdateIsTheRewardOfTheModelsOwnStep) {
+  // gamma 0 and alpha 1: one sweep leaves every (node, action) at the reward of one
+  // control step of the twin from that node, computed here independently.
+  const BipedModel m = paperModel();
+  TrainConfig c = smallConfig();
+  c.axes[0] = {4, 0.02, 1.0, {}};
+  c.axes[1] = {4, 0.02, 1.0, {}};
+  c.axes[2] = {3, 0.02, 1.0, {}};
+  c.axes[3] = {3, 0.02, 1.0, {}};
+  c.gamma = 0.0;
+  c.planning.states = PlanningStates::kNodes;
+  c.planning.alpha = {1.0, 1.0, "constant", 1.0};
+  c.episodes = 1;
+  c.check.every = 0;
+  c.check.keep_best = false;
+  Trainer t(c, m);
+  t.run(1);
+  const QTable& q = t.table();
+  AnalyticPlant twin(m);
+  const double dt = m.control_dt;
+  long checked = 0;
+  for (size_t row = 0; row < q.cells(); ++row) {
+    const State4 x = q.grid().stateOf(q.grid().rowCoordinates(row), m.trunk.mass);
+    for (size_t a = 0; a < q.actionCount(); ++a) {
+      twin.reset(0.0, x);
+      twin.step(q.actions()[a], dt);
+      const State4 x2 = twin.state();
+      double r = c.reward.failure;
+      if (!c.failure.violated(x2) && !c.failure.violated(x)) {
+        const double u = q.actions()[a][0];
+        r = -c.reward.angle_cost * (x2[0] * x2[0] + x2[1] * x2[1]) -
+            c.reward.rate_cost * (x2[2] * x2[2] + x2[3] * x2[3]) - c.reward.torque_cost * u * u;
+      }
+      EXPECT_NEAR(q.row(row)[a], r, 1e-6 * std::max(1.0, std::fabs(r))) << "row " << row << " action " << a;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, static_cast<long>(q.cells() * q.actionCount()));
+}
+
+TEST(Planning, SameSeedSameBytesAndResumeGivesTheUninterruptedTable) {
+  const BipedModel m = paperModel();
+  TrainConfig c = smallConfig();
+  c.episodes = 12;
+  c.planning.every = 4;
+  c.planning.sweeps = 2;
+  c.check.every = 6;
+  c.random_mass = true;  // the sweep draws masses from its own stream
+  Trainer a(c, m), b(c, m);
+  a.run(c.episodes);
+  b.run(c.episodes);
+  EXPECT_EQ(encodePolicy(a.policy()), encodePolicy(b.policy()));
+  Trainer first(c, m);
+  first.run(5);
+  Trainer second(c, m);
+  second.restore(first.checkpoint(), "ck");
+  second.run(c.episodes);
+  EXPECT_EQ(second.checkpoint(), a.checkpoint());
+}
+
+TEST(AdaptToModel, TheRecipeFollowsThePhaseMassesAndTheTorqueLimit) {
+  TrainConfig d = TrainConfig::defaults();
+  d.adapt_to_model = true;
+  // The paper's robot: the values the recipe was written for.
+  const TrainConfig paper = adaptToModel(d, paperModel());
+  EXPECT_FALSE(paper.adapt_to_model);
+  EXPECT_EQ(paper.mass_min, 4.0);
+  EXPECT_EQ(paper.mass_max, 8.5);
+  EXPECT_EQ(paper.mass_axis.min, 3.25);
+  EXPECT_EQ(paper.mass_axis.max, 9.25);
+  EXPECT_EQ(paper.check.masses, (std::vector<double>{4.0, 8.5}));
+  EXPECT_EQ(paper.ankle_levels, d.ankle_levels);
+  // Another robot: phases 12 and 30 kg (given the other way round), a 25 N m motor.
+  const BipedModel other = paperModel({"phase.trunk_mass_double_support=30", "phase.trunk_mass_single_support=12",
+                                       "ankle.torque_limit=25"});
+  const TrainConfig o = adaptToModel(d, other);
+  EXPECT_EQ(o.mass_min, 12.0);
+  EXPECT_EQ(o.mass_max, 30.0);
+  EXPECT_EQ(o.mass_axis.min, 9.0);
+  EXPECT_EQ(o.mass_axis.max, 33.0);
+  EXPECT_EQ(o.check.masses, (std::vector<double>{12.0, 30.0}));
+  ASSERT_EQ(o.ankle_levels.size(), d.ankle_levels.size());
+  for (size_t i = 0; i < d.ankle_levels.size(); ++i) EXPECT_DOUBLE_EQ(o.ankle_levels[i], 2.5 * d.ankle_levels[i]);
+  // Resolved, the config reads back as it is (no second scaling).
+  EXPECT_EQ(trainConfigToYaml(adaptToModel(parseTrainConfig(trainConfigToYaml(o), "c.yaml"), other)),
+            trainConfigToYaml(o));
+  // Off: untouched.
+  d.adapt_to_model = false;
+  EXPECT_EQ(trainConfigToYaml(adaptToModel(d, other)), trainConfigToYaml(d));
+}
+
+}  // namespace
+}  // namespace biped::learn
