@@ -52,7 +52,7 @@ void run(const Args& a, const std::string& command_line) {
   o.threads = a.threads;
   if (a.quick) {
     // A few minutes on 2 cores: a shorter working training, fewer evaluation episodes.
-    o.working.episodes = a.working_episodes > 0 ? a.working_episodes : 40000;
+    o.working.episodes = a.working_episodes > 0 ? a.working_episodes : 40;  // 40 sweeps
     o.working_seeds = 1;
     o.eval_episodes = std::min<long>(a.eval_episodes, 50);
   }

@@ -29,7 +29,7 @@ checkpoint_every: 50
 const char* const kTinySweep = R"(
 model: models/paper_biped.yaml
 configs:
-  - {name: g0.8, set: {episodes: 40, learning.gamma: 0.8}}
+  - {name: g0.8, set: {episodes: 40, learning.gamma: 0.8, learning.planning.every: 0}}
 seeds: [3]
 evaluate: {episodes: 2, seed: 9, plant: analytic, duration: 0.5, trunk_masses: [4, 8.5]}
 threads: 1

@@ -13,8 +13,8 @@ using testing::runBiped;
 const char* kSweep = R"(
 model: models/paper_biped.yaml
 configs:
-  - {name: g0.8, set: {episodes: 60, learning.gamma: 0.8}}
-  - {name: g0.95, set: {episodes: 60, learning.gamma: 0.95}}
+  - {name: g0.8, set: {episodes: 60, learning.gamma: 0.8, learning.planning.every: 0, learning.alpha.start: 0.2}}
+  - {name: g0.95, set: {episodes: 60, learning.gamma: 0.95, learning.planning.every: 0, learning.alpha.start: 0.2}}
 seeds: [3, 4]
 evaluate: {episodes: 4, seed: 9, plant: analytic, duration: 0.5, trunk_masses: [4, 8.5]}
 threads: 2
