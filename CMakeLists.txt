@@ -61,6 +61,12 @@ endfunction()
 
 add_subdirectory(src)
 
+# The Python package (python/): bindings of the library and a Gymnasium-style environment.
+option(BIPED_PYTHON "Build the Python module (pybind11)" ON)
+if(BIPED_PYTHON AND NOT BIPED_FUZZ AND NOT BIPED_SANITIZE)  # a sanitized module needs its runtime preloaded
+  add_subdirectory(python)
+endif()
+
 # A diagnostic of docs/identify.md (round 5), built only when asked for:
 # cmake --build build --target uneven_noise_check.
 add_executable(uneven_noise_check EXCLUDE_FROM_ALL calibration/uneven_noise_check.cc)

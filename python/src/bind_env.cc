@@ -1,0 +1,293 @@
+// The core of biped.gym.BalanceEnv: one episode at a time of the plant a training config
+// and a scenario describe, stepped from Python. Per episode: the plant drawn from the
+// config's randomize: section (the identification's covariance with uncertainty=),
+// the scenario's phase schedule, mismatch, pushes, sensor noise, actuation delay, lag
+// and torque noise; the step loop is the scenario runner's (actuator, cut steps), the
+// reward the trainer's. Every draw comes from streams of (seed, purpose, episode).
+#include <cmath>
+#include <optional>
+
+#include "biped/io/error.h"
+#include "biped/io/random.h"
+#include "biped/learn/randomize.h"
+#include "biped/learn/train_config.h"
+#include "biped/model/mass_schedule.h"
+#include "biped/model/model_yaml.h"
+#include "biped/plant/actuator.h"
+#include "biped/plant/plant.h"
+#include "biped/scenario/scenario_spec.h"
+#include "common.h"
+
+namespace biped::python {
+
+namespace {
+
+// Stream purposes of the environment (apart from training's and the runner's).
+enum EnvStream : uint64_t { kEnvInitial = 101, kEnvDraw = 102, kEnvSensor = 103, kEnvTorque = 104, kEnvPush = 105 };
+
+struct EnvPush {
+  double start, end, force;
+  Torque2 pulse;
+  bool is_torque;
+};
+
+class EnvCore {
+ public:
+  EnvCore(const Model& model, const learn::TrainConfig& cfg, std::optional<scenario::ScenarioSpec> scen,
+          std::string plant_kind, PlantOptions options, long max_steps)
+      : model_(model), cfg_(cfg), scen_(std::move(scen)), kind_(std::move(plant_kind)), options_(std::move(options)) {
+    cfg_.validate("training config");
+    if (scen_) scen_->validate();
+    dt_ = scen_ && scen_->dt ? *scen_->dt : cfg_.dt > 0 ? cfg_.dt : model_.m.control_dt;
+    max_steps_ = max_steps > 0 ? max_steps : scen_ ? std::lround(scen_->duration / dt_) : cfg_.max_steps;
+    if (max_steps_ < 1) throw InputError("max_steps must be >= 1");
+    for (double a : cfg_.ankle_levels)
+      for (double k : cfg_.knee_levels) levels_.emplace_back(a, k);
+    if (scen_) scen_->plantModel(model_.m);  // a bad mismatch fails here, not at reset
+  }
+
+  py::array_t<double> reset(uint64_t seed, uint64_t episode) {
+    Rng init = Rng::stream(seed, kEnvInitial, episode);
+    Rng draw_rng = Rng::stream(seed, kEnvDraw, episode);
+    Rng push_rng = Rng::stream(seed, kEnvPush, episode);
+    sensor_rng_ = Rng::stream(seed, kEnvSensor, episode);
+    torque_rng_ = Rng::stream(seed, kEnvTorque, episode);
+
+    learn::EpisodeDraw d;
+    d.plant_model = model_.m;
+    if (cfg_.randomize.active()) d = learn::drawEpisode(cfg_.randomize, model_.m, draw_rng, 1.0);
+    BipedModel pm = d.model_varied ? d.plant_model : model_.m;
+    if (scen_) pm = scen_->plantModel(pm);
+    pm.trunk.mass *= d.trunk_scale;
+    pm.phase.trunk_mass_double_support *= d.trunk_scale;
+    pm.phase.trunk_mass_single_support *= d.trunk_scale;
+    // Rebuild the plant only when its model changes (the nominal case allocates nothing).
+    if (!plant_ || !differingFields(pm, plant_->model()).empty())
+      plant_ = makePlant(kind_, pm, options_);
+
+    double told = 0.0;
+    if (scen_) {
+      plant_->setSchedule(scen_->phase.schedule(pm));
+      belief_ = scen_->phase.schedule(model_.m);
+    } else if (cfg_.random_mass) {
+      told = init.uniform(cfg_.mass_min, cfg_.mass_max);
+      plant_->setSchedule(MassSchedule::constant(told * d.trunk_scale));
+      belief_ = MassSchedule::constant(told);
+    } else {
+      plant_->setSchedule(MassSchedule::fromModel(pm));
+      belief_ = MassSchedule::fromModel(model_.m);
+    }
+
+    State4 x0;
+    if (scen_) {
+      for (int i = 0; i < 4; ++i) x0[i] = scen_->initial[i] + scen_->randomize.initial[i] * init.uniform(-1.0, 1.0);
+    } else {
+      for (int i = 0; i < 4; ++i) x0[i] = init.uniform(-cfg_.initial[i], cfg_.initial[i]);
+    }
+
+    pushes_.clear();
+    if (scen_)
+      for (const auto& p : scen_->pushes) {
+        const double start = std::max(0.0, p.time + scen_->randomize.push_time * push_rng.uniform(-1.0, 1.0));
+        pushes_.push_back({start, start + p.duration, p.force, Torque2(p.torque[0], p.torque[1]), p.is_torque});
+      }
+    if (d.push) pushes_.push_back({d.push_time, d.push_time + d.push_duration, d.push_force, Torque2::Zero(), false});
+
+    for (int i = 0; i < 4; ++i) {
+      const double s = scen_ ? scen_->sensor_noise.sigma[i] : 0.0;
+      sensor_sigma_[i] = std::sqrt(s * s + d.sensor_sigma[i] * d.sensor_sigma[i]);
+    }
+    scen_torque_sigma_ = scen_ ? scen_->actuation.torque_noise : 0.0;
+    draw_torque_sigma_ = d.torque_sigma;
+    ActuationParams ap;
+    const double delay = (scen_ ? scen_->actuation.delay + scen_->actuation.delay_steps * dt_ : 0.0) + d.delay;
+    ap.delay = {delay, delay};
+    ap.lag = (scen_ ? scen_->actuation.lag : 0.0) + d.lag;
+    if (ap.delay != act_.params().delay || ap.lag != act_.params().lag) act_ = Actuator(ap);
+    act_.reset();
+    actuated_ = ap.any();
+    draw_ = d;
+
+    plant_->setBodyForce(0.0);
+    plant_->reset(0.0, x0);
+    steps_ = 0;
+    prev_ = 0.0;
+    applied_ = Torque2::Zero();
+    done_ = false;
+    started_ = true;
+    return observe();
+  }
+
+  py::tuple step(double ankle, double knee) {
+    if (!started_) throw InputError("BalanceEnv: step() before reset()");
+    if (done_) throw InputError("BalanceEnv: step() after the episode ended; call reset()");
+    if (!std::isfinite(ankle) || !std::isfinite(knee)) throw InputError("BalanceEnv: action is not finite");
+    const Torque2 command = plant_->clampTorque(Torque2(ankle, knee));
+    bool failed = false;
+    try {
+      advance(command);
+      failed = cfg_.failure.violated(plant_->state());
+    } catch (const SimulationError&) {
+      failed = true;
+    }
+    ++steps_;
+    const State4 x = plant_->state();
+    double r;
+    if (failed) {
+      r = cfg_.reward.failure;
+    } else {
+      const auto& rw = cfg_.reward;
+      const double du = command[0] - prev_;
+      r = rw.step - rw.angle_cost * (x[0] * x[0] + x[1] * x[1]) - rw.rate_cost * (x[2] * x[2] + x[3] * x[3]) -
+          rw.torque_cost * command[0] * command[0] - rw.torque_rate_cost * du * du;
+    }
+    prev_ = command[0];
+    const bool truncated = !failed && steps_ >= max_steps_;
+    done_ = failed || truncated;
+    py::dict info;
+    info["time"] = plant_->time();
+    info["state"] = array(x.data(), 4);
+    info["torque"] = array(applied_.data(), 2);
+    info["trunk_mass"] = plant_->trunkMass();
+    return py::make_tuple(observe(), r, failed, truncated, info);
+  }
+
+  py::tuple stepIndex(long a) {
+    if (a < 0 || a >= static_cast<long>(levels_.size()))
+      throw InputError("BalanceEnv: action " + std::to_string(a) + " outside 0.." + std::to_string(levels_.size() - 1));
+    return step(levels_[static_cast<size_t>(a)].first, levels_[static_cast<size_t>(a)].second);
+  }
+
+  double dt() const { return dt_; }
+  long maxSteps() const { return max_steps_; }
+  const std::vector<std::pair<double, double>>& levels() const { return levels_; }
+  double torqueLimit(int j) const { return j == 0 ? model_.m.ankle.torque_limit : model_.m.knee.torque_limit; }
+  double time() const { return plant_ ? plant_->time() : 0.0; }
+  py::array_t<double> state() const {
+    if (!plant_) throw InputError("BalanceEnv: no episode yet; call reset()");
+    return array(plant_->state().data(), 4);
+  }
+  const learn::TrainConfig& config() const { return cfg_; }
+  py::dict episodeInfo() const {
+    py::dict d;
+    if (!started_) return d;
+    d["plant_model"] = Model{plant_->model(), "episode plant"};
+    d["trunk_scale"] = draw_.trunk_scale;
+    d["sensor_sigma"] = std::vector<double>(sensor_sigma_.begin(), sensor_sigma_.end());
+    d["torque_sigma"] = draw_torque_sigma_;
+    d["delay"] = act_.params().delay[0];
+    d["lag"] = act_.params().lag;
+    py::list pushes;
+    for (const auto& p : pushes_) pushes.append(py::make_tuple(p.start, p.end, p.is_torque ? 0.0 : p.force));
+    d["pushes"] = pushes;
+    return d;
+  }
+
+ private:
+  py::array_t<double> observe() {
+    State4 y = plant_->state();
+    for (int i = 0; i < 4; ++i)
+      if (sensor_sigma_[i] > 0) y[i] += sensor_sigma_[i] * sensor_rng_.normal();
+    const double v[5] = {y[0], y[1], y[2], y[3], belief_.massAt(plant_->time(), y[0], y[1])};
+    return array(v, 5);
+  }
+
+  void advance(const Torque2& u) {
+    Torque2 noise = Torque2::Zero();
+    if (scen_torque_sigma_ > 0)
+      for (int j = 0; j < 2; ++j) noise[j] = scen_torque_sigma_ * torque_rng_.normal();
+    if (draw_torque_sigma_ > 0) noise[0] += draw_torque_sigma_ * torque_rng_.normal();
+    if (!actuated_ && pushes_.empty()) {  // the common case: one plant step
+      applied_ = plant_->step(u + noise, dt_);
+      return;
+    }
+    const double t = plant_->time();
+    act_.command(t, u);
+    cuts_.clear();
+    for (const auto& p : pushes_)
+      for (double e : {p.start, p.end})
+        if (e > t && e < t + dt_) cuts_.push_back(e);
+    step_noise_ = noise;
+    applied_ = act_.advance(*plant_, dt_, cuts_, [this](double a, double b) {
+      double force = 0.0;
+      Torque2 pulse = Torque2::Zero();
+      const double mid = 0.5 * (a + b);
+      for (const auto& p : pushes_) {
+        if (mid < p.start || mid >= p.end) continue;
+        if (p.is_torque) pulse += p.pulse;
+        else force += p.force;
+      }
+      plant_->setBodyForce(force);
+      return Torque2(step_noise_ + pulse);
+    });
+    plant_->setBodyForce(0.0);
+  }
+
+  Model model_;
+  learn::TrainConfig cfg_;
+  std::optional<scenario::ScenarioSpec> scen_;
+  std::string kind_;
+  PlantOptions options_;
+  double dt_ = 0.02;
+  long max_steps_ = 0;
+  std::vector<std::pair<double, double>> levels_;
+
+  std::unique_ptr<Plant> plant_;
+  MassSchedule belief_;
+  Actuator act_;
+  bool actuated_ = false;
+  std::vector<EnvPush> pushes_;
+  std::vector<double> cuts_;
+  std::array<double, 4> sensor_sigma_{};
+  double scen_torque_sigma_ = 0.0, draw_torque_sigma_ = 0.0;
+  Torque2 step_noise_ = Torque2::Zero();
+  Rng sensor_rng_{0}, torque_rng_{0};
+  learn::EpisodeDraw draw_;
+  long steps_ = 0;
+  double prev_ = 0.0;
+  Torque2 applied_ = Torque2::Zero();
+  bool done_ = false, started_ = false;
+};
+
+}  // namespace
+
+void bindEnv(py::module_& m) {
+  py::class_<EnvCore>(m, "EnvCore", "The C++ side of biped.gym.BalanceEnv")
+      .def(py::init([](const Model& model, py::object config, const std::vector<std::string>& set,
+                       py::object uncertainty, double uncertainty_scale, py::object scenario_path,
+                       const std::vector<std::string>& scenario_set, const std::string& plant,
+                       const std::string& integrator, double accuracy, long max_steps) {
+             learn::TrainConfig cfg =
+                 learn::loadTrainConfig(config.is_none() ? std::string() : py::str(config).cast<std::string>(), set);
+             if (!uncertainty.is_none())
+               cfg.randomize.uncertainty =
+                   learn::readUncertainty(py::str(uncertainty).cast<std::string>(), model.m, uncertainty_scale);
+             std::optional<scenario::ScenarioSpec> scen;
+             if (!scenario_path.is_none()) scen = scenario::loadScenario(py::str(scenario_path), scenario_set);
+             PlantOptions o;
+             if (!integrator.empty()) o.integrator = integrator;
+             if (accuracy > 0) o.accuracy = accuracy;
+             o.validate("plant options");
+             return std::make_unique<EnvCore>(model, cfg, std::move(scen), plant, o, max_steps);
+           }),
+           py::arg("model"), py::arg("config"), py::arg("set"), py::arg("uncertainty"), py::arg("uncertainty_scale"),
+           py::arg("scenario"), py::arg("scenario_set"), py::arg("plant"), py::arg("integrator"), py::arg("accuracy"),
+           py::arg("max_steps"))
+      .def("reset", &EnvCore::reset, py::arg("seed"), py::arg("episode"))
+      .def("step", &EnvCore::step, py::arg("ankle"), py::arg("knee") = 0.0)
+      .def("step_index", &EnvCore::stepIndex, py::arg("action"))
+      .def_property_readonly("dt", &EnvCore::dt)
+      .def_property_readonly("max_steps", &EnvCore::maxSteps)
+      .def_property_readonly("levels", &EnvCore::levels)
+      .def("torque_limit", &EnvCore::torqueLimit, py::arg("joint"))
+      .def_property_readonly("time", &EnvCore::time)
+      .def_property_readonly("state", &EnvCore::state)
+      .def_property_readonly("bounds", [](const EnvCore& e) {
+        return py::make_tuple(e.config().failure.theta1, e.config().failure.theta2);
+      })
+      .def_property_readonly("reward_failure", [](const EnvCore& e) { return e.config().reward.failure; })
+      .def_property_readonly("randomized", [](const EnvCore& e) { return e.config().randomize.active(); })
+      .def("episode_info", &EnvCore::episodeInfo);
+}
+
+}  // namespace biped::python
