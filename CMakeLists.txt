@@ -61,11 +61,6 @@ endfunction()
 
 add_subdirectory(src)
 
-# The Python package (python/): bindings of the library and a Gymnasium-style environment.
-option(BIPED_PYTHON "Build the Python module (pybind11)" ON)
-if(BIPED_PYTHON AND NOT BIPED_FUZZ AND NOT BIPED_SANITIZE)  # a sanitized module needs its runtime preloaded
-  add_subdirectory(python)
-endif()
 
 # A diagnostic of docs/identify.md (round 5), built only when asked for:
 # cmake --build build --target uneven_noise_check.
@@ -88,4 +83,11 @@ if(BIPED_FUZZ)
 else()
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# The Python package (python/): bindings of the library and a Gymnasium-style environment
+# (after enable_testing(), so that its tests are in ctest).
+option(BIPED_PYTHON "Build the Python module (pybind11)" ON)
+if(BIPED_PYTHON AND NOT BIPED_FUZZ AND NOT BIPED_SANITIZE)  # a sanitized module needs its runtime preloaded
+  add_subdirectory(python)
 endif()

@@ -39,3 +39,15 @@ set(BIPED_PYTHON_INSTALL_DIR
     CACHE STRING "Where cmake --install puts the biped Python package (relative to the prefix)")
 install(TARGETS _biped LIBRARY DESTINATION ${BIPED_PYTHON_INSTALL_DIR}/biped)
 install(FILES ${BIPED_PY_SOURCES} DESTINATION ${BIPED_PYTHON_INSTALL_DIR}/biped)
+
+# pytest over python/tests from the source root (the tests compare with the CLI's files).
+add_test(NAME PythonBindings
+         COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(PythonBindings PROPERTIES TIMEOUT 600 ENVIRONMENT
+  "PYTHONPATH=${PROJECT_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/tests;PYTHONDONTWRITEBYTECODE=1;BIPED_EXE=$<TARGET_FILE:biped>;BIPED_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# The installed package: cmake --install to a temporary prefix, imported from there.
+add_test(NAME InstallPython
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/install/install_python.sh ${PROJECT_BINARY_DIR} ${Python3_EXECUTABLE})
+set_tests_properties(InstallPython PROPERTIES TIMEOUT 300)

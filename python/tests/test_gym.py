@@ -1,0 +1,195 @@
+# biped.gym.BalanceEnv keeps the Gymnasium contract (the checks gymnasium.utils.env_checker
+# makes, written out here because Debian does not package gymnasium) and simulates
+# what it says: the training config's reward, bounds and length, the scenario's phase
+# schedule and noise, plants drawn from the identification's covariance.
+import inspect
+import json
+
+import numpy as np
+import pytest
+
+import biped
+import biped.gym
+from conftest import CALIBRATED, IDENTIFY_JSON, PAPER, POLICY
+
+SCENARIO = "models/scenarios/dsp_to_ssp.yaml"
+
+
+def rollout(env, seed, actions):
+    obs, _ = env.reset(seed=seed)
+    out = [obs]
+    for a in actions:
+        obs, r, term, trunc, _ = env.step(a)
+        out.append(np.r_[obs, r])
+        if term or trunc:
+            break
+    return out
+
+
+@pytest.mark.parametrize("action", ["continuous", "discrete"])
+def test_spaces_and_signatures(action):
+    env = biped.gym.BalanceEnv(model=PAPER, action=action)
+    # reset(*, seed=None, options=None) and step(action), as Gymnasium's checker requires.
+    params = inspect.signature(env.reset).parameters
+    assert "seed" in params and "options" in params
+    assert params["seed"].kind == inspect.Parameter.KEYWORD_ONLY
+    osp, asp = env.observation_space, env.action_space
+    assert osp.shape == (5,) and osp.dtype == np.float64
+    if action == "continuous":
+        assert asp.shape == (1,) and asp.dtype == np.float64
+        assert asp.low[0] == -10.0 and asp.high[0] == 10.0  # the ankle's torque limit
+        assert asp.contains(np.array([9.9])) and not asp.contains(np.array([10.1]))
+        assert not asp.contains(np.array([0.0, 0.0]))
+    else:
+        assert asp.n == 27  # the default config's ankle levels
+        assert asp.contains(0) and asp.contains(np.int64(26)) and not asp.contains(27) and not asp.contains(1.5)
+    obs, info = env.reset(seed=123)
+    assert isinstance(obs, np.ndarray) and obs.dtype == osp.dtype and osp.contains(obs)
+    assert isinstance(info, dict)
+    for _ in range(20):
+        a = asp.sample()
+        assert asp.contains(a)
+        res = env.step(a)
+        assert isinstance(res, tuple) and len(res) == 5
+        obs, reward, terminated, truncated, info = res
+        assert osp.contains(obs) and obs.dtype == osp.dtype
+        assert isinstance(reward, float) and np.isfinite(reward)
+        assert isinstance(terminated, bool) and isinstance(truncated, bool)
+        assert isinstance(info, dict) and info["state"].shape == (4,)
+        if terminated or truncated:
+            break
+
+
+def test_seeding_is_reproducible_and_seeds_differ():
+    env = biped.gym.BalanceEnv(model=PAPER, scenario="models/scenarios/noisy_sensors.yaml")
+    o1, _ = env.reset(seed=123)
+    o2, _ = env.reset(seed=123)
+    assert np.array_equal(o1, o2)
+    o3, _ = env.reset(seed=124)
+    assert not np.array_equal(o1, o3)
+    # The same seed and actions: the same episode, noise included.
+    acts = [np.array([v]) for v in np.linspace(-2, 2, 30)]
+    a, b = rollout(env, 7, acts), rollout(env, 7, acts)
+    assert all(np.array_equal(x, y) for x, y in zip(a, b)) and len(a) == len(b)
+    # action_space.sample() is seeded by reset(seed=...).
+    env.reset(seed=9)
+    s1 = [env.action_space.sample() for _ in range(5)]
+    env.reset(seed=9)
+    assert all(np.array_equal(x, y) for x, y in zip(s1, [env.action_space.sample() for _ in range(5)]))
+    # Unseeded resets go on to the next episode of the same seed: reproducible too.
+    env.reset(seed=5)
+    first = env.reset()[0]
+    env.reset(seed=5)
+    assert np.array_equal(env.reset()[0], first)
+    # Two environments built alike agree.
+    other = biped.gym.BalanceEnv(model=PAPER, scenario="models/scenarios/noisy_sensors.yaml")
+    assert np.array_equal(other.reset(seed=123)[0], o1)
+
+
+def test_noise_free_observation_is_the_state_and_the_reward_is_the_configs():
+    env = biped.gym.BalanceEnv(model=PAPER, set=["randomize.push.probability=0", "trunk_mass.random=false"])
+    obs, _ = env.reset(seed=1)
+    assert np.array_equal(obs[:4], env.state) and np.all(np.abs(obs[:4]) <= 0.05)
+    assert obs[4] == 8.5  # the model's constant trunk mass
+    prev = 0.0
+    for u in [0.1, -0.05, 0.02]:
+        obs, r, term, trunc, info = env.step([u])
+        x = info["state"]
+        assert np.array_equal(obs[:4], x)
+        # default reward: angle_cost 0.01, rate_cost 1e-4, torque_cost 1e-4
+        expected = -0.01 * (x[0] ** 2 + x[1] ** 2) - 1e-4 * (x[2] ** 2 + x[3] ** 2) - 1e-4 * u * u
+        assert r == pytest.approx(expected, rel=1e-12, abs=1e-15)
+        assert info["torque"][0] == u and not term and not trunc
+        prev = u
+    assert prev == 0.02
+
+
+def test_zero_torque_falls_with_the_failure_reward_and_lqr_reaches_truncation():
+    env = biped.gym.BalanceEnv(model=PAPER, max_steps=150, set=["randomize.push.probability=0"])
+    env.reset(seed=2)
+    for k in range(150):
+        obs, r, term, trunc, info = env.step([0.0])
+        if term:
+            break
+    assert term and not trunc and r == -1.0 and k < 149
+    th1, th2 = info["state"][:2]
+    assert abs(th1) > 0.209 or abs(th2) > 0.1046  # outside the config's failure bounds
+    with pytest.raises(biped.InputError, match="after the episode ended"):
+        env.step([0.0])
+
+    lqr = biped.lqr(PAPER)
+    obs, _ = env.reset(seed=2)
+    steps = 0
+    while True:
+        obs, r, term, trunc, _ = env.step(lqr.act(obs)[:1])
+        steps += 1
+        if term or trunc:
+            break
+    assert trunc and not term and steps == 150 == env.max_steps
+
+
+def test_scenario_phase_schedule_and_episode_length():
+    env = biped.gym.BalanceEnv(model=PAPER, scenario=SCENARIO)
+    assert env.max_steps == 250  # 5 s at 20 ms
+    lqr = biped.lqr(PAPER)
+    obs, _ = env.reset(seed=4)
+    masses = [obs[4]]
+    done = False
+    while not done:
+        obs, r, term, trunc, info = env.step(lqr.act(obs)[:1])
+        masses.append(obs[4])
+        done = term or trunc
+    assert trunc  # LQR balances the 4 -> 8.5 kg transition
+    assert masses[0] == 4.0 and masses[-1] == 8.5
+    assert masses[40] == 4.0 and 4.0 < masses[63] < 8.5  # the ramp from t = 1 s over 0.5 s
+    assert info["trunk_mass"] == 8.5
+
+
+def test_uncertainty_draws_a_plant_per_episode_from_the_covariance():
+    cal = biped.Model.load(CALIBRATED)
+    env = biped.gym.BalanceEnv(model=cal, uncertainty=IDENTIFY_JSON)
+    fitted = json.load(open(IDENTIFY_JSON))["parameters"]
+    draws = []
+    for seed in range(40):
+        env.reset(seed=seed)
+        pm = env.episode_info()["plant_model"]
+        draws.append([pm[k] for k in ("ankle.stiffness", "ankle.damping", "knee.damping")])
+    draws = np.array(draws)
+    assert len({tuple(d) for d in draws}) == 40  # a new plant every episode
+    for i, k in enumerate(("ankle.stiffness", "ankle.damping", "knee.damping")):
+        v, se = fitted[k]["value"], fitted[k]["std_error"]
+        # mean within 4 standard errors of the mean of 40 draws; spread of the order of se
+        assert abs(draws[:, i].mean() - v) < 4 * se / np.sqrt(40) + 1e-12, k
+        assert 0.5 * se < draws[:, i].std() < 1.6 * se, k
+    env.reset(seed=3)
+    a = env.episode_info()["plant_model"]
+    env.reset(seed=3)
+    assert env.episode_info()["plant_model"] == a
+
+
+def test_an_agent_trained_elsewhere_balances_in_the_env():
+    env = biped.gym.BalanceEnv(model=PAPER, action="discrete", max_steps=200)
+    pol = biped.load_policy(POLICY)
+    levels = [a for a, _ in env.levels]
+    obs, _ = env.reset(seed=11)
+    pol.reset()
+    total, done = 0.0, False
+    while not done:
+        u = pol.act(obs)[0]
+        obs, r, term, trunc, _ = env.step(levels.index(u))
+        total += r
+        done = term or trunc
+    assert trunc and total > -1.0
+
+
+def test_bad_arguments_name_what_is_wrong():
+    with pytest.raises(biped.InputError, match="action 'torque'"):
+        biped.gym.BalanceEnv(model=PAPER, action="torque")
+    with pytest.raises(biped.InputError, match="step\\(\\) before reset"):
+        biped.gym.BalanceEnv(model=PAPER).step([0.0])
+    with pytest.raises(biped.InputError, match="nope.yaml"):
+        biped.gym.BalanceEnv(model=PAPER, scenario="nope.yaml")
+    env = biped.gym.BalanceEnv(model=PAPER, action="discrete")
+    env.reset(seed=0)
+    with pytest.raises(biped.InputError, match="action 27 outside 0..26"):
+        env.step(27)
