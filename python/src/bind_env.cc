@@ -4,6 +4,7 @@
 // the scenario's phase schedule, mismatch, pushes, sensor noise, actuation delay, lag
 // and torque noise; the step loop is the scenario runner's (actuator, cut steps), the
 // reward the trainer's. Every draw comes from streams of (seed, purpose, episode).
+#include <chrono>
 #include <cmath>
 #include <optional>
 
@@ -115,10 +116,17 @@ class EnvCore {
     applied_ = Torque2::Zero();
     done_ = false;
     started_ = true;
-    return observe();
+    measure();
+    return array(obs_.data(), 5);
   }
 
-  py::tuple step(double ankle, double knee) {
+  struct StepResult {
+    double reward;
+    bool terminated, truncated;
+  };
+
+  // The step itself, without Python objects (what time_steps measures).
+  StepResult advanceStep(double ankle, double knee) {
     if (!started_) throw InputError("BalanceEnv: step() before reset()");
     if (done_) throw InputError("BalanceEnv: step() after the episode ended; call reset()");
     if (!std::isfinite(ankle) || !std::isfinite(knee)) throw InputError("BalanceEnv: action is not finite");
@@ -144,12 +152,48 @@ class EnvCore {
     prev_ = command[0];
     const bool truncated = !failed && steps_ >= max_steps_;
     done_ = failed || truncated;
+    measure();
+    return {r, failed, truncated};
+  }
+
+  py::tuple step(double ankle, double knee) {
+    const StepResult s = advanceStep(ankle, knee);
+    const State4 x = plant_->state();
     py::dict info;
     info["time"] = plant_->time();
     info["state"] = array(x.data(), 4);
     info["torque"] = array(applied_.data(), 2);
     info["trunk_mass"] = plant_->trunkMass();
-    return py::make_tuple(observe(), r, failed, truncated, info);
+    return py::make_tuple(array(obs_.data(), 5), s.reward, s.terminated, s.truncated, info);
+  }
+
+  // Seconds per step of `n` steps in C++ alone under the linear feedback u = -k·obs
+  // (a new episode when one ends; resets not counted), for the benchmark table.
+  double timeSteps(long n, const std::vector<double>& k, uint64_t seed) {
+    if (k.size() != 4) throw InputError("time_steps: k needs 4 gains");
+    double total = 0.0;
+    uint64_t episode = 0;
+    reset(seed, episode);
+    py::gil_scoped_release nogil;
+    for (long i = 0; i < n;) {
+      const auto t0 = std::chrono::steady_clock::now();
+      long j = i;
+      for (; j < n; ++j) {
+        const double u = -(k[0] * obs_[0] + k[1] * obs_[1] + k[2] * obs_[2] + k[3] * obs_[3]);
+        const StepResult s = advanceStep(u, 0.0);
+        if (s.terminated || s.truncated) {
+          ++j;
+          break;
+        }
+      }
+      total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      i = j;
+      if (done_) {
+        py::gil_scoped_acquire gil;
+        reset(seed, ++episode);
+      }
+    }
+    return total / static_cast<double>(n);
   }
 
   py::tuple stepIndex(long a) {
@@ -184,12 +228,12 @@ class EnvCore {
   }
 
  private:
-  py::array_t<double> observe() {
+  // The measurement (sensor noise drawn once per step) and the mass the robot is told.
+  void measure() {
     State4 y = plant_->state();
     for (int i = 0; i < 4; ++i)
       if (sensor_sigma_[i] > 0) y[i] += sensor_sigma_[i] * sensor_rng_.normal();
-    const double v[5] = {y[0], y[1], y[2], y[3], belief_.massAt(plant_->time(), y[0], y[1])};
-    return array(v, 5);
+    obs_ = {y[0], y[1], y[2], y[3], belief_.massAt(plant_->time(), y[0], y[1])};
   }
 
   void advance(const Torque2& u) {
@@ -247,6 +291,7 @@ class EnvCore {
   double prev_ = 0.0;
   Torque2 applied_ = Torque2::Zero();
   bool done_ = false, started_ = false;
+  std::array<double, 5> obs_{};
 };
 
 }  // namespace
@@ -276,6 +321,8 @@ void bindEnv(py::module_& m) {
       .def("reset", &EnvCore::reset, py::arg("seed"), py::arg("episode"))
       .def("step", &EnvCore::step, py::arg("ankle"), py::arg("knee") = 0.0)
       .def("step_index", &EnvCore::stepIndex, py::arg("action"))
+      .def("time_steps", &EnvCore::timeSteps, py::arg("n"), py::arg("k"), py::arg("seed") = 0,
+           "Seconds per step of n steps in C++ alone (benchmark)")
       .def_property_readonly("dt", &EnvCore::dt)
       .def_property_readonly("max_steps", &EnvCore::maxSteps)
       .def_property_readonly("levels", &EnvCore::levels)
