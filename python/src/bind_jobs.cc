@@ -336,7 +336,36 @@ struct PyIdentifyResult {
   std::string model_source;
 };
 
-PyIdentifyResult identifyLogs(const std::vector<std::string>& logs, py::handle model_h, py::object fit_h,
+// A log given as columns (a dict of arrays such as record()["measured"]) as the CSV text of
+// its SPEC columns, read by the same reader as a file.
+std::string columnsCsv(const py::dict& d, const std::string& source) {
+  std::vector<std::string> names;
+  std::vector<py::array_t<double, py::array::c_style | py::array::forcecast>> cols;
+  for (const auto& c : trajectoryColumns())
+    if (d.contains(c)) {
+      names.push_back(c);
+      cols.push_back(py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(d[py::str(c)]));
+      if (!cols.back() || cols.back().ndim() != 1)
+        throw InputError(source + ": column '" + c + "': expected a 1-d array of numbers");
+    }
+  if (names.empty()) throw InputError(source + ": no log columns (time, theta1, theta2, ...)");
+  const py::ssize_t n = cols[0].shape(0);
+  std::string text;
+  for (size_t c = 0; c < names.size(); ++c) text += (c ? "," : "") + names[c];
+  text += "\n";
+  for (size_t c = 0; c < cols.size(); ++c)
+    if (cols[c].shape(0) != n) throw InputError(source + ": column '" + names[c] + "' has another length than 'time'");
+  for (py::ssize_t i = 0; i < n; ++i) {
+    for (size_t c = 0; c < cols.size(); ++c) {
+      if (c) text += ',';
+      text += io::formatDouble(cols[c].at(i));
+    }
+    text += '\n';
+  }
+  return text;
+}
+
+PyIdentifyResult identifyLogs(py::sequence logs, py::handle model_h, py::object fit_h,
                               const std::string& method, py::object columns_h, bool validate, double window,
                               double filter) {
   const Model model = asModel(model_h);
@@ -355,16 +384,30 @@ PyIdentifyResult identifyLogs(const std::vector<std::string>& logs, py::handle m
   if (window > 0) opt.differentiator.half_window_s = window;
   if (filter >= 0) opt.differentiator.filter_s = filter;
   opt.validate();
-  if (logs.empty()) throw InputError("identify: give at least one log");
+  if (py::isinstance<py::str>(logs) || py::len(logs) == 0)
+    throw InputError("identify: logs must be a list of log files or column dicts, at least one");
   const identify::ColumnMap map =
       columns_h.is_none() ? identify::specColumnMap() : identify::readColumnMap(py::str(columns_h));
+  // (path, "") for a file, (source, CSV text) for columns.
+  std::vector<std::pair<std::string, std::string>> sources;
+  for (size_t i = 0; i < py::len(logs); ++i) {
+    py::object item = logs[i];
+    if (py::isinstance<py::dict>(item)) {
+      const std::string source = "logs[" + std::to_string(i) + "]";
+      sources.emplace_back(source, columnsCsv(item.cast<py::dict>(), source));
+    } else {
+      sources.emplace_back(py::str(py::module_::import("os").attr("fspath")(item)).cast<std::string>(), "");
+    }
+  }
   PyIdentifyResult out;
   out.model_source = model.source;
   {
     SigintGuard guard;
     py::gil_scoped_release nogil;
-    for (const auto& path : logs)
-      out.logs.push_back(identify::prepareLog(identify::readMotionLog(path, map), model.m, opt.differentiator));
+    for (const auto& [source, text] : sources)
+      out.logs.push_back(identify::prepareLog(text.empty() ? identify::readMotionLog(source, map)
+                                                           : identify::parseMotionLog(text, source, map),
+                                              model.m, opt.differentiator));
     out.r = identify::identify(model.m, out.logs, opt);
   }
   // The fit itself cannot be cut short; a Ctrl-C during it takes effect here.

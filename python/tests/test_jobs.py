@@ -86,6 +86,11 @@ def test_record_and_identify_equal_cli(tmp_path):
     assert names == expected["covariance"]["parameters"] and cov.shape == (2, 2)
     assert np.allclose(np.sqrt(np.diag(cov)), [r.std_errors[n] for n in names], rtol=1e-9)
     assert r.validation == expected["validation"]
+    # The log as columns in memory (record's arrays) gives the same fit as its file.
+    mem = biped.identify([rec["measured"]], PAPER, fit=fit, method="equation")
+    assert mem.values == r.values and mem.std_errors == r.std_errors
+    with pytest.raises(biped.InputError, match=r"logs\[0\]: column 'theta1'"):
+        biped.identify([{"time": np.arange(30.0), "theta1": np.zeros(29)}], PAPER, fit=fit)
     assert r.calibrated["ankle.damping"] == pytest.approx(read_json(report / "identify.json")["parameters"]
                                                           ["ankle.damping"]["value"])
 
