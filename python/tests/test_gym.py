@@ -193,3 +193,18 @@ def test_bad_arguments_name_what_is_wrong():
     env.reset(seed=0)
     with pytest.raises(biped.InputError, match="action 27 outside 0..26"):
         env.step(27)
+
+
+def test_simbody_and_twin_environments_agree():
+    kw = dict(model=PAPER, set=["randomize.push.probability=0"], max_steps=25)
+    twin, ref = biped.gym.BalanceEnv(plant="analytic", **kw), biped.gym.BalanceEnv(plant="simbody", **kw)
+    a, _ = twin.reset(seed=8)
+    b, _ = ref.reset(seed=8)
+    assert np.array_equal(a, b)  # the same draw of the initial state
+    lqr = biped.lqr(PAPER)
+    for _ in range(25):
+        u = lqr.act(a)[:1]
+        a, ra, ta, tra, _ = twin.step(u)
+        b, rb, tb, trb, _ = ref.step(u)
+        assert np.max(np.abs(a - b)) < 1e-5 and (ta, tra) == (tb, trb)
+    assert tra and trb

@@ -7,6 +7,7 @@ Rows (microseconds per step, best of --repeat runs):
   core.step         the C++ core's step called directly (no gym.py wrapper)
   C++ only          the same steps timed inside C++ (EnvCore.time_steps: no Python call)
   numpy loop        a plain Python loop of the same agent and a linear model step in NumPy
+  agent alone       the loop of env.step without the step: the agent's dot product only
 The agent is the model's LQR gain (read off biped.lqr), so episodes last to truncation.
 """
 import argparse
@@ -73,8 +74,17 @@ def main():
             x = ad @ x + bd * u
         return (time.perf_counter() - t0) / n
 
+    def agent_only():
+        obs = core.reset(1, 0)
+        act = np.zeros(1)
+        t0 = time.perf_counter()
+        for _ in range(n):
+            act[0] = -k @ obs[:4]
+        return (time.perf_counter() - t0) / n
+
     rows = [("env.step (BalanceEnv, Python call)", env_loop), ("core.step (C++ core from Python)", core_loop),
-            ("C++ only (EnvCore.time_steps)", cxx_only), ("numpy loop (agent + linear model)", numpy_loop)]
+            ("C++ only (EnvCore.time_steps)", cxx_only), ("numpy loop (agent + linear model)", numpy_loop),
+            ("agent alone (no step)", agent_only)]
     print(f"{n} steps on the twin ({a.model}), best of {a.repeat}:")
     for name, fn in rows:
         print(f"  {name:38s} {best(fn, a.repeat) * 1e6:7.3f} us/step")
