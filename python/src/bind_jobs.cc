@@ -61,8 +61,8 @@ PolicyObject policyObject(std::unique_ptr<Controller> proto, std::string name, s
                           std::shared_ptr<learn::Policy> policy, double dt) {
   PolicyObject p;
   p.live = proto->clone();
+  p.name = name.empty() ? proto->name() : std::move(name);
   p.prototype = std::move(proto);
-  p.name = std::move(name);
   p.source = std::move(source);
   p.policy = std::move(policy);
   p.dt = dt;
@@ -256,7 +256,7 @@ TrainedPolicy train(py::handle model_h, py::object config_h, const std::vector<s
   const double dt = t.dt();
   TrainedPolicy out;
   static_cast<PolicyObject&>(out) =
-      policyObject(learn::makePolicyController(*policy, "trained policy", "q-policy"), "q-policy", "", policy, dt);
+      policyObject(learn::makePolicyController(*policy, "trained policy", "q-policy"), "", "", policy, dt);
   out.progress = t.progress();
   out.checks = t.checks();
   return out;
@@ -264,7 +264,7 @@ TrainedPolicy train(py::handle model_h, py::object config_h, const std::vector<s
 
 PolicyObject loadPolicy(const std::string& path) {
   auto policy = std::make_shared<learn::Policy>(learn::readPolicy(path));
-  return policyObject(learn::makePolicyController(*policy, path, "q-policy"), "q-policy", path, policy,
+  return policyObject(learn::makePolicyController(*policy, path, "q-policy"), "", path, policy,
                       policy->info.dt);
 }
 

@@ -91,6 +91,10 @@ def test_record_and_identify_equal_cli(tmp_path):
     assert mem.values == r.values and mem.std_errors == r.std_errors
     with pytest.raises(biped.InputError, match=r"logs\[0\]: column 'theta1'"):
         biped.identify([{"time": np.arange(30.0), "theta1": np.zeros(29)}], PAPER, fit=fit)
+    assert isinstance(r.warnings, list)
+    r.write_report(str(tmp_path / "py_report"))
+    assert without_timings(read_json(tmp_path / "py_report" / "identify.json")) == without_timings(expected)
+    assert (tmp_path / "py_report" / "torque_fit.svg").exists()
     assert r.calibrated["ankle.damping"] == pytest.approx(read_json(report / "identify.json")["parameters"]
                                                           ["ankle.damping"]["value"])
 
@@ -163,6 +167,38 @@ def test_robustness_native_equals_cli_and_python_controller_equals_native(tmp_pa
     assert agent.calls > 1000
     assert py["scores"] == native["scores"]
     assert py["trials"] == native["trials"]
+
+
+def test_policy_object_bindings_and_a_python_policy_in_a_scenario_batch():
+    p = biped.load_policy(POLICY)
+    assert p.name == "q-policy+kalman" and p.source == POLICY and p.dt == 0.02  # behind its Kalman filter
+    assert len(p.actions) == 27 and p.actions[0] == (-10.0, 0.0)
+    obs = np.array([0.02, -0.01, 0.0, 0.0, 6.0])
+    p.reset()
+    u = p(obs)
+    p.reset()
+    assert np.array_equal(p.act(obs), u)
+    with pytest.raises(biped.InputError, match="only a Q-table policy"):
+        biped.lqr(PAPER).save("x.qtable")
+
+    class Wrapped:
+        def __init__(self):
+            self.p = biped.load_policy(POLICY)
+
+        def act(self, obs):
+            return self.p.act(obs)
+
+        def reset(self):
+            self.p.reset()
+
+    scen = "models/scenarios/noisy_sensors.yaml"
+    robot = biped.Model.load(PAPER, set=["ankle.damping=0.01"])
+    native = biped.scenario(PAPER, scen, POLICY, runs=3, seed=2, plant="analytic", plant_model=robot)
+    py = biped.scenario(PAPER, scen, Wrapped(), runs=3, seed=2, plant="analytic", plant_model=robot)
+    assert native["plant_model_hash"] == robot.hash != native["model_hash"]
+    assert native.pop("controller") == "q-policy+kalman" and py.pop("controller") == "python"
+    tn, tp = native.pop("trajectory"), py.pop("trajectory")
+    assert native == py and np.array_equal(tn["tau1"], tp["tau1"])
 
 
 def test_python_callable_runs_evaluate_and_scenario():

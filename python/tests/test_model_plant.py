@@ -85,3 +85,27 @@ def test_rng_is_the_librarys_deterministic_stream():
     assert xs == [b.uniform() for _ in range(5)]
     assert all(0 <= x < 1 for x in xs)
     assert biped.Rng.stream(7, 1, 4).uniform() != xs[0]
+
+
+def test_remaining_model_and_plant_bindings():
+    m = biped.Model.load(PAPER)
+    m.validate()
+    c = m.copy()
+    c["trunk.mass"] = 6.0
+    assert m["trunk.mass"] == 8.5 and c["trunk.mass"] == 6.0  # a copy, not a view
+    assert m.initial_trunk_mass == 8.5 and m.control_dt == 0.02 and m.source == PAPER
+    assert PAPER in repr(m)
+    assert biped.data_file(PAPER) == PAPER  # found here first
+    assert biped.ROBUSTNESS_CATEGORIES[0] == "model" and len(biped.ROBUSTNESS_CATEGORIES) == 6
+    p = biped.Plant(m, "analytic")
+    assert p.name == "analytic" and biped.Plant(m, "simbody").name == "simbody" and p.model == m
+    # A push toward +x makes the body lean further toward +x than without it.
+    free = biped.Plant(m, "analytic")
+    for plant, force in ((p, 20.0), (free, 0.0)):
+        plant.reset(np.zeros(4))
+        plant.set_body_force(force)
+        for _ in range(5):
+            plant.step(0.0, 0.02)
+    assert p.trunk_mass == 8.5
+    assert np.all(free.state == 0.0)  # upright is an equilibrium
+    assert p.state[1] > 0 and p.state[3] > 0
