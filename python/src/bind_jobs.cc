@@ -106,6 +106,7 @@ py::object evaluate(py::handle model_h, py::handle policy, long episodes, long s
     py::gil_scoped_release nogil;
     r = learn::evaluateController(model.m, *proto, spec);
   }
+  interruptionPoint();  // a Ctrl-C during the last episode
   report::EvaluationInfo info;
   info.controller = label;
   info.model = model.source;
@@ -142,6 +143,7 @@ py::object scenarioRun(py::handle model_h, const std::string& scenario_path, py:
       results.push_back(scenario::runScenario(spec, model.m, robot.m, *ctl, static_cast<uint64_t>(seed), false, opt));
     }
   }
+  interruptionPoint();
   // What writeScenario puts in metrics.json, without the files.
   io::Json metrics = runs >= 1 ? report::batchJson(results, static_cast<uint64_t>(seed))
                                : report::metricsJson(results.front().metrics);
@@ -192,6 +194,7 @@ py::object robustness(py::handle model_h, py::handle policy, py::object scenario
     py::gil_scoped_release nogil;
     r = scenario::runRobustness(base, model.m, *proto, name, cfg, threadsFor(is_python, threads), opt);
   }
+  interruptionPoint();
   // robustness.json's entry of this controller, plus the trials (robustness_levels.csv).
   io::Json j = io::Json::object();
   j.set("base_scenario", base_path);
@@ -251,6 +254,7 @@ TrainedPolicy train(py::handle model_h, py::object config_h, const std::vector<s
     py::gil_scoped_release nogil;
     trainers = learn::trainSeeds(config, model.m, {seed}, opt);
   }
+  interruptionPoint();
   const learn::Trainer& t = *trainers.front();
   auto policy = std::make_shared<learn::Policy>(t.policy());
   const double dt = t.dt();

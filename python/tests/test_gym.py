@@ -4,6 +4,9 @@
 # schedule and noise, plants drawn from the identification's covariance.
 import inspect
 import json
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -208,3 +211,47 @@ def test_simbody_and_twin_environments_agree():
         b, rb, tb, trb, _ = ref.step(u)
         assert np.max(np.abs(a - b)) < 1e-5 and (ta, tra) == (tb, trb)
     assert tra and trb
+
+
+def test_with_gymnasium_importable_the_env_is_a_gymnasium_env(tmp_path):
+    # A stand-in gymnasium package (Debian has none): BalanceEnv must subclass its Env,
+    # call its reset(seed=...) and build its spaces.
+    pkg = tmp_path / "gymnasium"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text(
+        "from . import spaces\n"
+        "class Env:\n"
+        "    seeded = []\n"
+        "    def reset(self, *, seed=None, options=None):\n"
+        "        Env.seeded.append(seed)\n")
+    (pkg / "spaces.py").write_text(
+        "import numpy as np\n"
+        "class Box:\n"
+        "    def __init__(self, low, high, shape, dtype):\n"
+        "        self.low = np.broadcast_to(low, shape).astype(dtype)\n"
+        "        self.high = np.broadcast_to(high, shape).astype(dtype)\n"
+        "        self.shape, self.dtype = shape, np.dtype(dtype)\n"
+        "    def seed(self, s=None):\n"
+        "        self.rng = np.random.default_rng(s)\n"
+        "    def sample(self):\n"
+        "        return self.rng.uniform(np.maximum(self.low, -1e3), np.minimum(self.high, 1e3))\n"
+        "    def contains(self, x):\n"
+        "        return x.shape == self.shape and bool(np.all(x >= self.low) and np.all(x <= self.high))\n"
+        "class Discrete:\n"
+        "    def __init__(self, n):\n"
+        "        self.n = n\n"
+        "    def seed(self, s=None):\n"
+        "        pass\n")
+    code = ("import sys, numpy as np, gymnasium, biped.gym\n"
+            "env = biped.gym.BalanceEnv(model='models/paper_biped.yaml')\n"
+            "assert isinstance(env, gymnasium.Env)\n"
+            "assert type(env.action_space) is gymnasium.spaces.Box\n"
+            "assert type(biped.gym.BalanceEnv(model='models/paper_biped.yaml', action='discrete').action_space)"
+            " is gymnasium.spaces.Discrete\n"
+            "obs, info = env.reset(seed=5)\n"
+            "assert gymnasium.Env.seeded == [5]\n"
+            "assert env.observation_space.contains(env.step(env.action_space.sample())[0])\n"
+            "print('ok')\n")
+    env = dict(os.environ, PYTHONPATH=f"{tmp_path}{os.pathsep}{os.environ.get('PYTHONPATH', '')}")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert p.returncode == 0 and p.stdout.strip() == "ok", p.stderr
