@@ -34,8 +34,16 @@ foreach(f ${BIPED_PY_SOURCES})
   configure_file(${f} ${BIPED_PYTHON_DIR}/${name} COPYONLY)
 endforeach()
 
+# lib/python3.X/dist-packages where the interpreter is Debian's (on its path for the
+# prefix /usr/local), else lib/python3.X/site-packages.
+execute_process(COMMAND ${Python3_EXECUTABLE} -c
+  "import site; print('dist-packages' if any(p.endswith('dist-packages') for p in site.getsitepackages()) else 'site-packages')"
+  OUTPUT_VARIABLE biped_py_site OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT biped_py_site)
+  set(biped_py_site site-packages)
+endif()
 set(BIPED_PYTHON_INSTALL_DIR
-    "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
+    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${biped_py_site}"
     CACHE STRING "Where cmake --install puts the biped Python package (relative to the prefix)")
 install(TARGETS _biped LIBRARY DESTINATION ${BIPED_PYTHON_INSTALL_DIR}/biped)
 install(FILES ${BIPED_PY_SOURCES} DESTINATION ${BIPED_PYTHON_INSTALL_DIR}/biped)

@@ -72,6 +72,23 @@ PolicyObject policyObject(std::unique_ptr<Controller> proto, std::string name, s
 // The one-thread rule of Python controllers, and Ctrl-C between episodes and runs.
 int threadsFor(bool is_python, int threads) { return is_python ? 1 : std::max(1, threads); }
 
+// A controller that stops its run on Ctrl-C (checked at every control step), for the
+// jobs without an episode hook; it passes everything else through unchanged.
+class Interruptible final : public Controller {
+ public:
+  explicit Interruptible(std::unique_ptr<Controller> inner) : inner_(std::move(inner)) {}
+  Torque2 act(const Observation& obs) override {
+    interruptionPoint();
+    return inner_->act(obs);
+  }
+  void reset() override { inner_->reset(); }
+  std::string name() const override { return inner_->name(); }
+  std::unique_ptr<Controller> clone() const override { return std::make_unique<Interruptible>(inner_->clone()); }
+
+ private:
+  std::unique_ptr<Controller> inner_;
+};
+
 struct TrainedPolicy : PolicyObject {
   std::vector<learn::ProgressRow> progress;
   std::vector<learn::CheckRow> checks;
@@ -290,12 +307,14 @@ py::dict simulate(py::handle model_h, py::handle policy, py::handle x0_h, double
   auto p = makePlant(plant, model.m, plantOptions(integrator, accuracy, substep));
   std::string label;
   bool is_python = false;
-  auto ctl = controllerFor(policy, model.m, dt, &label, &is_python);
+  Interruptible ctl(controllerFor(policy, model.m, dt, &label, &is_python));
   Trajectory tr;
   {
+    SigintGuard guard;
     py::gil_scoped_release nogil;
-    tr = rollout(*p, *ctl, x0, duration, dt);
+    tr = rollout(*p, ctl, x0, duration, dt);
   }
+  interruptionPoint();
   if (!out_h.is_none()) tr.writeCsv(py::str(out_h));
   return trajectoryDict(tr);
 }

@@ -231,19 +231,27 @@ def test_errors_arrive_as_python_exceptions():
         biped.evaluate(PAPER, lambda obs: "x", episodes=1, plant="analytic")
 
 
-def test_ctrl_c_stops_a_long_call():
+LONG_CALLS = {
+    "train": "biped.train('models/paper_biped.yaml', set=['episodes=5000000', 'check.every=0', "
+             "'check.keep_best=false', 'checkpoint_every=0', 'progress_every=100'])",
+    "evaluate": "biped.evaluate('models/paper_biped.yaml', 'lqr', episodes=100000)",
+    "simulate": "biped.simulate('models/paper_biped.yaml', 'lqr', duration=20000.0)",
+}
+
+
+@pytest.mark.parametrize("job", sorted(LONG_CALLS))
+def test_ctrl_c_stops_a_long_call(job):
     code = ("import biped, sys\n"
             "print('start', flush=True)\n"
             "try:\n"
-            "    biped.train('models/paper_biped.yaml', set=['episodes=5000000', 'check.every=0', 'check.keep_best=false',"
-            " 'checkpoint_every=0', 'progress_every=100'])\n"
+            f"    {LONG_CALLS[job]}\n"
             "except KeyboardInterrupt:\n"
             "    print('interrupted', flush=True); sys.exit(3)\n")
     p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True, env=os.environ.copy())
     assert p.stdout.readline().strip() == "start"
-    time.sleep(1.0)
+    time.sleep(0.7)
     t0 = time.monotonic()
     p.send_signal(signal.SIGINT)
-    out, _ = p.communicate(timeout=30)
+    out, _ = p.communicate(timeout=60)
     assert p.returncode == 3 and "interrupted" in out
     assert time.monotonic() - t0 < 5.0
