@@ -179,7 +179,8 @@ class BalanceEnv(_Base):
             self.action_space.seed(self._seed)
         else:
             self._episode = 0 if self._episode is None else self._episode + 1
-        obs = self._core.reset(self._seed, self._episode)
+        x0 = None if not options else options.get("x0")
+        obs = self._core.reset(self._seed, self._episode, x0)
         return obs, {"episode": self._episode, "seed": self._seed}
 
     def step(self, action):

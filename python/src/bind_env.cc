@@ -47,7 +47,8 @@ class EnvCore {
     if (scen_) scen_->plantModel(model_.m);  // a bad mismatch fails here, not at reset
   }
 
-  py::array_t<double> reset(uint64_t seed, uint64_t episode) {
+  // `x0` (if given) replaces the drawn initial state (the draws are made all the same).
+  py::array_t<double> reset(uint64_t seed, uint64_t episode, std::optional<State4> x0_given = std::nullopt) {
     Rng init = Rng::stream(seed, kEnvInitial, episode);
     Rng draw_rng = Rng::stream(seed, kEnvDraw, episode);
     Rng push_rng = Rng::stream(seed, kEnvPush, episode);
@@ -85,6 +86,8 @@ class EnvCore {
     } else {
       for (int i = 0; i < 4; ++i) x0[i] = init.uniform(-cfg_.initial[i], cfg_.initial[i]);
     }
+
+    if (x0_given) x0 = *x0_given;
 
     pushes_.clear();
     if (scen_)
@@ -163,7 +166,7 @@ class EnvCore {
     info["time"] = plant_->time();
     info["state"] = array(x.data(), 4);
     info["torque"] = array(applied_.data(), 2);
-    info["trunk_mass"] = plant_->trunkMass();
+    info["trunk_mass"] = plant_->schedule().massAt(plant_->time(), x[0], x[1]);  // carried from now on
     return py::make_tuple(array(obs_.data(), 5), s.reward, s.terminated, s.truncated, info);
   }
 
@@ -318,7 +321,12 @@ void bindEnv(py::module_& m) {
            py::arg("model"), py::arg("config"), py::arg("set"), py::arg("uncertainty"), py::arg("uncertainty_scale"),
            py::arg("scenario"), py::arg("scenario_set"), py::arg("plant"), py::arg("integrator"), py::arg("accuracy"),
            py::arg("max_steps"))
-      .def("reset", &EnvCore::reset, py::arg("seed"), py::arg("episode"))
+      .def(
+          "reset",
+          [](EnvCore& e, uint64_t seed, uint64_t episode, py::object x0) {
+            return x0.is_none() ? e.reset(seed, episode) : e.reset(seed, episode, toState(x0, "reset: x0"));
+          },
+          py::arg("seed"), py::arg("episode"), py::arg("x0") = py::none())
       .def("step", &EnvCore::step, py::arg("ankle"), py::arg("knee") = 0.0)
       .def("step_index", &EnvCore::stepIndex, py::arg("action"))
       .def("time_steps", &EnvCore::timeSteps, py::arg("n"), py::arg("k"), py::arg("seed") = 0,

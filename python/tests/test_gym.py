@@ -255,3 +255,23 @@ def test_with_gymnasium_importable_the_env_is_a_gymnasium_env(tmp_path):
     env = dict(os.environ, PYTHONPATH=f"{tmp_path}{os.pathsep}{os.environ.get('PYTHONPATH', '')}")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert p.returncode == 0 and p.stdout.strip() == "ok", p.stderr
+
+
+def test_the_env_steps_the_scenario_runners_plant():
+    # From the scenario's own initial state, the LQR in the environment follows the
+    # trajectory biped.scenario simulates, bit for bit (same plant, phase schedule, actuation).
+    env = biped.gym.BalanceEnv(model=PAPER, scenario=SCENARIO)
+    ref = biped.scenario(PAPER, SCENARIO, "lqr", plant="analytic")["trajectory"]
+    lqr = biped.lqr(PAPER)
+    obs, _ = env.reset(seed=0, options={"x0": [0.03, -0.02, 0.0, 0.0]})
+    assert np.array_equal(obs[:4], [0.03, -0.02, 0.0, 0.0])
+    k, done = 0, False
+    while not done:
+        obs, r, term, trunc, info = env.step(lqr.act(obs)[:1])
+        k += 1
+        done = term or trunc
+        got = np.r_[info["state"], info["trunk_mass"]]
+        want = np.array([ref[c][k] for c in ("theta1", "theta2", "omega1", "omega2", "trunk_mass")])
+        assert np.array_equal(got, want), k  # the same operations: the same bits
+        assert info["torque"][0] == pytest.approx(ref["tau1"][k - 1], abs=1e-9)
+    assert trunc and k == 250 == ref["time"].size - 1
