@@ -272,6 +272,8 @@ def test_the_env_steps_the_scenario_runners_plant():
         done = term or trunc
         got = np.r_[info["state"], info["trunk_mass"]]
         want = np.array([ref[c][k] for c in ("theta1", "theta2", "omega1", "omega2", "trunk_mass")])
-        assert np.array_equal(got, want), k  # the same operations: the same bits
+        assert np.array_equal(got[:4], want[:4]), k  # the same operations: the same bits
+        # the mass at the plant's clock (the runner's row time k dt may differ in the last bit)
+        assert got[4] == pytest.approx(want[4], rel=1e-12), k
         assert info["torque"][0] == pytest.approx(ref["tau1"][k - 1], abs=1e-9)
     assert trunc and k == 250 == ref["time"].size - 1
