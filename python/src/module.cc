@@ -27,6 +27,8 @@ struct SigintGuard::Saved {
 };
 
 SigintGuard::SigintGuard() {
+  // A Ctrl-C that came before the guard (Python's handler saw it) stops the call here.
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();
   if (std::this_thread::get_id() != g_main_thread || g_guards.fetch_add(1) != 0) {
     if (std::this_thread::get_id() == g_main_thread) g_guards.fetch_sub(1);
     return;
