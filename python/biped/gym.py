@@ -132,6 +132,10 @@ class BalanceEnv(_Base):
 
     metadata = {"render_modes": []}
     render_mode = None
+    spec = None
+    if _gymnasium is None:
+        # What gymnasium.Env provides and wrappers and checkers use.
+        unwrapped = property(lambda self: self)
 
     def __init__(self, model="models/paper_biped.yaml", config=None, set=(), uncertainty=None,
                  uncertainty_scale=1.0, scenario=None, scenario_set=(), plant="analytic",

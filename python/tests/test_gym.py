@@ -46,6 +46,7 @@ def test_spaces_and_signatures(action):
     else:
         assert asp.n == 27  # the default config's ankle levels
         assert asp.contains(0) and asp.contains(np.int64(26)) and not asp.contains(27) and not asp.contains(1.5)
+    assert env.unwrapped is env and env.metadata["render_modes"] == [] and env.render_mode is None
     obs, info = env.reset(seed=123)
     assert isinstance(obs, np.ndarray) and obs.dtype == osp.dtype and osp.contains(obs)
     assert isinstance(info, dict)
