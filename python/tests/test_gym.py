@@ -278,3 +278,18 @@ def test_the_env_steps_the_scenario_runners_plant():
         assert got[4] == pytest.approx(want[4], rel=1e-12), k
         assert info["torque"][0] == pytest.approx(ref["tau1"][k - 1], abs=1e-9)
     assert trunc and k == 250 == ref["time"].size - 1
+
+
+def test_a_config_file_sets_levels_reward_and_length():
+    # The paper's configuration: two levels (±10 N m), reward 0 per step and −1 on failure.
+    env = biped.gym.BalanceEnv(model=PAPER, config="models/training/paper.yaml", action="discrete")
+    assert env.levels == [(-10.0, 0.0), (10.0, 0.0)] and env.action_space.n == 2 and env.max_steps == 500
+    obs, _ = env.reset(seed=1)
+    rewards = []
+    for k in range(500):
+        obs, r, term, trunc, _ = env.step(k % 2)  # bang-bang, alternating
+        rewards.append(r)
+        if term or trunc:
+            break
+    assert all(r == 0.0 for r in rewards[:-1]) and rewards[-1] in (0.0, -1.0)
+    assert (rewards[-1] == -1.0) == term
