@@ -293,3 +293,32 @@ def test_a_config_file_sets_levels_reward_and_length():
             break
     assert all(r == 0.0 for r in rewards[:-1]) and rewards[-1] in (0.0, -1.0)
     assert (rewards[-1] == -1.0) == term
+
+
+def test_sensor_noise_and_randomized_pushes_are_what_the_files_say():
+    # noisy_sensors.yaml: sigma 0.002 rad on the angles, 0.05 rad/s on the rates.
+    env = biped.gym.BalanceEnv(model=PAPER, scenario="models/scenarios/noisy_sensors.yaml",
+                               set=["randomize.push.probability=0"])
+    lqr = biped.lqr(PAPER)
+    err = []
+    obs, _ = env.reset(seed=6)
+    for _ in range(250):
+        e = obs[:4] - env.state
+        err.append(e)
+        obs, r, term, trunc, _ = env.step(lqr.act(obs)[:1])
+        if term or trunc:
+            break
+    sd = np.std(np.array(err), axis=0)
+    assert np.allclose(sd, [0.002, 0.002, 0.05, 0.05], rtol=0.15), sd
+    assert env.episode_info()["sensor_sigma"] == [0.002, 0.002, 0.05, 0.05]
+
+    # The default config: a push in 30 % of episodes, |J| up to 0.8 N s over 0.1 s, from 0.5 to 8 s.
+    env = biped.gym.BalanceEnv(model=PAPER)
+    pushes = []
+    for seed in range(60):
+        env.reset(seed=seed)
+        pushes += env.episode_info()["pushes"]
+    assert 8 <= len(pushes) <= 30
+    for start, end, force in pushes:
+        assert 0.5 <= start <= 8.0 and end - start == pytest.approx(0.1)
+        assert 0 < abs(force) * 0.1 <= 0.8 + 1e-12
