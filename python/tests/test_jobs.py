@@ -42,6 +42,9 @@ def test_evaluate_equals_cli_json_field_by_field(tmp_path):
     assert list(r) == list(expected)
     for k in expected:
         assert r[k] == expected[k], k
+    # Worker threads (the GIL released) give the same numbers as one.
+    kw = dict(model=m, policy=POLICY, episodes=20, seed=1000, plant="analytic")
+    assert biped.evaluate(threads=2, **kw) == biped.evaluate(threads=1, **kw)
     # A policy object and a policy path are the same controller.
     again = biped.evaluate(model=m, policy=biped.load_policy(POLICY), episodes=20, seed=1000)
     assert again == r
