@@ -61,7 +61,6 @@ endfunction()
 
 add_subdirectory(src)
 
-
 # A diagnostic of docs/identify.md (round 5), built only when asked for:
 # cmake --build build --target uneven_noise_check.
 add_executable(uneven_noise_check EXCLUDE_FROM_ALL calibration/uneven_noise_check.cc)
