@@ -5,6 +5,7 @@
 
 #include "biped/control/lqr.h"
 #include "biped/control/trajectory.h"
+#include "biped/identify/fit_parameters.h"
 #include "biped/identify/identify.h"
 #include "biped/identify/motion_log.h"
 #include "biped/identify/prepared_log.h"
@@ -390,7 +391,8 @@ std::string columnsCsv(const py::dict& d, const std::string& source) {
 
 PyIdentifyResult identifyLogs(py::sequence logs, py::handle model_h, py::object fit_h,
                               const std::string& method, py::object columns_h, bool validate, double window,
-                              double filter) {
+                              double filter, const std::string& prior_sigma, bool delay_grid,
+                              const std::string& oe_covariance) {
   const Model model = asModel(model_h);
   identify::IdentifyOptions opt;
   if (!fit_h.is_none()) {
@@ -404,9 +406,15 @@ PyIdentifyResult identifyLogs(py::sequence logs, py::handle model_h, py::object 
   }
   opt.method = method;
   opt.validate_model = validate;
+  opt.prior_sigma = prior_sigma;
+  opt.delay_grid = delay_grid;
+  if (oe_covariance != "sandwich" && oe_covariance != "plain")
+    throw InputError("oe_covariance '" + oe_covariance + "': expected sandwich or plain");
+  opt.output.sandwich = oe_covariance == "sandwich";
   if (window > 0) opt.differentiator.half_window_s = window;
   if (filter >= 0) opt.differentiator.filter_s = filter;
   opt.validate();
+  identify::ParameterSet::parse(opt.fit).setPriors(opt.prior_sigma, model.m);  // fails before any log is read
   if (py::isinstance<py::str>(logs) || py::len(logs) == 0)
     throw InputError("identify: logs must be a list of log files or column dicts, at least one");
   const identify::ColumnMap map =
@@ -582,7 +590,9 @@ void bindJobs(py::module_& m) {
         "biped record: a synthetic closed-loop log (and its CSV with out=)");
   m.def("identify", &identifyLogs, py::arg("logs"), py::arg("model"), py::arg("fit") = py::none(),
         py::arg("method") = "both", py::arg("columns") = py::none(), py::arg("validate") = true,
-        py::arg("window") = 0.0, py::arg("filter") = -1.0, "biped identify: fit parameters to logs");
+        py::arg("window") = 0.0, py::arg("filter") = -1.0, py::arg("prior_sigma") = "", py::arg("delay_grid") = true,
+        py::arg("oe_covariance") = "sandwich",
+        "biped identify: fit parameters to logs (files, or dicts of columns as record() returns)");
   m.def("data_file", &dataFile, py::arg("rel"), "A file the package ships (models/...), found from any directory");
   m.def("robustness_categories", [] { return scenario::robustnessCategories(); });
 }

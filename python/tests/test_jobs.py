@@ -89,6 +89,14 @@ def test_record_and_identify_equal_cli(tmp_path):
     assert names == expected["covariance"]["parameters"] and cov.shape == (2, 2)
     assert np.allclose(np.sqrt(np.diag(cov)), [r.std_errors[n] for n in names], rtol=1e-9)
     assert r.validation == expected["validation"]
+    # Output error too (the default method: equation error, then output error from it and from the prior).
+    cli("identify", "--model", PAPER, "--log", str(log), "--fit", fit, "--out", str(tmp_path / "cal2.yaml"),
+        "--report", str(tmp_path / "report2"))
+    both = biped.identify([str(log)], PAPER, fit=fit)
+    assert without_timings(both.json()) == without_timings(read_json(tmp_path / "report2" / "identify.json"))
+    assert both.json()["method"] == "both"
+    with pytest.raises(biped.InputError, match="prior"):
+        biped.identify([str(log)], PAPER, fit=fit, prior_sigma="knee.mass=0.1")
     # The log as columns in memory (record's arrays) gives the same fit as its file.
     mem = biped.identify([rec["measured"]], PAPER, fit=fit, method="equation")
     assert mem.values == r.values and mem.std_errors == r.std_errors
