@@ -83,3 +83,10 @@ else()
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The Python package (python/): bindings of the library and a Gymnasium-style environment
+# (after enable_testing(), so that its tests are in ctest).
+option(BIPED_PYTHON "Build the Python module (pybind11)" ON)
+if(BIPED_PYTHON AND NOT BIPED_FUZZ AND NOT BIPED_SANITIZE)  # a sanitized module needs its runtime preloaded
+  add_subdirectory(python)
+endif()
