@@ -19,7 +19,7 @@ using testing::runBiped;
 // Long enough (a few seconds) that the kill lands mid-run, with frequent checkpoints.
 const std::string kTrainArgs =
     "train --model models/paper_biped.yaml --seed 5 --set episodes=25000 --set checkpoint_every=500 "
-    "--set learning.planning.every=0";
+    "--set learning.planning.every=0 --set learning.alpha.start=0.2 --set check.every=10000";
 
 TEST(KillResume, SigkillThenResumeGivesTheUninterruptedBytes) {
   const std::string dir = testing::tempDir("killresume");
