@@ -19,7 +19,8 @@ import biped
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--episodes", type=int, default=20000, help="training episodes (the default config: 100000)")
+    ap.add_argument("--episodes", type=int, default=40,
+                    help="training episodes, each after one planning sweep (the default config: 400)")
     ap.add_argument("--out", default=None, help="directory for the calibrated model, identify.json, policy")
     a = ap.parse_args()
     out = a.out or tempfile.mkdtemp(prefix="biped_example_")
@@ -37,7 +38,7 @@ def main():
     fit.write_report(os.path.join(out, "report"))
     identify_json = os.path.join(out, "report", "identify.json")
 
-    policy = biped.train(calibrated, set=[f"episodes={a.episodes}", "check.every=5000"],
+    policy = biped.train(calibrated, set=[f"episodes={a.episodes}", "check.every=20"],
                          uncertainty=identify_json, seed=1)
     policy.save(os.path.join(out, "policy.qtable"))
     print(f"trained {a.episodes} episodes on plants drawn from {identify_json}")

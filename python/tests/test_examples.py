@@ -15,7 +15,7 @@ def run(script, *args):
 
 
 def test_identify_train_evaluate(tmp_path):
-    out = run("identify_train_evaluate.py", "--episodes", "200", "--out", str(tmp_path))
+    out = run("identify_train_evaluate.py", "--episodes", "10", "--out", str(tmp_path))
     truth = {"ankle.stiffness": 2.5, "ankle.damping": 0.15, "knee.damping": 0.03}
     for name, value in truth.items():
         m = re.search(rf"^{re.escape(name)} = \S+ \(95 % interval (\S+) \.\. (\S+)\)$", out, re.M)

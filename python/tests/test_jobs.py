@@ -14,7 +14,7 @@ import biped
 from conftest import CALIBRATED, IDENTIFY_JSON, PAPER, POLICY, cli, read_json
 
 TRAIN_SET = ["episodes=300", "progress_every=100", "checkpoint_every=0", "check.every=150",
-             "check.episodes=10"]
+             "check.episodes=10", "learning.planning.every=100"]  # 3 planning sweeps
 
 
 def read_csv_columns(path):
@@ -129,7 +129,7 @@ def test_train_gives_the_cli_policy_bytes(tmp_path):
 
 
 def test_train_on_the_identification_uncertainty_warns_and_runs():
-    off = ["check.every=0", "check.keep_best=false"]
+    off = ["check.every=0", "check.keep_best=false", "learning.planning.every=0"]
     pol = biped.train(CALIBRATED, set=TRAIN_SET[:3] + off, uncertainty=IDENTIFY_JSON, seed=1)
     assert pol.info["episodes"] == 300
     assert "uncertainty" in pol.info["config_yaml"]
@@ -244,7 +244,8 @@ def test_errors_arrive_as_python_exceptions():
 
 LONG_CALLS = {
     "train": "biped.train('models/paper_biped.yaml', set=['episodes=5000000', 'check.every=0', "
-             "'check.keep_best=false', 'checkpoint_every=0', 'progress_every=100'])",
+             "'check.keep_best=false', 'checkpoint_every=0', 'progress_every=100', "
+             "'learning.planning.every=0'])",
     "evaluate": "biped.evaluate('models/paper_biped.yaml', 'lqr', episodes=100000)",
     "simulate": "biped.simulate('models/paper_biped.yaml', 'lqr', duration=20000.0)",
 }
