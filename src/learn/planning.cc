@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 
 #include "biped/io/error.h"
 #include "learn/reward.h"
@@ -48,7 +47,7 @@ std::pair<double, double> axisInterval(const std::vector<double>& e, size_t k, b
 
 }  // namespace
 
-PlanningSweepStats planningSweep(QTable& table, TrainingEnv& env, const EpisodeDraw& draw,
+void planningSweep(QTable& table, TrainingEnv& env, const EpisodeDraw& draw,
                                  const TrainConfig& config, float alpha,
                                  const std::vector<double>& rate_factors, Rng& rng) {
   const StateGrid& grid = table.grid();
@@ -61,8 +60,6 @@ PlanningSweepStats planningSweep(QTable& table, TrainingEnv& env, const EpisodeD
   Features f1, f2;
   EpisodeDraw row_draw = draw;
   Torque2 held = Torque2::Zero();
-  PlanningSweepStats st;
-  double change = 0.0;
   for (size_t row = 0; row < grid.cells(); ++row) {
     const auto bins = grid.bins(row);
     const auto range = rowMassRange(grid, bins[4], config);
@@ -109,17 +106,11 @@ PlanningSweepStats planningSweep(QTable& table, TrainingEnv& env, const EpisodeD
         // The episodes' update: the error at x spread over the rows x reads.
         const float delta = target - table.value(f1, a);
         for (int c = 0; c < f1.count; ++c) table.row(f1.row[c])[a] += alpha * delta * f1.weight[c];
-        change += std::fabs(alpha * delta);
       } else {
-        const float delta = target - q[a];
-        q[a] += alpha * delta;
-        change += std::fabs(alpha * delta);
+        q[a] += alpha * (target - q[a]);
       }
-      ++st.updates;
     }
   }
-  st.mean_abs_change = st.updates ? change / st.updates : 0.0;
-  return st;
 }
 
 }  // namespace biped::learn

@@ -9,18 +9,13 @@
 
 namespace biped::learn {
 
-struct PlanningSweepStats {
-  long updates = 0;       // (row, action) pairs updated
-  double mean_abs_change = 0.0;  // mean |ΔQ| of the updates
-};
-
 // One sweep over every row of `table` in order: the row's state (its node or box
 // centre, at a trunk mass drawn from `rng` within the row's mass bin and the training
 // range), one control step of each action on `env` with `draw`, then
 // Q ← Q + α (r + γ max Q(x') − Q) (through x's features when sampled), or α (failure − Q) when the step fails. Rows whose
 // state is already outside the failure bounds take the failure reward. `rate_factors`:
 // the reward's rate-cost factor per mass bin (one without a mass axis).
-PlanningSweepStats planningSweep(QTable& table, TrainingEnv& env, const EpisodeDraw& draw,
+void planningSweep(QTable& table, TrainingEnv& env, const EpisodeDraw& draw,
                                  const TrainConfig& config, float alpha,
                                  const std::vector<double>& rate_factors, Rng& rng);
 
