@@ -5,6 +5,8 @@ include(GoogleTest)
 # perf checks the allocation-free step loops of plant, control and learn.
 set(BIPED_TEST_LIBS_cli biped_all)
 set(BIPED_TEST_LIBS_perf biped_learn)
+# integration: what several areas must agree on (one meaning of each disturbance).
+set(BIPED_TEST_LIBS_integration biped_all)
 file(GLOB BIPED_TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
      CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(area ${BIPED_TEST_AREAS})

@@ -2,8 +2,9 @@
 // and a scenario describe, stepped from Python. Per episode: the plant drawn from the
 // config's randomize: section (the identification's covariance with uncertainty=),
 // the scenario's phase schedule, mismatch, pushes, sensor noise, actuation delay, lag
-// and torque noise; the step loop is the scenario runner's (actuator, cut steps), the
-// reward the trainer's. Every draw comes from streams of (seed, purpose, episode).
+// and torque noise, both as one episode of the engine (control/episode.h) that the
+// scenario runner and the trainer drive; the reward the trainer's. Every draw comes
+// from streams of (seed, purpose, episode).
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -14,7 +15,7 @@
 #include "biped/learn/train_config.h"
 #include "biped/model/mass_schedule.h"
 #include "biped/model/model_yaml.h"
-#include "biped/plant/actuator.h"
+#include "biped/control/episode.h"
 #include "biped/plant/plant.h"
 #include "biped/scenario/scenario_spec.h"
 #include "common.h"
@@ -52,8 +53,8 @@ class EnvCore {
     Rng init = Rng::stream(seed, kEnvInitial, episode);
     Rng draw_rng = Rng::stream(seed, kEnvDraw, episode);
     Rng push_rng = Rng::stream(seed, kEnvPush, episode);
-    sensor_rng_ = Rng::stream(seed, kEnvSensor, episode);
-    torque_rng_ = Rng::stream(seed, kEnvTorque, episode);
+    const Rng sensor_rng = Rng::stream(seed, kEnvSensor, episode);
+    const Rng torque_rng = Rng::stream(seed, kEnvTorque, episode);
 
     learn::EpisodeDraw d;
     d.plant_model = model_.m;
@@ -63,21 +64,21 @@ class EnvCore {
     pm.trunk.mass *= d.trunk_scale;
     pm.phase.trunk_mass_double_support *= d.trunk_scale;
     pm.phase.trunk_mass_single_support *= d.trunk_scale;
-    // Rebuild the plant only when its model changes (the nominal case allocates nothing).
-    if (!plant_ || !differingFields(pm, plant_->model()).empty())
-      plant_ = makePlant(kind_, pm, options_);
-
-    double told = 0.0;
+    spec_.model = pm;
+    spec_.plant_kind = kind_;
+    spec_.plant_options = options_;
+    spec_.dt_s = dt_;
+    spec_.bounds = cfg_.failure;
     if (scen_) {
-      plant_->setSchedule(scen_->phase.schedule(pm));
-      belief_ = scen_->phase.schedule(model_.m);
+      spec_.carried = scen_->phase.schedule(pm);
+      spec_.told = scen_->phase.schedule(model_.m);
     } else if (cfg_.random_mass) {
-      told = init.uniform(cfg_.mass_min, cfg_.mass_max);
-      plant_->setSchedule(MassSchedule::constant(told * d.trunk_scale));
-      belief_ = MassSchedule::constant(told);
+      const double told = init.uniform(cfg_.mass_min, cfg_.mass_max);
+      spec_.carried = MassSchedule::constant(told * d.trunk_scale);
+      spec_.told = MassSchedule::constant(told);
     } else {
-      plant_->setSchedule(MassSchedule::fromModel(pm));
-      belief_ = MassSchedule::fromModel(model_.m);
+      spec_.carried = MassSchedule::fromModel(pm);
+      spec_.told = MassSchedule::fromModel(model_.m);
     }
 
     State4 x0;
@@ -89,37 +90,35 @@ class EnvCore {
 
     if (x0_given) x0 = *x0_given;
 
-    pushes_.clear();
+    Disturbances& dist = spec_.disturbances;
+    dist.pushes.clear();
     if (scen_)
       for (const auto& p : scen_->pushes) {
         const double start = std::max(0.0, p.time + scen_->randomize.push_time * push_rng.uniform(-1.0, 1.0));
-        pushes_.push_back({start, start + p.duration, p.force, Torque2(p.torque[0], p.torque[1]), p.is_torque});
+        PushEvent ev{start, start + p.duration, p.is_torque ? 0.0 : p.force, Torque2::Zero()};
+        if (p.is_torque) ev.torque_Nm = Torque2(p.torque[0], p.torque[1]);
+        dist.pushes.push_back(ev);
       }
-    if (d.push) pushes_.push_back({d.push_time, d.push_time + d.push_duration, d.push_force, Torque2::Zero(), false});
-
+    if (d.push) dist.pushes.push_back({d.push_time, d.push_time + d.push_duration, d.push_force, Torque2::Zero()});
+    // The scenario's and the draw's noise are independent: their variances add.
     for (int i = 0; i < 4; ++i) {
       const double s = scen_ ? scen_->sensor_noise.sigma[i] : 0.0;
-      sensor_sigma_[i] = std::sqrt(s * s + d.sensor_sigma[i] * d.sensor_sigma[i]);
+      dist.sensor_sigma[i] = std::sqrt(s * s + d.sensor_sigma[i] * d.sensor_sigma[i]);
     }
-    scen_torque_sigma_ = scen_ ? scen_->actuation.torque_noise : 0.0;
-    draw_torque_sigma_ = d.torque_sigma;
-    ActuationParams ap;
+    const double st = scen_ ? scen_->actuation.torque_noise : 0.0;
+    dist.torque_noise_Nm = std::sqrt(st * st + d.torque_sigma * d.torque_sigma);
     const double delay = (scen_ ? scen_->actuation.delay + scen_->actuation.delay_steps * dt_ : 0.0) + d.delay;
-    ap.delay = {delay, delay};
-    ap.lag = (scen_ ? scen_->actuation.lag : 0.0) + d.lag;
-    if (ap.delay != act_.params().delay || ap.lag != act_.params().lag) act_ = Actuator(ap);
-    act_.reset();
-    actuated_ = ap.any();
+    dist.actuation.delay = {delay, delay};
+    dist.actuation.lag = (scen_ ? scen_->actuation.lag : 0.0) + d.lag;
     draw_ = d;
-
-    plant_->setBodyForce(0.0);
-    plant_->reset(0.0, x0);
+    if (!ep_) ep_ = std::make_unique<Episode>(spec_);
+    ep_->reset(spec_, x0, NoiseStreams::two(sensor_rng, torque_rng));
     steps_ = 0;
     prev_ = 0.0;
     applied_ = Torque2::Zero();
     done_ = false;
     started_ = true;
-    measure();
+    observe();
     return array(obs_.data(), 5);
   }
 
@@ -133,19 +132,16 @@ class EnvCore {
     if (!started_) throw InputError("BalanceEnv: step() before reset()");
     if (done_) throw InputError("BalanceEnv: step() after the episode ended; call reset()");
     if (!std::isfinite(ankle) || !std::isfinite(knee)) throw InputError("BalanceEnv: action is not finite");
-    const Torque2 command = plant_->clampTorque(Torque2(ankle, knee));
-    bool failed = false;
-    try {
-      advance(command);
-      failed = cfg_.failure.violated(plant_->state());
-    } catch (const SimulationError&) {
-      failed = true;
-    }
+    const Torque2 command = ep_->clampTorque(Torque2(ankle, knee));
+    const StepResult res = ep_->step(command);
+    const bool failed = res.failed();
+    applied_ = res.applied;
     ++steps_;
-    const State4 x = plant_->state();
+    const State4 x = ep_->state();
     double r;
     if (failed) {
       r = cfg_.reward.failure;
+      if (res.failure != Failure::kSimulation) ep_->measure();  // the terminal state, measured
     } else {
       const auto& rw = cfg_.reward;
       const double du = command[0] - prev_;
@@ -155,18 +151,18 @@ class EnvCore {
     prev_ = command[0];
     const bool truncated = !failed && steps_ >= max_steps_;
     done_ = failed || truncated;
-    measure();
+    observe();
     return {r, failed, truncated};
   }
 
   py::tuple step(double ankle, double knee) {
     const StepResult s = advanceStep(ankle, knee);
-    const State4 x = plant_->state();
+    const State4 x = ep_->state();
     py::dict info;
-    info["time"] = plant_->time();
+    info["time"] = ep_->time();
     info["state"] = array(x.data(), 4);
     info["torque"] = array(applied_.data(), 2);
-    info["trunk_mass"] = plant_->schedule().massAt(plant_->time(), x[0], x[1]);  // carried from now on
+    info["trunk_mass"] = ep_->carriedMass();  // carried from now on
     return py::make_tuple(array(obs_.data(), 5), s.reward, s.terminated, s.truncated, info);
   }
 
@@ -209,65 +205,33 @@ class EnvCore {
   long maxSteps() const { return max_steps_; }
   const std::vector<std::pair<double, double>>& levels() const { return levels_; }
   double torqueLimit(int j) const { return j == 0 ? model_.m.ankle.torque_limit : model_.m.knee.torque_limit; }
-  double time() const { return plant_ ? plant_->time() : 0.0; }
+  double time() const { return ep_ ? ep_->time() : 0.0; }
   py::array_t<double> state() const {
-    if (!plant_) throw InputError("BalanceEnv: no episode yet; call reset()");
-    return array(plant_->state().data(), 4);
+    if (!ep_) throw InputError("BalanceEnv: no episode yet; call reset()");
+    return array(ep_->state().data(), 4);
   }
   const learn::TrainConfig& config() const { return cfg_; }
   py::dict episodeInfo() const {
     py::dict d;
     if (!started_) return d;
-    d["plant_model"] = Model{plant_->model(), "episode plant"};
+    const Disturbances& dist = ep_->spec().disturbances;
+    d["plant_model"] = Model{ep_->plant().model(), "episode plant"};
     d["trunk_scale"] = draw_.trunk_scale;
-    d["sensor_sigma"] = std::vector<double>(sensor_sigma_.begin(), sensor_sigma_.end());
-    d["torque_sigma"] = draw_torque_sigma_;
-    d["delay"] = act_.params().delay[0];
-    d["lag"] = act_.params().lag;
+    d["sensor_sigma"] = std::vector<double>(dist.sensor_sigma.begin(), dist.sensor_sigma.end());
+    d["torque_sigma"] = draw_.torque_sigma;
+    d["delay"] = dist.actuation.delay[0];
+    d["lag"] = dist.actuation.lag;
     py::list pushes;
-    for (const auto& p : pushes_) pushes.append(py::make_tuple(p.start, p.end, p.is_torque ? 0.0 : p.force));
+    for (const auto& p : dist.pushes) pushes.append(py::make_tuple(p.start_s, p.end_s, p.force_N));
     d["pushes"] = pushes;
     return d;
   }
 
  private:
-  // The measurement (sensor noise drawn once per step) and the mass the robot is told.
-  void measure() {
-    State4 y = plant_->state();
-    for (int i = 0; i < 4; ++i)
-      if (sensor_sigma_[i] > 0) y[i] += sensor_sigma_[i] * sensor_rng_.normal();
-    obs_ = {y[0], y[1], y[2], y[3], belief_.massAt(plant_->time(), y[0], y[1])};
-  }
-
-  void advance(const Torque2& u) {
-    Torque2 noise = Torque2::Zero();
-    if (scen_torque_sigma_ > 0)
-      for (int j = 0; j < 2; ++j) noise[j] = scen_torque_sigma_ * torque_rng_.normal();
-    if (draw_torque_sigma_ > 0) noise[0] += draw_torque_sigma_ * torque_rng_.normal();
-    if (!actuated_ && pushes_.empty()) {  // the common case: one plant step
-      applied_ = plant_->step(u + noise, dt_);
-      return;
-    }
-    const double t = plant_->time();
-    act_.command(t, u);
-    cuts_.clear();
-    for (const auto& p : pushes_)
-      for (double e : {p.start, p.end})
-        if (e > t && e < t + dt_) cuts_.push_back(e);
-    step_noise_ = noise;
-    applied_ = act_.advance(*plant_, dt_, cuts_, [this](double a, double b) {
-      double force = 0.0;
-      Torque2 pulse = Torque2::Zero();
-      const double mid = 0.5 * (a + b);
-      for (const auto& p : pushes_) {
-        if (mid < p.start || mid >= p.end) continue;
-        if (p.is_torque) pulse += p.pulse;
-        else force += p.force;
-      }
-      plant_->setBodyForce(force);
-      return Torque2(step_noise_ + pulse);
-    });
-    plant_->setBodyForce(0.0);
+  // What the agent observes: the episode's measurement and the mass it is told.
+  void observe() {
+    const Observation& o = ep_->observation();
+    obs_ = {o.x[0], o.x[1], o.x[2], o.x[3], o.trunk_mass};
   }
 
   Model model_;
@@ -279,16 +243,8 @@ class EnvCore {
   long max_steps_ = 0;
   std::vector<std::pair<double, double>> levels_;
 
-  std::unique_ptr<Plant> plant_;
-  MassSchedule belief_;
-  Actuator act_;
-  bool actuated_ = false;
-  std::vector<EnvPush> pushes_;
-  std::vector<double> cuts_;
-  std::array<double, 4> sensor_sigma_{};
-  double scen_torque_sigma_ = 0.0, draw_torque_sigma_ = 0.0;
-  Torque2 step_noise_ = Torque2::Zero();
-  Rng sensor_rng_{0}, torque_rng_{0};
+  EpisodeSpec spec_;             // this episode's (storage reused between episodes)
+  std::unique_ptr<Episode> ep_;
   learn::EpisodeDraw draw_;
   long steps_ = 0;
   double prev_ = 0.0;

@@ -16,6 +16,7 @@
 #include "biped/learn/q_policy.h"
 #include "biped/learn/randomize.h"
 #include "biped/learn/train_config.h"
+#include "biped/learn/train_seeds.h"
 #include "biped/learn/trainer.h"
 #include "biped/model/model_yaml.h"
 #include "biped/report/evaluate_output.h"

@@ -17,6 +17,7 @@
 #include "biped/io/error.h"
 #include "biped/io/json.h"
 #include "biped/learn/randomize.h"
+#include "biped/learn/train_seeds.h"
 #include "biped/learn/trainer.h"
 #include "biped/model/model_yaml.h"
 #include "biped/report/train_output.h"

@@ -33,6 +33,27 @@ Eigen::Matrix<double, 2, 4> solveDlqr(const DiscreteModel& d, const LqrWeights& 
   throw std::runtime_error("LQR: the discrete Riccati iteration did not converge");
 }
 
+DiscountedLqr solveDiscountedLqr(const DiscreteModel& d, const Eigen::Matrix4d& Q, double r, double gamma) {
+  const Eigen::Vector4d B = d.Bd.col(0);
+  Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
+  for (int it = 0; it < 100000; ++it) {
+    const Eigen::Matrix4d S = Q + gamma * P;
+    const double den = r + B.dot(S * B);
+    const Eigen::Vector4d sb = S * B;
+    const Eigen::Matrix4d Pn = d.Ad.transpose() * (S - sb * sb.transpose() / den) * d.Ad;
+    const double change = (Pn - P).norm();
+    P = 0.5 * (Pn + Pn.transpose());
+    if (change <= 1e-13 * std::max(1e-300, P.norm())) {
+      DiscountedLqr out;
+      out.S = Q + gamma * P;
+      out.K.row(0) = (B.transpose() * out.S * d.Ad) / (r + B.dot(out.S * B));
+      return out;
+    }
+  }
+  throw std::runtime_error("discounted LQR: the Riccati iteration did not converge (gamma too close to 1 "
+                           "for an unstable model?)");
+}
+
 LinearModel designLinearization(const BipedModel& model, double design_mass,
                                 const std::string& plant_kind) {
   BipedModel m = model;

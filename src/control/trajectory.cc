@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "biped/control/controller.h"
+#include "biped/control/episode.h"
+#include "biped/io/error.h"
 #include "biped/io/csv.h"
 
 namespace biped {
@@ -34,26 +36,15 @@ std::vector<double> Trajectory::column(int which) const {
 
 Trajectory rollout(Plant& plant, Controller& controller, const State4& x0, double duration,
                    double dt) {
-  Trajectory traj;
-  plant.reset(0.0, x0);
-  controller.reset();
-  const long steps = std::lround(duration / dt);
-  traj.samples.reserve(static_cast<size_t>(steps) + 1);
-  for (long k = 0; k < steps; ++k) {
-    Sample s;
-    s.t = plant.time();
-    s.x = plant.state();
-    s.trunk_mass = plant.schedule().massAt(s.t, s.x[0], s.x[1]);
-    Observation obs{s.t, s.x, s.trunk_mass};
-    s.tau = plant.step(controller.act(obs), dt);
-    traj.samples.push_back(s);
-  }
-  Sample last;
-  last.t = plant.time();
-  last.x = plant.state();
-  last.trunk_mass = plant.schedule().massAt(last.t, last.x[0], last.x[1]);  // as every row
-  traj.samples.push_back(last);
-  return traj;
+  EpisodeSpec spec;
+  spec.model = plant.model();
+  spec.dt_s = dt;
+  spec.carried = spec.told = plant.schedule();
+  spec.bounds = {INFINITY, INFINITY};  // a rollout runs its whole duration
+  Episode ep(plant, spec);
+  EpisodeRun run = runEpisode(ep, controller, x0, duration);
+  if (run.failure == Failure::kSimulation) throw SimulationError(run.message);
+  return std::move(run.trajectory);
 }
 
 }  // namespace biped

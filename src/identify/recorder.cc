@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "biped/control/episode.h"
 #include "biped/control/lqr.h"
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
@@ -11,9 +12,6 @@
 
 namespace biped::identify {
 namespace {
-
-// Rounds an angle to the encoder's resolution q (q = 0: unchanged).
-double quantize(double x, double q) { return q > 0 ? q * std::round(x / q) : x; }
 
 // Random streams of the recorder (fixed numbers: they fix the bytes of a log).
 enum : uint64_t { kSensorStream = 1, kLoggerClock = 2, kGlitches = 3 };
@@ -80,13 +78,18 @@ RecordResult record(const BipedModel& model, const RecordOptions& o) {
   out.velocity_noise = o.velocity_noise >= 0 ? o.velocity_noise : 10.0 * o.noise;
   const double dt = 1.0 / o.rate_hz;
   // The plant acts on the commands the model's delays late (plant/actuator.h: the
-  // delayed command switches exactly, also between rows and controller instants).
-  auto plant = makePlant(o.plant, model, o.plant_options);
+  // delayed command switches exactly, also between rows and controller instants). The
+  // sensors: noise on angles and rates, then the encoder's resolution.
+  EpisodeSpec spec = EpisodeSpec::of(model, o.plant, o.plant_options);
+  spec.dt_s = dt;
+  spec.bounds = {INFINITY, INFINITY};  // the recorder's own fall check below
+  spec.disturbances.sensor_sigma = {o.noise, o.noise, out.velocity_noise, out.velocity_noise};
+  spec.disturbances.quantization_rad = o.quantization;
+  Episode ep(spec);
   LqrController lqr = LqrController::design(model, o.lqr_mass, dt);
   const bool actuated[2] = {model.ankle.torque_limit > 0, model.knee.torque_limit > 0};
   const Excitation ex[2] = {Excitation(o.excitation, o.duration_s, 0),
                             Excitation(o.excitation, o.duration_s, actuated[0] ? 1 : 0)};
-  Rng sensor = Rng::stream(o.seed, kSensorStream, 0);
   Rng clock = Rng::stream(o.seed, kLoggerClock, 0);
   Rng glitch = Rng::stream(o.seed, kGlitches, 0);
 
@@ -110,19 +113,14 @@ RecordResult record(const BipedModel& model, const RecordOptions& o) {
   }
   out.commands = ticks.size();
 
-  auto measure = [&](const State4& x) {
-    State4 m = x;
-    for (int j = 0; j < 2; ++j) m[j] = quantize(m[j] + o.noise * sensor.normal(), o.quantization);
-    for (int j = 2; j < 4; ++j) m[j] += out.velocity_noise * sensor.normal();
-    return m;
-  };
-  plant->reset(0.0, o.initial);
+  ep.reset(o.initial, NoiseStreams::one(Rng::stream(o.seed, kSensorStream, 0)));  // measures at t = 0
+  bool measured = true;
   size_t next_row = 0, next_tick = 0;
   Torque2 held = Torque2::Zero();
   size_t saturated = 0;
   while (next_row < rows.size()) {
-    const double t = plant->time();
-    const State4 x = plant->state();
+    const double t = ep.time();
+    const State4 x = ep.state();
     for (int j = 0; j < 2; ++j) {
       out.max_theta[j] = std::max(out.max_theta[j], std::fabs(x[j]));
       if (std::fabs(x[j]) > o.fall_angle)
@@ -131,22 +129,23 @@ RecordResult record(const BipedModel& model, const RecordOptions& o) {
                               " rad > " + io::formatDouble(o.fall_angle) +
                               " rad): lower --amplitude or narrow the band");
     }
-    const double mass = plant->schedule().massAt(t, x[0], x[1]);
+    const double mass = ep.carriedMass();
     const bool is_tick = next_tick < ticks.size() && ticks[next_tick] <= t + 1e-12;
     const bool is_row = rows[next_row] <= t + 1e-12;
-    State4 seen;
-    if (is_tick || is_row) seen = measure(x);
+    if ((is_tick || is_row) && !measured) ep.measure();
+    measured = false;
+    const Observation& seen = ep.observation();
     if (is_tick) {
-      Torque2 cmd = lqr.act({t, seen, mass});
+      Torque2 cmd = lqr.act(seen);
       for (int j = 0; j < 2; ++j)
         if (actuated[j]) cmd[j] += ex[j].at(t);
-      held = plant->clampTorque(cmd);
+      held = ep.clampTorque(cmd);
       ++next_tick;
     }
     if (is_row) {
       // Where logger and controller share the instant they share the reading; at a
       // row of its own the logger reads the sensors anew.
-      const Sample truth{t, x, held, mass}, meas{t, seen, held, mass};
+      const Sample truth{t, x, held, mass}, meas{t, seen.x, held, mass};
       out.truth.samples.push_back(truth);
       out.measured.samples.push_back(meas);
       bool sat = false;
@@ -162,7 +161,7 @@ RecordResult record(const BipedModel& model, const RecordOptions& o) {
     // Step to the next row or controller instant, the command held.
     double t_next = rows[next_row];
     if (next_tick < ticks.size()) t_next = std::min(t_next, ticks[next_tick]);
-    if (t_next > t) plant->step(held, t_next - t);
+    if (t_next > t) ep.hold(held, t_next - t);
   }
   out.saturated = static_cast<double>(saturated) / static_cast<double>(out.measured.samples.size());
 

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cmath>
 
+#include "biped/control/episode.h"
 #include "biped/io/error.h"
 #include "io/parallel.h"
 #include "biped/learn/rng.h"
@@ -19,67 +20,38 @@ State4 evaluationStart(const EvalSpec& spec, long index) {
 
 namespace {
 
-// One episode on `plant`; the trajectory is recorded when `record` is set.
-EpisodeOutcome runEpisode(Plant& plant, Controller& ctl, const EvalSpec& spec, long index,
-                          Trajectory* record) {
-  EpisodeOutcome out;
-  out.x0 = evaluationStart(spec, index);
-  const long steps = std::lround(spec.duration / spec.dt);
-  Trajectory local;
-  Trajectory& tr = record ? *record : local;
-  tr.samples.clear();
-  tr.samples.reserve(static_cast<size_t>(steps) + 1);
-  plant.reset(0.0, out.x0);
-  ctl.reset();
-  bool failed = spec.bounds.violated(out.x0);
-  long taken = 0;  // control steps taken, the failing one included
-  bool crashed = false;
-  while (taken < steps && !failed) {
-    Sample s;
-    s.t = plant.time();
-    s.x = plant.state();
-    s.trunk_mass = plant.schedule().massAt(s.t, s.x[0], s.x[1]);
-    ++taken;
-    try {
-      s.tau = plant.step(ctl.act(Observation{s.t, s.x, s.trunk_mass}), spec.dt);
-    } catch (const SimulationError&) {
-      tr.samples.push_back(s);  // the step that failed began here; no non-finite row
-      failed = true;
-      crashed = true;
-      break;
-    }
-    tr.samples.push_back(s);
-    failed = spec.bounds.violated(plant.state());
-  }
-  if (!crashed) {
-    Sample last;
-    last.t = plant.time();
-    last.x = plant.state();
-    last.trunk_mass = plant.schedule().massAt(last.t, last.x[0], last.x[1]);  // as every row
-    tr.samples.push_back(last);
-  }
-  out.steps = taken;
-  out.success = !failed;
-  if (out.success) {
-    out.amplitude_theta1 = limitCycleAmplitude(tr, 0);
-    out.amplitude_theta2 = limitCycleAmplitude(tr, 1);
-  }
-  return out;
+// The episode every evaluation run has: `model` on spec.plant, the told mass the mass
+// it carries (a constant with spec.trunk_mass > 0, else the model's schedule).
+EpisodeSpec episodeSpecOf(const BipedModel& model, const EvalSpec& spec) {
+  EpisodeSpec e = EpisodeSpec::of(model, spec.plant, spec.plant_options);
+  e.dt_s = spec.dt;
+  if (spec.trunk_mass > 0) e.carried = e.told = MassSchedule::constant(spec.trunk_mass);
+  e.bounds = spec.bounds;
+  return e;
 }
 
-std::unique_ptr<Plant> plantFor(const BipedModel& model, const EvalSpec& spec) {
-  auto plant = makePlant(spec.plant, model, spec.plant_options);
-  if (spec.trunk_mass > 0) plant->setSchedule(MassSchedule::constant(spec.trunk_mass));
-  return plant;
+// One episode on `ep`; its trajectory is kept in `record` when set.
+EpisodeOutcome evaluate(Episode& ep, Controller& ctl, const EvalSpec& spec, long index, Trajectory* record) {
+  EpisodeOutcome out;
+  out.x0 = evaluationStart(spec, index);
+  EpisodeRun run = runEpisode(ep, ctl, out.x0, spec.duration);
+  out.steps = run.steps;
+  out.success = run.failure == Failure::kNone;
+  if (out.success) {
+    out.amplitude_theta1 = limitCycleAmplitude(run.trajectory, 0);
+    out.amplitude_theta2 = limitCycleAmplitude(run.trajectory, 1);
+  }
+  if (record) *record = std::move(run.trajectory);
+  return out;
 }
 
 }  // namespace
 
 Trajectory evaluationEpisode(const BipedModel& model, Controller& controller, const EvalSpec& spec,
                              long index) {
-  auto plant = plantFor(model, spec);
+  Episode ep(episodeSpecOf(model, spec));
   Trajectory tr;
-  runEpisode(*plant, controller, spec, index, &tr);
+  evaluate(ep, controller, spec, index, &tr);
   return tr;
 }
 
@@ -102,14 +74,15 @@ EvalResult evaluateController(const BipedModel& model, const Controller& prototy
   r.episodes = spec.episodes;
   r.outcomes.resize(static_cast<size_t>(spec.episodes));
   struct Worker {
-    std::unique_ptr<Plant> plant;
+    std::unique_ptr<Episode> ep;
     std::unique_ptr<Controller> ctl;
   };
+  const EpisodeSpec episode = episodeSpecOf(model, spec);
   std::atomic<long> finished{0};
   io::parallelFor(
-      spec.episodes, spec.threads, [&] { return Worker{plantFor(model, spec), prototype.clone()}; },
+      spec.episodes, spec.threads, [&] { return Worker{std::make_unique<Episode>(episode), prototype.clone()}; },
       [&](long i, Worker& w) {
-        r.outcomes[static_cast<size_t>(i)] = runEpisode(*w.plant, *w.ctl, spec, i, nullptr);
+        r.outcomes[static_cast<size_t>(i)] = evaluate(*w.ep, *w.ctl, spec, i, nullptr);
         if (spec.on_episode) spec.on_episode(++finished, spec.episodes);
       });
 

@@ -5,6 +5,7 @@
 #include <array>
 
 #include "biped/io/error.h"
+#include "biped/learn/training_episode.h"
 #include "learn/reward.h"
 
 namespace biped::learn {
@@ -47,9 +48,9 @@ std::pair<double, double> axisInterval(const std::vector<double>& e, size_t k, b
 
 }  // namespace
 
-void planningSweep(QTable& table, TrainingEnv& env, const EpisodeDraw& draw,
-                                 const TrainConfig& config, float alpha,
-                                 const std::vector<double>& rate_factors, Rng& rng) {
+void planningSweep(QTable& table, Episode& ep, const EpisodeSpec& nominal, EpisodeSpec& scratch,
+                   const EpisodeDraw& draw, const TrainConfig& config, float alpha,
+                   const std::vector<double>& rate_factors, Rng& rng) {
   const StateGrid& grid = table.grid();
   const auto& actions = table.actions();
   const size_t na = table.actionCount();
@@ -82,22 +83,19 @@ void planningSweep(QTable& table, TrainingEnv& env, const EpisodeDraw& draw,
       row_draw.lag = config.randomize.lag.active() ? rng.uniform(config.randomize.lag.lo, config.randomize.lag.hi) : 0.0;
       held = actions[table.greedy(f1)];
     }
+    if (!outside) drawnTrainingEpisode(nominal, actuated ? row_draw : draw, told, scratch);
     for (size_t a = 0; a < na; ++a) {
       float target = failure;
       if (!outside) {
-        env.begin(actuated ? row_draw : draw, told, x, Rng::stream(rng.next(), 0, 0));
-        if (actuated) env.holdBefore(held);
-        bool failed = false;
-        try {
-          env.step(actions[a]);
-          failed = config.failure.violated(env.state());
-        } catch (const SimulationError&) {
-          failed = true;
-        }
+        const NoiseStreams noise = NoiseStreams::one(Rng::stream(rng.next(), 0, 0));
+        if (a == 0) ep.reset(scratch, x, noise);
+        else ep.reset(x, noise);  // the row's spec, as the first action's
+        if (actuated) ep.holdBefore(held);
+        const bool failed = ep.step(actions[a]).failed();
         if (!failed) {
-          const State4 x2 = env.state();
+          const State4 x2 = ep.state();
           const double r = stepReward(config.reward, x2, actions[a][0], prev, rate_factor);
-          grid.features(x2, env.toldMass(x2), actions[a][0], f2);
+          grid.features(x2, ep.toldMassAt(x2), actions[a][0], f2);
           table.values(f2, qn.data());
           target = static_cast<float>(r) + gamma * table.maxOf(qn.data());
         }

@@ -5,18 +5,19 @@
 #include "biped/learn/randomize.h"
 #include "biped/learn/rng.h"
 #include "biped/learn/train_config.h"
-#include "learn/training_env.h"
+#include "biped/control/episode.h"
 
 namespace biped::learn {
 
 // One sweep over every row of `table` in order: the row's state (its node or box
 // centre, at a trunk mass drawn from `rng` within the row's mass bin and the training
-// range), one control step of each action on `env` with `draw`, then
+// range), one control step of each action on `ep` with `draw` on top of `nominal`, then
 // Q ← Q + α (r + γ max Q(x') − Q) (through x's features when sampled), or α (failure − Q) when the step fails. Rows whose
 // state is already outside the failure bounds take the failure reward. `rate_factors`:
 // the reward's rate-cost factor per mass bin (one without a mass axis).
-void planningSweep(QTable& table, TrainingEnv& env, const EpisodeDraw& draw,
-                                 const TrainConfig& config, float alpha,
-                                 const std::vector<double>& rate_factors, Rng& rng);
+// `scratch` holds each row's episode spec (its storage reused).
+void planningSweep(QTable& table, Episode& ep, const EpisodeSpec& nominal, EpisodeSpec& scratch,
+                   const EpisodeDraw& draw, const TrainConfig& config, float alpha,
+                   const std::vector<double>& rate_factors, Rng& rng);
 
 }  // namespace biped::learn

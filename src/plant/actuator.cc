@@ -79,14 +79,17 @@ Torque2 Actuator::advance(Plant& plant, double dt_s, const std::vector<double>& 
     if (c > t0 && c < t1) points_.push_back(c);
   std::sort(points_.begin(), points_.end());
   // Pieces by their offsets into the step, so an uncut step is exactly dt long.
-  Torque2 impulse = Torque2::Zero();
+  Torque2 impulse = Torque2::Zero(), last = Torque2::Zero();
   double a = 0.0;
+  int pieces = 0;
   auto piece = [&](double b) {
+    ++pieces;
     const double span = b - a;
     const Torque2 v = delayedAt(t0 + a);
     const Torque2 add = extra ? extra(t0 + a, t0 + b) : Torque2::Zero();
     if (!(p_.lag > 0)) {
-      impulse += plant.step(v + add, span) * span;
+      last = plant.step(v + add, span);
+      impulse += last * span;
     } else {
       // Exact mean of the lag's output over each sub-piece under a held input; a few
       // sub-pieces per time constant keep the output's shape.
@@ -110,7 +113,8 @@ Torque2 Actuator::advance(Plant& plant, double dt_s, const std::vector<double>& 
   size_t drop = 0;
   while (drop + 1 < history_.size() && history_[drop + 1].t <= t1 - max_delay - kSameInstant) ++drop;
   if (drop) history_.erase(history_.begin(), history_.begin() + static_cast<long>(drop));
-  return impulse / dt_s;
+  // One uncut piece without lag held one torque: that torque, exactly.
+  return pieces == 1 && !(p_.lag > 0) ? last : Torque2(impulse / dt_s);
 }
 
 ActuatedPlant::ActuatedPlant(std::unique_ptr<Plant> inner, const ActuationParams& p)

@@ -2,6 +2,7 @@
 // ratio of the two items_per_second figures is the parallel speed-up.
 #include <benchmark/benchmark.h>
 
+#include "biped/learn/train_seeds.h"
 #include "biped/learn/trainer.h"
 #include "biped/model/model_yaml.h"
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the built project to a temporary prefix, configures examples/ against it in
-# a fresh directory (find_package(biped) only), builds the three examples and runs each
+# a fresh directory (find_package(biped) only), builds the four examples and runs each
 # to its stated output. Usage: install_examples.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 src=$1; build=$2
@@ -28,4 +28,7 @@ k=$(sed -n 's/^ankle.stiffness = \([0-9.e+-]*\),.*/\1/p' <<<"$out")
 c=$(sed -n 's/^ankle.damping = \([0-9.e+-]*\),.*/\1/p' <<<"$out")
 awk -v k="$k" -v c="$c" 'BEGIN { exit !(k > 2.4 && k < 2.6 && c > 0.13 && c < 0.17) }' ||
   fail "identify_log: k=$k c=$c, truth 2.5 / 0.15"
-echo "install_examples: all three examples ran to their stated output"
+out=$("$work/examples/push_episode")
+echo "$out"
+grep -q '^recovered: yes$' <<<"$out" || fail "push_episode: LQR did not recover from the push"
+echo "install_examples: all four examples ran to their stated output"

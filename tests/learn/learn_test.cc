@@ -13,6 +13,7 @@
 #include "biped/learn/evaluator.h"
 #include "biped/learn/paper_analysis.h"
 #include "biped/learn/q_policy.h"
+#include "biped/learn/train_seeds.h"
 #include "biped/learn/trainer.h"
 #include "biped/model/model_yaml.h"
 #include "biped/plant/analytic_plant.h"

@@ -22,9 +22,10 @@
 #include "biped/learn/evaluator.h"
 #include "biped/learn/q_policy.h"
 #include "biped/learn/randomize.h"
+#include "biped/learn/train_seeds.h"
 #include "biped/learn/trainer.h"
 #include "learn/randomize_yaml.h"
-#include "learn/training_env.h"
+#include "biped/learn/training_episode.h"
 #include "biped/model/model_yaml.h"
 #include "biped/model/mass_schedule.h"
 #include "biped/plant/actuator.h"
@@ -33,6 +34,22 @@
 
 namespace biped::learn {
 namespace {
+
+// A training draw driven step by step (the trainer's episode, without the learner).
+struct TrainingEnv {
+  EpisodeSpec nominal, spec;
+  Episode ep;
+  TrainingEnv(const BipedModel& m, const std::string& kind, const PlantOptions& o, double dt)
+      : nominal(nominalTrainingEpisode(m, kind, o, dt, {INFINITY, INFINITY})), spec(nominal), ep(nominal) {}
+  void begin(const EpisodeDraw& d, double told, const State4& x0, const Rng& noise) {
+    drawnTrainingEpisode(nominal, d, told, spec);
+    ep.reset(spec, x0, NoiseStreams::one(noise));
+  }
+  Torque2 step(const Torque2& u) { return ep.step(u).applied; }
+  State4 measure() const { return ep.observation().x; }  // the measurement after the last step
+  State4 state() const { return ep.state(); }
+  const Plant& plant() const { return ep.plant(); }
+};
 
 BipedModel paperModel() { return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml"); }
 

@@ -19,6 +19,17 @@ struct LqrWeights {
 Eigen::Matrix<double, 2, 4> solveDlqr(const DiscreteModel& d, const LqrWeights& w,
                                       const bool actuated[2]);
 
+// The discounted LQR of one input, the ankle (column 0 of d.Bd), with state cost Q and
+// torque cost r: V(x) = −xᵀPx with P = Aᵀ(S − SB(r + BᵀSB)⁻¹BᵀS)A, S = Q + γP, by
+// fixed-point iteration from P = 0. Returns S and the greedy gain of
+// Q0(x, a) = −[(Ax + Ba)ᵀS(Ax + Ba) + r a²] (τ = −K x, knee row zero). Throws
+// std::runtime_error if the iteration does not converge (the Q-learning prior).
+struct DiscountedLqr {
+  Eigen::Matrix4d S = Eigen::Matrix4d::Zero();
+  Eigen::Matrix<double, 2, 4> K = Eigen::Matrix<double, 2, 4>::Zero();
+};
+DiscountedLqr solveDiscountedLqr(const DiscreteModel& d, const Eigen::Matrix4d& Q, double r, double gamma);
+
 // The design model of LQR (and of the Q-learning prior): a fresh plant of `kind` built
 // from `model` with the trunk mass fixed at `design_mass` and Coulomb friction left out
 // (its linearized, smoothed slope is a damping f/v_f that holds only within ±v_f, 0.01

@@ -1,6 +1,6 @@
 #pragma once
-// A recorded run: one sample per control step, in the SPEC.md log columns
-// time,theta1,theta2,omega1,omega2,tau1,tau2,trunk_mass. A row's torque is the one
+// A recorded run: one sample per control step, in the motion-log columns
+// time,theta1,theta2,omega1,omega2,tau1,tau2,trunk_mass (docs/formats.md). A row's torque is the one
 // applied from that row's time until the next row's (zero-order hold).
 #include <string>
 #include <vector>
@@ -26,7 +26,8 @@ struct Trajectory {
 const std::vector<std::string>& trajectoryColumns();
 
 // Runs `controller` on `plant` from x0 at t = 0 for `duration_s` with control period
-// dt; the last row holds the final state (torque 0). A SimulationError propagates.
+// dt, without failure bounds or disturbances (an Episode, control/episode.h); the last
+// row holds the final state (torque 0). A SimulationError propagates.
 Trajectory rollout(Plant& plant, class Controller& controller, const State4& x0, double duration_s,
                    double dt_s);
 

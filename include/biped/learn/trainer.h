@@ -14,7 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "biped/control/episode.h"
 #include "biped/learn/estimator.h"
+#include "biped/learn/lqr_prior.h"
 #include "biped/learn/evaluator.h"
 #include "biped/learn/q_table.h"
 #include "biped/learn/rng.h"
@@ -23,7 +25,6 @@
 
 namespace biped::learn {
 
-class TrainingEnv;  // learn/training_env.h (internal)
 
 // One progress.csv row: a block of progress_every episodes.
 struct ProgressRow {
@@ -52,22 +53,6 @@ struct EpisodeStats {
   double ret = 0;
   bool failed = false;
 };
-
-// The LQR prior of one trunk-mass bin (learning.prior_gain, train_config.h).
-struct PriorBinDesign {
-  double mass = 0.0;          // kg, the bin's centre (the mid mass without a mass axis)
-  double design_mass = 0.0;   // kg, the mass its linearized model carries
-  double rate_factor = 1.0;   // on the reward's rate cost in the design (lag_margin raises it)
-  Eigen::Matrix<double, 2, 4> gain = Eigen::Matrix<double, 2, 4>::Zero();  // greedy τ = −K x
-  // lag_margin only: no rate cost up to 10⁴ × the reward's reached the margin, so the bin
-  // takes the mid-mass design itself, whose margin it is (e.g. the default config's mass
-  // range on another robot's model); `biped train` warns.
-  bool mid_mass_fallback = false;
-};
-
-// The LQR prior's design of every trunk-mass bin (one without a mass axis), as
-// learning.prior_gain says: what a Trainer of (config, model) builds its prior from.
-std::vector<PriorBinDesign> priorDesign(const TrainConfig& config, const BipedModel& model);
 
 class Trainer {
  public:
@@ -122,18 +107,28 @@ class Trainer {
   void greedyCheck(bool candidate = true);
   // q receives every action's value at f (actionCount() floats).
   size_t select(const Features& f, Rng& rng, double epsilon, bool* exploratory, float* q);
-  void applyPrior(QTable& table) const;
   double rateFactor(double told_mass) const {
     return rate_factors_.size() == 1 ? rate_factors_[0] : rate_factors_[table_.grid().massBin(told_mass)];
   }
   // The estimate (or the measurement) the table sees.
   State4 observe(const State4& y, double told_mass);
+  // The planning sweeps due before episode e.
+  void plan(long e);
+  // The episode already begun on ep_: ε-greedy steps, each followed by its Q-update.
+  EpisodeStats learnEpisode(Rng& rng, float alpha, double epsilon);
+  // Q[f, a] += α δ through f's features (with traces when λ > 0; `cut_traces` after an
+  // exploratory action, Watkins's rule).
+  void update(const Features& f, size_t a, float delta, float alpha, bool cut_traces);
+  // The episode's counters and, at a block's end, its progress row.
+  void record(const EpisodeStats& st);
 
   TrainConfig config_;
   BipedModel model_;
   std::string model_hash_;
   double dt_;
-  std::unique_ptr<TrainingEnv> env_;
+  EpisodeSpec nominal_spec_;            // the nominal plant, nothing drawn
+  EpisodeSpec episode_spec_;            // this episode's (storage reused between episodes)
+  std::unique_ptr<Episode> ep_;
   std::unique_ptr<StateEstimator> estimator_;
   EpisodeDraw nominal_draw_, episode_draw_;
   QTable table_;
@@ -154,26 +149,5 @@ class Trainer {
   // Q(λ) trace: (entry index, eligibility)
   std::vector<std::pair<size_t, float>> trace_;
 };
-
-// Trains `seeds` (one Trainer each) on up to `threads` threads. `checkpoint_path(i)`
-// names seed i's checkpoint file (empty: none); with `resume` an existing checkpoint
-// is continued. `on_progress(i, episode)` is called from the worker threads.
-struct MultiTrainOptions {
-  int threads = 1;
-  bool resume = false;
-  std::function<std::string(size_t)> checkpoint_path;
-  std::function<void(size_t, long)> on_progress;
-  // > 0: stop every seed after this many episodes (checkpoint written), as an
-  // interrupted run would; the caller then writes no outputs.
-  long stop_after = 0;
-};
-std::vector<std::unique_ptr<Trainer>> trainSeeds(const TrainConfig& config, const BipedModel& model,
-                                                 const std::vector<long>& seeds,
-                                                 const MultiTrainOptions& options);
-
-// The greedy-check score a trainer's written policy has (-1 without checks), and the
-// index of the trainer with the best one (ties: the first).
-double checkScore(const Trainer& t);
-size_t bestTrainer(const std::vector<std::unique_ptr<Trainer>>& trainers);
 
 }  // namespace biped::learn

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "biped/io/json.h"
+#include "biped/learn/train_seeds.h"
 #include "biped/learn/trainer.h"
 
 namespace biped::report {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "biped/control/controller.h"
+#include "biped/control/episode.h"
 #include "biped/control/trajectory.h"
 #include "biped/plant/plant.h"
 #include "biped/scenario/scenario_spec.h"
@@ -47,6 +48,16 @@ struct RunResult {
   RunMetrics metrics;
   std::vector<double> push_times;  // s, when each of spec.pushes started in this run
 };
+
+// The episode of one run (control/episode.h): the plant from `plant_model` with the
+// scenario's mismatch, its phase schedule carried, the controller's told, its noise,
+// actuation and pushes; with `randomize` the start and push times drawn from `seed`.
+// The start state goes to *x0.
+EpisodeSpec episodeSpec(const ScenarioSpec& spec, const BipedModel& controller_model,
+                        const BipedModel& plant_model, uint64_t seed, bool randomize,
+                        const RunOptions& options, State4* x0);
+// The run's sensor and torque noise streams (one each, from `seed`).
+NoiseStreams noiseStreams(uint64_t seed);
 
 // One run. `controller_model` is what the controller was designed on (its phase
 // masses give the mass it is told); `plant_model` is the robot (the scenario's
