@@ -1,5 +1,5 @@
 # Column map of the DFKI double-pendulum logs (../shared/data/dfki-double-pendulum/
-# c1_sysid_*.csv) onto the SPEC conventions, for models/dfki_c1.yaml.
+# c1_sysid_*.csv) onto the project's conventions (docs/formats.md), for models/dfki_c1.yaml.
 # Their q1 is link 1's angle from hanging; ours is from upright, same sense of rotation
 # (theta1 = q1 + pi: the fit residual with sign -1 is worse, docs/identify.md).
 # Their q2 is relative to link 1 (theta2 = theta1 + q2). Both joints are driven;

@@ -1,9 +1,9 @@
-# The double inverted pendulum of the paper (shared/paper, §II–III), exactly:
+# The double inverted pendulum of the paper (§II–III), exactly:
 # point masses at the link ends, l1 = l2 = 0.2 m, m1 = 0.5 kg at the knee, trunk
 # 4 kg in double support and 8.5 kg in single support, ankle k = 0.01 N m/rad and
 # c = 0.001 N m s/rad, ankle torque ±10 N m, passive knee, control period 0.02 s.
 # The paper's eq. (14) puts k on the rate and c on the acceleration; here the spring
-# acts on the angle and the damper on the rate (SPEC.md).
+# acts on the angle and the damper on the rate (docs/model.md).
 gravity: 9.81                # m/s^2
 control_dt: 0.02             # s
 shank:                       # link 1, ankle (foot fixed at O) to knee

@@ -1,4 +1,4 @@
-# The paper's configuration (shared/paper §III): the 162 boxes of its Table 1, two
+# The paper's configuration (§III): the 162 boxes of its Table 1, two
 # actions +-10 N m, dt 0.02 s, 14000 episodes, reward -1 on failure and 0 otherwise.
 # The paper's (alpha, gamma) pairs: (0.4, 0.8), (0.5, 0.85), (0.6, 0.9); it gives no
 # exploration rate (epsilon 0.1 here) and no episode length (10 s here). It cannot

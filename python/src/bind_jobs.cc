@@ -361,7 +361,7 @@ struct PyIdentifyResult {
 };
 
 // A log given as columns (a dict of arrays such as record()["measured"]) as the CSV text of
-// its SPEC columns, read by the same reader as a file.
+// its standard columns, read by the same reader as a file.
 std::string columnsCsv(const py::dict& d, const std::string& source) {
   std::vector<std::string> names;
   std::vector<py::array_t<double, py::array::c_style | py::array::forcecast>> cols;

@@ -116,7 +116,7 @@ void setup(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--fall-angle", r.fall_angle, "Fail if |theta1| or |theta2| exceeds this (rad)")
       ->capture_default_str();
-  cmd->add_option("--out", args->out, "Log CSV to write (SPEC columns)")->required();
+  cmd->add_option("--out", args->out, "Log CSV to write (time,theta1,theta2,omega1,omega2,tau1,tau2,trunk_mass; docs/formats.md)")->required();
   cmd->callback([args] { run(*args); });
 }
 

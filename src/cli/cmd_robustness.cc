@@ -109,7 +109,7 @@ void setup(CLI::App& root) {
       ->capture_default_str()
       ->check(CLI::ExistingFile);
   cmd->add_option("--config", args->config,
-                  "Benchmark configuration YAML (levels, maxima; default: built-in, see README)")
+                  "Benchmark configuration YAML (levels, maxima; default: built in; keys in docs/formats.md)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--levels", args->levels, "Levels per category (default 21)")->check(CLI::Range(2, 1000));
   cmd->add_flag("--quick", args->quick, "5 levels per category (for tests and a first look)");

@@ -1,6 +1,6 @@
 // biped scenario: one scenario (phase sequence, pushes, noise, delay, mismatch) with a
 // learned policy or LQR on the Simbody plant; --runs N repeats it randomized and
-// reports the survival rate (SPEC.md).
+// reports the survival rate (docs/formats.md, scenario outputs).
 #include <cstdio>
 #include <thread>
 

@@ -1,5 +1,5 @@
 // biped simulate: one run of a controller (or a torque sequence) on a plant, written
-// as the SPEC.md trajectory CSV.
+// as the trajectory CSV (docs/formats.md, motion logs).
 #include <cmath>
 #include <cstdio>
 

@@ -57,12 +57,12 @@ void run(const Args& a) {
   }
   {
     // Delay and lag ranges no linear controller of the model's LQR design survives:
-    // their episodes teach only failure (the collapse of such runs, docs/learn.md).
+    // their episodes teach only failure, and a run spending most episodes there collapses.
     std::vector<double> masses = config.random_mass ? std::vector<double>{config.mass_min, config.mass_max}
                                                     : std::vector<double>{model.initialTrunkMass()};
     const double dt = config.dt > 0 ? config.dt : model.control_dt;
     const double share = learn::unbalanceableActuationShare(config.randomize, model, dt, masses);
-    if (share >= 0.05)  // a far corner of a few percent does not stall training (U(0, 3 ms) x U(0, 5 ms): 0.4 %, trains)
+    if (share >= 0.05)  // a far corner of a few percent does not stall training
       std::fprintf(stderr, "biped: warning: randomize: %.1f %% of the delay x lag ranges (delay [%s, %s] s, lag [%s, %s] s) "
                    "are beyond what the model's LQR balances even on the linearized plant; episodes there "
                    "teach the table only failure (narrow the ranges or use a curriculum)\n",

@@ -44,8 +44,8 @@ void addPlantOptions(CLI::App* cmd, PlantArgs& args, const std::string& default_
   cmd->add_option("--integrator", args.options.integrator,
                   "vern7 (Verner 7(6)) or dp5 (Dormand-Prince 5(4); smooth models only: far less "
                   "accurate with Coulomb friction), error-controlled, both "
-                  "plants; or, as before them, Simbody's rkm, rkf, rk3, rk2 (the twin then uses "
-                  "RK4 at --substep)")
+                  "plants; or Simbody's own rkm, rkf, rk3, rk2 (the twin then uses RK4 at "
+                  "--substep)")
       ->check(CLI::IsMember(PlantOptions::integrators()))
       ->capture_default_str();
   cmd->add_option("--accuracy", args.options.accuracy, "Integrator error tolerance (vern7's, dp5's and Simbody's)")

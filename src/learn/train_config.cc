@@ -99,9 +99,6 @@ void TrainConfig::validate(const std::string& source) const {
 }
 
 TrainConfig TrainConfig::defaults() {
-  // Measured in README.md, "What makes it work": eigen coordinates (fine in the two unstable
-  // modes, coarse in the two stable ones), 11 torque levels, one table for every
-  // trunk mass in [4, 8.5] kg.
   TrainConfig c;
   c.plant = "analytic";
   c.plant_options.substep = 0.02;  // vern7: one substep per 20 ms step where that meets its tolerance

@@ -162,8 +162,8 @@ std::string modelToYaml(const BipedModel& m, const std::string& header_comment) 
     o << "  coulomb_velocity: " << f(j.coulomb_velocity) << "  # rad/s, tanh smoothing\n";
     o << "  armature: " << f(j.armature) << "    # kg m^2\n";
     o << "  torque_limit: " << f(j.torque_limit) << "  # N m, 0 = unactuated\n";
-    // Written only when set, so the text (and the hash) of a model without delay is
-    // what it was before delays existed: policies trained on it still match.
+    // Written only when set, so a model without delay keeps the text (and the hash) it
+    // has without the key: policies trained on it still match.
     if (j.delay != 0) o << "  delay: " << f(j.delay) << "   # s, command to torque\n";
   };
   link("shank", "link 1, ankle to knee", m.shank);

@@ -4,19 +4,18 @@
 #error "simbody_plant.cc must not be compiled with NDEBUG (Debian's Simbody 3.7 is built without it and its headers change layout with it)"
 #endif
 
-// The reference plant. Where the time goes (measured, BENCHMARKS.md): one Simbody
-// derivative evaluation is ~36 000 instructions (vern7's path below, measured with
-// cachegrind; 51 000 before round 6, when it realized the whole system through
-// Velocity instead of the matter's kinematics only) whatever the forces, so the cost of
+// The reference plant. One Simbody derivative evaluation costs about the same whatever
+// the forces (~36 000 instructions on vern7's path below; BENCHMARKS.md), so the cost of
 // a control step is the number of evaluations. Two ways to integrate:
-// - "vern7" (default): Verner's 7(6) pair over Simbody's accelerations, in equal
-//   substeps per control step (one near upright: 10 evaluations), error-controlled;
-//   a trunk-mass change switches to a Simbody system built for that mass, kept for
-//   reuse (simbody #685: mass lives in the topology), instead of rebuilding one; with
-//   knee armature, over the two coordinates the rotor's coupling leaves.
-// - "rkm", "rkf", "rk3", "rk2": Simbody's own integrators, exactly as before vern7
-//   (RKM at accuracy 1e-5 takes ~18 evaluations per control step under a policy's
-//   switching torque; each mass change rebuilds the topology and re-initializes).
+// - "vern7" (default), "dp5": an error-controlled Runge-Kutta pair over Simbody's
+//   accelerations, in equal substeps per control step (vern7 near upright: one, 10
+//   evaluations); a trunk-mass change switches to a Simbody system built for that mass,
+//   kept for reuse (Simbody keeps mass in the topology, not in the State), instead of
+//   rebuilding one; with knee armature, over the two coordinates the rotor's coupling
+//   leaves.
+// - "rkm", "rkf", "rk3", "rk2": Simbody's own integrators (RKM at accuracy 1e-5 takes
+//   ~18 evaluations per control step under a policy's switching torque; each mass
+//   change rebuilds the topology and re-initializes).
 #include "biped/plant/simbody_plant.h"
 
 #include <Simbody.h>

@@ -181,7 +181,7 @@ int svgOrder(const std::string& name) {
   return it == first.end() ? 100 : static_cast<int>(it - first.begin());
 }
 
-// A CSV in the SPEC log columns (a trajectory or a recorded log): its header has
+// A CSV in the trajectory columns (docs/formats.md, motion logs) (a trajectory or a recorded log): its header has
 // time, theta1, theta2, omega1, omega2. Reads only up to the header.
 bool isTrajectoryCsv(const fs::path& p) {
   if (p.extension() != ".csv") return false;
@@ -495,7 +495,7 @@ class SectionBuilder {
   }
 
   // Link lengths for the biped picture: from a model.yaml beside the trajectory, else
-  // the SPEC model's.
+  // the paper model's (0.2 m and 0.2 m).
   BipedGeometry geometry() const {
     BipedGeometry g;
     std::error_code ec;

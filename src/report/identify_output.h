@@ -1,8 +1,9 @@
 #pragma once
 // The output layer of identification: an IdentifyResult (identify/identify.h) as
-// identify.json (SPEC keys first, then the covariance, the model validation, the
-// output-error starts, warnings), the printed table, the held-out comparison, and the
-// report folder's plots (torque fit and residuals, angle fit, residual tests).
+// identify.json (the parameters first, then the covariance, the model validation, the
+// output-error starts, warnings; keys in docs/formats.md), the printed table, the
+// held-out comparison, and the report folder's plots (torque fit and residuals, angle
+// fit, residual tests).
 #include <string>
 #include <vector>
 

@@ -150,7 +150,7 @@ std::string timeSeriesSvg(const TrajectoryData& d, const std::string& what, cons
   if (!d.tau1.empty()) {
     SvgPlot t("Applied joint torque", "time [s]", "torque [N m]");
     t.size(720, 230);
-    // Held steps: a row's torque is applied until the next row's time (SPEC).
+    // Held steps: a row's torque is applied until the next row's time (docs/formats.md, motion logs).
     Series t1 = S("tau1 (ankle)", d.t, d.tau1);
     t1.held = true;
     t.add(t1);

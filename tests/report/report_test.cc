@@ -226,7 +226,7 @@ TEST(HtmlReport, BipedPictureTakesLinkLengthsFromAModelBesideIt) {
   model.replace(shank, 11, "length: 0.3");
   std::string html = slurp(buildReport(d).path);
   EXPECT_NE(html.find("link lengths 0.2 m and 0.2 m"), std::string::npos);
-  EXPECT_NE(html.find("from trajectory.csv; the SPEC model's link lengths: no model.yaml beside it"), std::string::npos);
+  EXPECT_NE(html.find("from trajectory.csv; the paper model's link lengths: no model.yaml beside it"), std::string::npos);
   put(d + "/model.yaml", model);
   html = slurp(buildReport(d).path);
   EXPECT_NE(html.find("link lengths 0.3 m and 0.5 m"), std::string::npos);

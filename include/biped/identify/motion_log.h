@@ -1,11 +1,11 @@
 #pragma once
 // Recorded motion logs for identification, and the column maps that read foreign logs
-// into the project's conventions (SPEC.md "Log / trajectory CSV").
+// into the project's conventions (docs/formats.md, motion logs and column maps).
 //
 // A log is read through a ColumnMap: for each quantity (time, θ1, θ2, ω1, ω2, τ1, τ2,
 // trunk mass) the source column, its unit (or a scale factor to SI), a sign, an
 // offset added after scaling (e.g. π for angles measured from hanging), and for θ2/ω2
-// whether the column is relative to link 1 (θ2 = θ1 + q2). Without a map the SPEC
+// whether the column is relative to link 1 (θ2 = θ1 + q2). Without a map the standard
 // columns are read as they are. Every failure names the file, the row's line and the
 // column ("log.csv:57: column 'time': ...").
 #include <string>
@@ -37,7 +37,7 @@ struct Channel {
 enum class TorqueSource { kColumn, kZero, kUnknown };
 
 struct ColumnMap {
-  std::string source = "(SPEC columns)";  // the map file, for messages
+  std::string source = "(standard columns)";  // the map file, for messages
   TorqueTiming timing = TorqueTiming::kZoh;
   double controller_rate_hz = 0.0;  // held_sampled: the controller's rate, Hz
   Channel time, theta1, theta2, omega1, omega2, tau1, tau2, trunk_mass;
@@ -45,19 +45,19 @@ struct ColumnMap {
   // kUnknown = not measured (that joint's equation is left out of the fit).
   TorqueSource tau1_source = TorqueSource::kColumn;
   TorqueSource tau2_source = TorqueSource::kColumn;
-  // SPEC columns: omega*, tau2, trunk_mass optional (tau2 = 0 when absent).
+  // Standard columns: omega*, tau2, trunk_mass optional (tau2 = 0 when absent).
   bool optional_spec_columns = true;
 };
 
-// The SPEC.md columns, read as they are.
+// The standard columns (time,theta1,...,trunk_mass), read as they are.
 ColumnMap specColumnMap();
-// Reads a column map YAML (schema in docs/identify.md, "Column maps"); InputError names the
+// Reads a column map YAML (schema in docs/formats.md, "Column maps"); InputError names the
 // map file, line and key on anything wrong (unknown key or unit, bad sign, ...).
 ColumnMap readColumnMap(const std::string& path);
 ColumnMap parseColumnMap(const std::string& text, const std::string& source);
 std::string columnMapToYaml(const ColumnMap& m);
 
-// A log in SI units and the SPEC conventions (absolute angles from upright).
+// A log in SI units and the project's conventions (absolute angles from upright).
 struct MotionLog {
   std::string source;
   TorqueTiming timing = TorqueTiming::kZoh;

@@ -32,7 +32,7 @@ struct DfkiScoreOptions {
   double trim_s = 0.2;      // dropped at both ends
 };
 
-// The DFKI preprocessing of a log (SPEC conventions): filtered angles, their rates and
+// The DFKI preprocessing of a log (the project's conventions, docs/formats.md): filtered angles, their rates and
 // accelerations, the filtered measured torques, and which rows survive the trim.
 struct DfkiSignals {
   std::vector<double> theta[2], omega[2], alpha[2], tau[2];
@@ -40,7 +40,7 @@ struct DfkiSignals {
 };
 DfkiSignals dfkiSignals(const MotionLog& log, const DfkiScoreOptions& o = {});
 
-// The DFKI-style score of `model` on `log` (already in SPEC conventions).
+// The DFKI-style score of `model` on `log` (already in the project's conventions).
 TorqueScore dfkiScore(const BipedModel& model, const MotionLog& log, const DfkiScoreOptions& o = {});
 // The project's score on a log prepared with the default DifferentiatorOptions.
 TorqueScore bipedScore(const BipedModel& model, const PreparedLog& log);

@@ -1,6 +1,6 @@
 #pragma once
 // The torque a joint applied over time, rebuilt from a log's torque column by the
-// column's timing convention (SPEC.md "Torque timing", docs/identify.md):
+// column's timing convention (docs/formats.md, motion logs; docs/identify.md):
 //  - zoh: the row's torque holds from the row until the next row (a command held by a
 //    controller that runs at the logger's rows; what `biped record` writes by default);
 //  - sample: an instantaneous measurement at the row, linearly interpolated (a motor's

@@ -17,7 +17,7 @@
 // v of their residuals. With white residuals and no prior it reduces to the first
 // (`inflation` ≈ 1); with a prior it is the posterior covariance.
 //
-// Every parameter with a covariance gets its standard error and 95 % interval (SPEC).
+// Every parameter with a covariance gets its standard error and 95 % interval (docs/formats.md, identify.json).
 // It is flagged, not silenced, when
 //  - its 95 % interval is wider than ±50 % of its value (weakly determined: the data pin
 //    it down to no better than a factor of 3; the case of the paper's ankle stiffness,

@@ -1,7 +1,7 @@
 #pragma once
 // The biped stance-leg model: two links on pin joints, foot fixed at O. Plain data,
 // immutable once loaded; plants, learners and the identification read it, never
-// globals. Frames and conventions (SPEC.md): θ1 is the absolute angle of the shank
+// globals. Frames and conventions (docs/formats.md): θ1 is the absolute angle of the shank
 // (ankle → knee) from the upward vertical, θ2 that of the trunk (knee → body mass),
 // both positive toward +x; the knee joint angle is θ2 − θ1.
 #include <cstdint>

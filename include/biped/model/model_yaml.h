@@ -1,5 +1,5 @@
 #pragma once
-// The model file (SPEC.md "Model file"): reading with validation and --set overrides,
+// The model file (docs/formats.md, "Model file"): reading with validation and --set overrides,
 // and writing back in the same schema (the identification writes calibrated models).
 #include <string>
 #include <vector>

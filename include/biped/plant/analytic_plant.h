@@ -1,7 +1,7 @@
 #pragma once
 // The closed-form twin: the Lagrange equations of biped_dynamics.h, integrated with
 // Verner's 7(6) pair per control step (integrator "vern7", the default), Dormand–Prince
-// 5(4) ("dp5"), or, as before, classical RK4 at a fixed substep (any other name). Far cheaper than
+// 5(4) ("dp5"), or classical RK4 at a fixed substep (any other name). Far cheaper than
 // Simbody, so training runs on it; Simbody stays the reference the two are checked
 // against.
 #include "biped/plant/biped_dynamics.h"

@@ -22,20 +22,19 @@ struct PlantOptions {
   // "vern7" (both plants): Verner's 7(6) Runge–Kutta pair, error-controlled, in equal
   // substeps per control step (one near upright: 10 derivative evaluations). "dp5"
   // (both plants): Dormand–Prince 5(4), the same control, 7 evaluations a substep, for
-  // smooth models only (its estimate misses the Coulomb friction's steep crossing). Or, as
-  // before vern7, "rkm" (Runge-Kutta-Merson), "rkf" (Runge-Kutta-Feldberg), "rk3",
-  // "rk2": Simbody's own integrators on the Simbody plant, and the twin's fixed-step
-  // RK4 at `substep` (any of these names) on the analytic plant.
-  // Measured errors and costs: BENCHMARKS.md (tests/bench/bench_plant.cc).
+  // smooth models only (its estimate misses the Coulomb friction's steep crossing). Or
+  // "rkm" (Runge-Kutta-Merson), "rkf" (Runge-Kutta-Feldberg), "rk3", "rk2": Simbody's
+  // own integrators on the Simbody plant, and the twin's fixed-step RK4 at `substep`
+  // (any of these names) on the analytic plant.
+  // Errors and costs: BENCHMARKS.md (tests/bench/bench_plant.cc).
   std::string integrator = "vern7";
   // Error tolerance of the error-controlled integrators: vern7's and dp5's RMS norm of the
   // estimated local error over tol (1 + |y|) per substep; Simbody's relative accuracy.
   double accuracy = 1e-5;
   double fixed_step = 0.0;  // s; > 0 makes Simbody's own integrator fixed-step
-  // s, the twin's largest integration step: RK4's fixed step (today's twin: 2 ms,
-  // 4.7e-8 rad over 10 s of LQR-balanced motion at 40 evaluations per 20 ms step);
-  // vern7 takes at least ceil(dt / substep) substeps (20 ms: one, as near upright it
-  // needs no more). Not used by the Simbody plant.
+  // s, the twin's largest integration step: RK4's fixed step; vern7 and dp5 take at
+  // least ceil(dt / substep) substeps (20 ms: one, as near upright vern7 needs no
+  // more). Not used by the Simbody plant.
   double substep = 0.02;
   // Throws InputError naming the option out of range.
   void validate(const std::string& source = "plant options") const;

@@ -1,7 +1,7 @@
 #pragma once
-// The output layer of `biped evaluate` (learn/evaluator.h): the result JSON (SPEC keys
-// first) and the pictures of one episode (its trajectory CSV, phase portraits and time
-// series).
+// The output layer of `biped evaluate` (learn/evaluator.h): the result JSON (keys in
+// docs/formats.md) and the pictures of one episode (its trajectory CSV, phase
+// portraits and time series).
 #include <string>
 
 #include "biped/control/trajectory.h"

@@ -1,8 +1,8 @@
 #pragma once
 // The output layer of `biped reproduce-paper` (learn/reproduce.h): DIR/results.csv
-// (SPEC columns), results.md, README.md (the table and the physics of why the paper's
-// setting fails, computed from the model), phase portraits (paper Fig. 4 and 5) of
-// every row's best run and side by side per mass, and the trained policies.
+// (columns in docs/formats.md), results.md, README.md (the table and the physics of why
+// the paper's setting fails, computed from the model), phase portraits (paper Fig. 4
+// and 5) of every row's best run and side by side per mass, and the trained policies.
 #include <string>
 #include <vector>
 

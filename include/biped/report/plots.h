@@ -14,8 +14,8 @@ namespace biped::io { class CsvTable; }
 
 namespace biped::report {
 
-// The SPEC.md trajectory columns as vectors (time,theta1,theta2,omega1,omega2,tau1,
-// tau2,trunk_mass); missing optional columns are left empty.
+// The trajectory columns as vectors (time,theta1,theta2,omega1,omega2,tau1,tau2,
+// trunk_mass; docs/formats.md); missing optional columns are left empty.
 struct TrajectoryData {
   std::vector<double> t, theta1, theta2, omega1, omega2, tau1, tau2, trunk_mass;
   // Throws InputError naming the file when time/theta1/theta2 are missing.
@@ -44,19 +44,19 @@ SvgPlot phasePortrait(const TrajectoryData& d, int link, const std::string& what
 SvgPlot phasePortraits(const std::string& title,
                        const std::vector<std::pair<std::string, TrajectoryData>>& runs, int link,
                        const PlotBounds& b = {});
-// Angles, applied torque (held steps: a row's torque acts until the next row, SPEC) and
+// Angles, applied torque (held steps: a row's torque acts until the next row) and
 // carried trunk mass over time, stacked on one time axis.
 std::string timeSeriesSvg(const TrajectoryData& d, const std::string& what, const PlotBounds& b = {});
 // Writes DIR/phase_theta1.svg, DIR/phase_theta2.svg and DIR/time_series.svg.
 void writeTrajectoryPlots(const TrajectoryData& d, const std::string& dir, const std::string& what,
                           const PlotBounds& b = {});
 
-// Link lengths for pictures of the biped (SPEC: shank = link 1, trunk = link 2 to the
+// Link lengths for pictures of the biped (shank = link 1, trunk = link 2 to the
 // body mass), and where they came from (said in the caption).
 struct BipedGeometry {
   double shank = 0.2;  // m
   double trunk = 0.2;  // m
-  std::string source = "the SPEC model's link lengths: no model.yaml beside it";
+  std::string source = "the paper model's link lengths: no model.yaml beside it";
 };
 
 // Knee and body-mass positions (m) for absolute angles theta1, theta2 (rad) with the ankle

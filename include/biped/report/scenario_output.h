@@ -1,7 +1,8 @@
 #pragma once
-// The output layer of scenarios (scenario/runner.h): metrics as JSON (SPEC: "survived"
-// first; a batch adds "runs", "survival_rate" and means), the trajectory CSV of run 0
-// and its pictures (phase portraits, stacked time series with the run's pushes).
+// The output layer of scenarios (scenario/runner.h): metrics as JSON ("survived" first;
+// a batch adds "runs", "survival_rate" and means; docs/formats.md, scenario outputs),
+// the trajectory CSV of run 0 and its pictures (phase portraits, stacked time series
+// with the run's pushes).
 #include <cstdint>
 #include <string>
 #include <vector>

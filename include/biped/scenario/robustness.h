@@ -1,6 +1,6 @@
 #pragma once
-// The robustness benchmark after the DFKI RealAIGym double-pendulum benchmark (NOTES
-// §4): a base scenario run again and again under one disturbance at a time, in six
+// The robustness benchmark after the DFKI RealAIGym double-pendulum benchmark: a base
+// scenario run again and again under one disturbance at a time, in six
 // categories — model inaccuracy (each parameter scaled over ±25 %), velocity noise,
 // torque noise, torque response (first-order lag), time delay, perturbations (body
 // pushes) — each over `levels` evenly spaced levels from none to the maximum. The

@@ -1,5 +1,5 @@
 #pragma once
-// A scenario file (README.md, "Scenario files"): what happens to the stance leg during
+// A scenario file (docs/formats.md, "Scenario files"): what happens to the stance leg during
 // one run — the support-phase sequence (trunk mass over time or posture), pushes on
 // the body and torque pulses, sensor noise, actuation delay and lag, model mismatch
 // between the plant and the model the controller was designed on — and how `--runs N`
