@@ -6,7 +6,7 @@
 # looked at. Writes OUTDIR/calibrated.yaml and OUTDIR/report/ (identify.json with the
 # trials under "settings"). The links' inertial terms, where fitted, carry a Gaussian
 # prior centred on the model's value with sigma 10 % of it (--prior-sigma links=0.1,
-# fixed before any round-2 run; round 2, after round 1's held-out scores were seen).
+# chosen after the held-out scores of the procedure without it had been seen).
 # Usage: calibration/dfki_procedure.sh FITLOG1 FITLOG2 OUTDIR   (needs build/biped)
 set -euo pipefail
 [ $# -eq 3 ] || { echo "usage: $0 FITLOG1 FITLOG2 OUTDIR" >&2; exit 2; }

@@ -3,7 +3,7 @@
 # (rows every 4-6 ms from a logger clock of its own, positions only, 20 s, sprung and
 # damped passive knee, LQR + a 1.5 N m multisine, 0.002 rad angle noise), N seeds for
 # each torque convention, optionally with an actuation delay; prints every fit and the
-# summary against the targets of issue 12.
+# summary against the targets in docs/identify.md.
 # Usage: calibration/uneven_study.sh [SEEDS=20] [DELAY=0] [OUT=/tmp/uneven_study] [CONVENTIONS="a b"]
 # (from anywhere; needs build/biped and python3). With DELAY > 0 the ankle acts DELAY s
 # after the logged command and ankle.delay is fitted too (e.g. `uneven_study.sh 20 0.01`).
