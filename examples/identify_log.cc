@@ -30,8 +30,8 @@ knee: {}
   log.measured.writeCsv(log_path);
 
   biped::identify::IdentifyOptions opt;
-  opt.fit = "ankle.stiffness,ankle.damping";
-  opt.method = "equation";
+  opt.fit = {biped::identify::Target::kAnkleStiffness, biped::identify::Target::kAnkleDamping};
+  opt.method = biped::identify::FitMethod::kEquation;
   const std::vector<biped::identify::PreparedLog> logs = {biped::identify::prepareLog(
       biped::identify::readMotionLog(log_path), prior, opt.differentiator)};
   const biped::identify::IdentifyResult r = biped::identify::identify(prior, logs, opt);

@@ -1,5 +1,5 @@
 # Folders in dependency order: each may use only those above it.
-set(BIPED_AREAS io model plant control learn sweep identify scenario report)
+set(BIPED_AREAS io model plant control identify learn sweep scenario report)
 foreach(area ${BIPED_AREAS})
   add_subdirectory(${area})
 endforeach()

@@ -24,6 +24,7 @@
 #include "biped/scenario/runner.h"
 #include "biped/scenario/scenario_spec.h"
 #include "common.h"
+#include "cli/identify_options.h"
 #include "report/identify_output.h"
 
 namespace biped::python {
@@ -330,7 +331,7 @@ py::dict record(py::handle model_h, double duration, double rate, long seed, dou
   o.seed = static_cast<uint64_t>(seed);
   o.noise = noise;
   o.velocity_noise = velocity_noise;
-  o.excitation.kind = excitation;
+  o.excitation.kind = cli::parseExcitationKind(excitation);
   o.excitation.amplitude = amplitude;
   o.excitation.f_min = f_min;
   o.excitation.f_max = f_max;
@@ -397,16 +398,16 @@ PyIdentifyResult identifyLogs(py::sequence logs, py::handle model_h, py::object 
   identify::IdentifyOptions opt;
   if (!fit_h.is_none()) {
     if (py::isinstance<py::str>(fit_h)) {
-      opt.fit = fit_h.cast<std::string>();
+      opt.fit = cli::parseFitList(fit_h.cast<std::string>());
     } else {
       std::string f;
       for (auto item : fit_h) f += (f.empty() ? "" : ",") + py::str(item).cast<std::string>();
-      opt.fit = f;
+      opt.fit = cli::parseFitList(f);
     }
   }
-  opt.method = method;
+  opt.method = cli::parseFitMethod(method);
   opt.validate_model = validate;
-  opt.prior_sigma = prior_sigma;
+  opt.prior_sigma = cli::parsePriorSigmas(prior_sigma);
   opt.delay_grid = delay_grid;
   if (oe_covariance != "sandwich" && oe_covariance != "plain")
     throw InputError("oe_covariance '" + oe_covariance + "': expected sandwich or plain");
@@ -414,7 +415,7 @@ PyIdentifyResult identifyLogs(py::sequence logs, py::handle model_h, py::object 
   if (window > 0) opt.differentiator.half_window_s = window;
   if (filter >= 0) opt.differentiator.filter_s = filter;
   opt.validate();
-  identify::ParameterSet::parse(opt.fit).setPriors(opt.prior_sigma, model.m);  // fails before any log is read
+  identify::ParameterSet::of(opt.fit).setPriors(opt.prior_sigma, model.m);  // fails before any log is read
   if (py::isinstance<py::str>(logs) || py::len(logs) == 0)
     throw InputError("identify: logs must be a list of log files or column dicts, at least one");
   const identify::ColumnMap map =
@@ -550,13 +551,13 @@ void bindJobs(py::module_& m) {
           for (size_t j = 0; j < n; ++j) w(i, j) = x.r.covariance[i][j];
         return py::make_tuple(x.r.covariance_paths, a);
       }, "(parameter paths, covariance matrix)")
-      .def_property_readonly("validation", [](const PyIdentifyResult& x) { return toPython(report::validationJson(x.r.validation)); })
+      .def_property_readonly("validation", [](const PyIdentifyResult& x) { return toPython(identify::validationJson(x.r.validation)); })
       .def_property_readonly("warnings", [](const PyIdentifyResult& x) { return x.r.warnings; })
       .def_property_readonly("calibrated", [](const PyIdentifyResult& x) { return Model{x.r.calibrated, "calibrated"}; })
-      .def("json", [](const PyIdentifyResult& x) { return toPython(report::identifyJson(x.r)); },
+      .def("json", [](const PyIdentifyResult& x) { return toPython(identify::toJson(identify::resultOf(x.r))); },
            "identify.json as a dict")
       .def("write_report", [](const PyIdentifyResult& x, const std::string& dir) {
-        report::writeIdentifyReport(x.r, x.logs, dir);
+        report::writeIdentifyReport(x.r, identify::resultOf(x.r), x.logs, dir);
       }, py::arg("dir"), "DIR/identify.json, the plots and the Ceres summary, as biped identify --report");
 
   m.def("evaluate", &evaluate, py::arg("model"), py::arg("policy"), py::arg("episodes") = 200, py::arg("seed") = 1000,

@@ -10,6 +10,7 @@
 #include "biped/model/model_yaml.h"
 #include "cli/command.h"
 #include "biped/io/atomic_file.h"
+#include "cli/identify_options.h"
 #include "cli/progress.h"
 #include "report/identify_output.h"
 
@@ -30,6 +31,11 @@ struct Args {
   std::string settings = "given";
   std::vector<std::string> fit_candidates;
   std::string oe_covariance = "sandwich";  // output error's covariance (OutputErrorOptions::sandwich)
+  // The typed options' text, parsed into `opt` (identify_options.h).
+  std::string fit = fitListText(identify::IdentifyOptions().fit);
+  std::string method = "both";
+  std::string prior_sigma;
+  std::string rates = "auto";
   identify::IdentifyOptions opt;
 };
 
@@ -48,67 +54,38 @@ identify::ColumnMap columnMap(const Args& a) {
 
 // --settings auto: the window, filter and fitted set by cross-validation inside the
 // fit logs (settings.h); prints the trials and returns them for identify.json.
-io::Json chooseSettings(const Args& a, const BipedModel& model, const identify::ColumnMap& map,
-                        identify::IdentifyOptions& opt) {
+identify::ResultSettings chooseSettings(const Args& a, const BipedModel& model, const identify::ColumnMap& map,
+                                        identify::IdentifyOptions& opt) {
   std::vector<identify::MotionLog> raw;
   for (const auto& path : a.logs) raw.push_back(identify::readMotionLog(path, map));
-  std::vector<std::string> fits = a.fit_candidates;
+  std::vector<std::vector<identify::Target>> fits;
+  for (const auto& f : a.fit_candidates) fits.push_back(parseFitList(f, "--fit-candidates"));
   if (fits.empty()) fits.push_back(opt.fit);
-  for (const auto& f : fits) identify::ParameterSet::parse(f);
+  if (raw.size() < 2) throw InputError("--settings auto: needs at least two --log files to cross-validate on");
   const auto choice =
-      identify::chooseSettings(model, raw, opt, identify::defaultCandidates(fits), a.score);
+      identify::chooseSettings(model, raw, opt, identify::defaultCandidates(fits), parseScorer(a.score));
   std::printf("settings by cross-validation inside the %zu fit logs (each left out in turn), score %s "
               "(held-out RMSE relative to the prior's):\n", raw.size(), a.score.c_str());
-  io::Json trials = io::Json::array();
+  identify::ResultSettings out;
   for (const auto& t : choice.trials) {
+    const std::string fit = fitListText(t.candidate.fit);
     std::printf("  window %.3g s, filter %.3g s, fit %s: %.4f\n", t.candidate.window_s, t.candidate.filter_s,
-                t.candidate.fit.c_str(), t.score);
-    io::Json x = io::Json::object();
-    x.set("window", t.candidate.window_s);
-    x.set("filter", t.candidate.filter_s);
-    x.set("fit", t.candidate.fit);
-    x.set("score", t.score);
-    trials.push(x);
+                fit.c_str(), t.score);
+    out.trials.push_back({t.candidate.window_s, t.candidate.filter_s, fit, t.score});
   }
   opt.fit = choice.best.fit;
   opt.differentiator.half_window_s = choice.best.window_s;
   opt.differentiator.filter_s = choice.best.filter_s;
-  std::printf("chosen: window %.3g s, filter %.3g s, fit %s\n", choice.best.window_s, choice.best.filter_s,
-              choice.best.fit.c_str());
-  io::Json j = io::Json::object();
-  j.set("mode", "auto");
-  j.set("score", a.score);
-  j.set("window", choice.best.window_s);
-  j.set("filter", choice.best.filter_s);
-  j.set("fit", choice.best.fit);
-  j.set("trials", trials);
-  return j;
+  out.score = a.score;
+  out.window = choice.best.window_s;
+  out.filter = choice.best.filter_s;
+  out.fit = fitListText(choice.best.fit);
+  std::printf("chosen: window %.3g s, filter %.3g s, fit %s\n", out.window, out.filter, out.fit.c_str());
+  return out;
 }
 
-void run(const Args& a) {
-  a.opt.validate();  // a bad --fit fails before any log is read
-  const BipedModel model = a.model.load();
-  // A bad --prior-sigma entry fails before any log is read.
-  identify::ParameterSet::parse(a.opt.fit).setPriors(a.opt.prior_sigma, model);
-  const identify::ColumnMap map = columnMap(a);
-  identify::IdentifyOptions opt = a.opt;
-  io::Json settings = io::Json::object();
-  if (a.settings == "auto") settings = chooseSettings(a, model, map, opt);
-  std::vector<identify::PreparedLog> logs;
-  for (const auto& path : a.logs)
-    logs.push_back(identify::prepareLog(identify::readMotionLog(path, map), model, opt.differentiator));
-  // Output error's Ceres iterations on a terminal (each solve counts from 0 again).
-  identify::IdentifyResult r;
-  {
-    ProgressBar bar("output error, iterations of a solve", opt.output.max_iterations);
-    if (bar.active() && opt.method != "equation")
-      opt.output.progress = [&bar](int it, double) { bar.update(it); };
-    r = identify::identify(model, logs, opt);
-  }
-  std::string header = "calibrated by biped identify (method " + opt.method + ", fit " + opt.fit + ") from";
-  for (const auto& l : a.logs) header += " " + l;
-  header += "; prior " + a.model.path;
-  writeModel(a.out, r.calibrated, header);
+// What the fit printed: the logs, the starts, the noise levels, the table, warnings.
+void printFit(const identify::IdentifyResult& r, const std::vector<identify::PreparedLog>& logs) {
   for (const auto& n : r.log_notes) std::printf("log %s\n", n.c_str());
   if (r.has_equation && r.has_output) {
     std::printf("equation error (a start for output error):");
@@ -128,35 +105,68 @@ void run(const Args& a) {
   std::fputs(report::identifyTable(r).c_str(), stdout);
   std::fputs(report::validationSummary(r.validation).c_str(), stdout);
   for (const auto& w : r.warnings) std::fprintf(stderr, "WARNING: %s\n", w.c_str());
+}
+
+// --holdout: both scores of the calibrated model, the prior and --compare models.
+identify::ResultHoldout scoreHoldout(const Args& a, const identify::ColumnMap& map, const BipedModel& model,
+                                     const BipedModel& calibrated) {
+  std::vector<identify::MotionLog> held;
+  for (const auto& path : a.holdout) held.push_back(identify::readMotionLog(path, map));
+  std::vector<std::pair<std::string, BipedModel>> models = {{"calibrated (" + a.out + ")", calibrated},
+                                                            {"prior (" + a.model.path + ")", model}};
+  for (const auto& c : a.compare) models.emplace_back(c, loadModel(c));
+  identify::ResultHoldout h;
+  h.logs = a.holdout;
+  h.models = identify::scoreModels(models, held);
+  std::printf("held-out logs:");
+  for (const auto& v : a.holdout) std::printf(" %s", v.c_str());
+  std::printf("\n%s", report::holdoutTable(h.models).c_str());
+  return h;
+}
+
+void run(const Args& a) {
+  a.opt.validate();  // a bad --fit fails before any log is read
+  const BipedModel model = a.model.load();
+  // A bad --prior-sigma entry fails before any log is read.
+  identify::ParameterSet::of(a.opt.fit).setPriors(a.opt.prior_sigma, model);
+  const identify::ColumnMap map = columnMap(a);
+  identify::IdentifyOptions opt = a.opt;
+  identify::ResultSettings settings;
+  if (a.settings == "auto") settings = chooseSettings(a, model, map, opt);
+  std::vector<identify::PreparedLog> logs;
+  for (const auto& path : a.logs)
+    logs.push_back(identify::prepareLog(identify::readMotionLog(path, map), model, opt.differentiator));
+  // Output error's Ceres iterations on a terminal (each solve counts from 0 again).
+  identify::IdentifyResult r;
+  {
+    ProgressBar bar("output error, iterations of a solve", opt.output.max_iterations);
+    if (bar.active() && opt.method != identify::FitMethod::kEquation)
+      opt.output.progress = [&bar](int it, double) { bar.update(it); };
+    r = identify::identify(model, logs, opt);
+  }
+  std::string header = "calibrated by biped identify (method " + std::string(identify::methodName(opt.method)) +
+                       ", fit " + fitListText(opt.fit) + ") from";
+  for (const auto& l : a.logs) header += " " + l;
+  header += "; prior " + a.model.path;
+  writeModel(a.out, r.calibrated, header);
+  printFit(r, logs);
   std::printf("wrote %s\n", a.out.c_str());
-  io::Json extra = io::Json::object();
-  if (settings.has("mode")) extra.set("settings", settings);
+  identify::Result result = identify::resultOf(r);
+  result.has_settings = a.settings == "auto";
+  result.settings = settings;
   if (!a.holdout.empty()) {
-    std::vector<identify::MotionLog> held;
-    for (const auto& path : a.holdout) held.push_back(identify::readMotionLog(path, map));
-    std::vector<std::pair<std::string, BipedModel>> models = {{"calibrated (" + a.out + ")", r.calibrated},
-                                                              {"prior (" + a.model.path + ")", model}};
-    for (const auto& c : a.compare) models.emplace_back(c, loadModel(c));
-    const auto rows = identify::scoreModels(models, held);
-    std::printf("held-out logs:");
-    for (const auto& v : a.holdout) std::printf(" %s", v.c_str());
-    std::printf("\n%s", report::holdoutTable(rows).c_str());
-    extra.set("holdout", report::holdoutJson(rows, a.holdout));
+    result.has_holdout = true;
+    result.holdout = scoreHoldout(a, map, model, r.calibrated);
   }
   if (!a.report.empty()) {
-    report::writeIdentifyReport(r, logs, a.report, extra);
+    report::writeIdentifyReport(r, result, logs, a.report);
     std::printf("report in %s (identify.json, ceres_summary.txt, torque_fit.svg, torque_residuals.svg%s%s)\n",
                 io::joinPath(a.report, "").c_str(), r.has_output ? ", angle_fit.svg" : "", r.validation.done ? ", validation.svg" : "");
   }
 }
 
-void setup(CLI::App& root) {
-  auto args = std::make_shared<Args>();
-  auto* cmd = root.add_subcommand("identify",
-                                  "Fit joint parameters (stiffness, damping, friction, armature, delay, link "
-                                  "inertia) to recorded logs, with standard errors and model validation");
-  addModelOptions(cmd, args->model);
-  auto& o = args->opt;
+// The logs, their columns and timing, the held-out logs and --settings.
+void addLogOptions(CLI::App* cmd, const std::shared_ptr<Args>& args) {
   cmd->add_option("--log", args->logs, "Recorded log CSV (repeatable)")->required()->take_all();
   cmd->add_option("--holdout,--validate", args->holdout,
                   "Held-out log (repeatable): score how well each model predicts its torques (both scorers)")
@@ -185,11 +195,15 @@ void setup(CLI::App& root) {
   cmd->add_option("--fit-candidates", args->fit_candidates,
                   "--settings auto: alternative parameter sets to choose among (repeatable; default: --fit)")
       ->take_all();
-  cmd->add_option("--fit", o.fit,
+}
+
+// What is fitted, how, and where it goes.
+void addFitOptions(CLI::App* cmd, const std::shared_ptr<Args>& args) {
+  cmd->add_option("--fit", args->fit,
                   "Comma-separated model fields to fit: {ankle,knee}.{stiffness,damping,coulomb,"
                   "armature,delay}, {shank,trunk}.{mass,com,inertia}")
       ->capture_default_str();
-  cmd->add_option("--prior-sigma", o.prior_sigma,
+  cmd->add_option("--prior-sigma", args->prior_sigma,
                   "Gaussian priors centred on the model's values: PATH=REL,... or links=REL (every fitted "
                   "{shank,trunk}.{mass,com,inertia}), REL the prior's sigma relative to the model's value");
   cmd->add_option("--oe-covariance", args->oe_covariance,
@@ -197,13 +211,18 @@ void setup(CLI::App& root) {
                   "(white residuals)")
       ->check(CLI::IsMember({"sandwich", "plain"}))
       ->capture_default_str();
-  cmd->add_option("--method", o.method,
+  cmd->add_option("--method", args->method,
                   "equation (inverse dynamics on smoothed derivatives), output (multiple shooting "
                   "through the twin), or both (output error from the equation-error fit and from the prior)")
       ->check(CLI::IsMember({"equation", "output", "both"}))
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Calibrated model YAML to write")->required();
   cmd->add_option("--report", args->report, "Folder for identify.json, plots and the Ceres summary");
+}
+
+// The differentiator's and the solvers' settings.
+void addSolverOptions(CLI::App* cmd, const std::shared_ptr<Args>& args) {
+  auto& o = args->opt;
   cmd->add_option("--window", o.differentiator.half_window_s,
                   "Differentiator half window H in s (local polynomial over t +- H)")
       ->capture_default_str();
@@ -211,7 +230,7 @@ void setup(CLI::App& root) {
   cmd->add_option("--filter", o.differentiator.filter_s,
                   "Equation error: low-pass both sides of the equation over t +- this many s (0: off)")
       ->capture_default_str();
-  cmd->add_option("--rates", o.differentiator.use_rates,
+  cmd->add_option("--rates", args->rates,
                   "Velocity columns: auto (use them where quieter), angles (ignore them), rates")
       ->check(CLI::IsMember({"auto", "angles", "rates"}))
       ->capture_default_str();
@@ -233,10 +252,26 @@ void setup(CLI::App& root) {
   cmd->add_flag("--no-validation", [args](std::int64_t) { args->opt.validate_model = false; },
                 "Skip the residual tests after the fit");
   cmd->add_flag("--verbose", o.equation.verbose, "Print the Ceres iterations");
+}
+
+void setup(CLI::App& root) {
+  auto args = std::make_shared<Args>();
+  auto* cmd = root.add_subcommand("identify",
+                                  "Fit joint parameters (stiffness, damping, friction, armature, delay, link "
+                                  "inertia) to recorded logs, with standard errors and model validation");
+  addModelOptions(cmd, args->model);
+  addLogOptions(cmd, args);
+  addFitOptions(cmd, args);
+  addSolverOptions(cmd, args);
   cmd->callback([args] {
-    args->opt.output.verbose = args->opt.equation.verbose;
-    args->opt.output.sandwich = args->oe_covariance == "sandwich";
-    run(*args);
+    auto& opt = args->opt;
+    opt.output.verbose = opt.equation.verbose;
+    opt.output.sandwich = args->oe_covariance == "sandwich";
+    opt.fit = parseFitList(args->fit);
+    opt.method = parseFitMethod(args->method);
+    opt.prior_sigma = parsePriorSigmas(args->prior_sigma);
+    opt.differentiator.use_rates = parseRateUse(args->rates);
+    withFlagErrors([&] { run(*args); });
   });
 }
 

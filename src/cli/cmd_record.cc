@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "cli/command.h"
+#include "cli/identify_options.h"
 #include "biped/identify/recorder.h"
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
@@ -18,6 +19,7 @@ struct Args {
   ControllerArgs controller;
   identify::RecordOptions rec;
   std::string initial = "0,0,0,0";
+  std::string excitation = "chirp";  // parsed into rec.excitation.kind
   std::string out;
 };
 
@@ -45,7 +47,7 @@ void run(Args& a) {
   meta.set("log_jitter_s", a.rec.log_jitter_s);
   const bool own_clock = (a.rec.log_rate_hz > 0 || a.rec.log_jitter_s > 0) && !a.rec.control_at_rows;
   meta.set("torque_timing", own_clock ? "held_sampled" : "zoh");
-  meta.set("excitation", ex.kind);
+  meta.set("excitation", identify::excitationName(ex.kind));
   meta.set("amplitude", ex.amplitude);
   meta.set("f_min", ex.f_min);
   meta.set("f_max", ex.f_max);
@@ -93,7 +95,7 @@ void setup(CLI::App& root) {
   cmd->add_option("--quantization", r.quantization,
                   "Encoder resolution of the angles in rad (measured angles rounded to it; 0: none)")
       ->capture_default_str();
-  cmd->add_option("--excitation", r.excitation.kind, "Excitation torque: multisine, chirp or none")
+  cmd->add_option("--excitation", args->excitation, "Excitation torque: multisine, chirp or none")
       ->check(CLI::IsMember({"multisine", "chirp", "none"}))
       ->capture_default_str();
   cmd->add_option("--amplitude", r.excitation.amplitude, "Peak excitation torque in N m")
@@ -117,7 +119,10 @@ void setup(CLI::App& root) {
   cmd->add_option("--fall-angle", r.fall_angle, "Fail if |theta1| or |theta2| exceeds this (rad)")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Log CSV to write (SPEC columns)")->required();
-  cmd->callback([args] { run(*args); });
+  cmd->callback([args] {
+    args->rec.excitation.kind = parseExcitationKind(args->excitation);
+    withFlagErrors([&] { run(*args); });
+  });
 }
 
 }  // namespace

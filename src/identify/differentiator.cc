@@ -147,97 +147,77 @@ Residuals residuals(const std::vector<double>& x, const std::vector<LocalWeights
   return r;
 }
 
-}  // namespace
-
-SmoothedLog smoothLog(const MotionLog& log, const DifferentiatorOptions& o) {
-  if (o.degree < 2) throw InputError("differentiator: degree must be at least 2");
-  if (!(o.half_window_s > 0)) throw InputError("differentiator: window must be > 0 s");
-  const size_t n = log.size();
-  const std::vector<double>& t = log.t;
-  const bool have_rates = log.hasVelocities() && o.use_rates != "angles";
-  const std::vector<const std::vector<double>*> channels =
-      have_rates ? std::vector<const std::vector<double>*>{&log.theta1, &log.theta2, &log.omega1,
-                                                           &log.omega2}
-                 : std::vector<const std::vector<double>*>{&log.theta1, &log.theta2};
-
-  SmoothedLog out;
-  std::vector<uint8_t> rejected(n, 0);
-  std::vector<LocalWeights> W(n);
-  // The local fits; after a rejection pass only those whose window saw a change.
-  std::vector<uint8_t> before;
-  auto weights = [&] {
-    for (size_t i = 0; i < n; ++i) {
-      if (!before.empty()) {
+// The local fits of every row; after a rejection pass only those whose window saw a
+// change are fitted again.
+class LocalFits {
+ public:
+  LocalFits(const std::vector<double>& t, const DifferentiatorOptions& o) : t_(t), o_(o), W(t.size()) {}
+  void update(const std::vector<uint8_t>& rejected) {
+    for (size_t i = 0; i < W.size(); ++i) {
+      if (!before_.empty()) {
         bool changed = false;
-        for (size_t j = W[i].lo; j <= W[i].hi && !changed; ++j) changed = before[j] != rejected[j];
+        for (size_t j = W[i].lo; j <= W[i].hi && !changed; ++j) changed = before_[j] != rejected[j];
         if (!changed) continue;
       }
-      W[i] = localPolynomialWeights(t, i, o.half_window_s, o.degree, &rejected);
+      W[i] = localPolynomialWeights(t_, i, o_.half_window_s, o_.degree, &rejected);
     }
-    before = rejected;
-  };
-  weights();
-  std::vector<double> sigma(channels.size(), 0.0);
-  const int passes = o.outlier_z > 0 ? std::max(1, o.outlier_passes) : 0;
-  for (int pass = 0; pass < passes; ++pass) {
-    std::vector<uint8_t> next(n, 0);
-    std::vector<double> worst(n, 0.0);
-    for (size_t c = 0; c < channels.size(); ++c) {
-      const Residuals r = residuals(*channels[c], W, rejected);
-      sigma[c] = r.sigma;
-      for (size_t i = 0; i < n; ++i) {
-        const double z = std::fabs(r.z[i]) / r.sigma;
-        worst[i] = std::max(worst[i], z);
-        if (z > o.outlier_z) next[i] = 1;
-      }
-    }
-    // A glitch raises its neighbours' residuals too (they were fitted with it): flag
-    // only the largest within ±2 rows; the next pass, without it, judges the others.
+    before_ = rejected;
+  }
+
+ private:
+  const std::vector<double>& t_;
+  const DifferentiatorOptions& o_;
+  std::vector<uint8_t> before_;
+
+ public:
+  std::vector<LocalWeights> W;
+};
+
+// The next pass's rejections: rows whose robust z-score on any channel exceeds
+// outlier_z, the largest within ±2 rows only, at most 5 % of the rows.
+std::vector<uint8_t> nextRejected(const std::vector<const std::vector<double>*>& channels, const LocalFits& fits,
+                                  const std::vector<uint8_t>& rejected, double outlier_z,
+                                  std::vector<double>& sigma) {
+  const size_t n = rejected.size();
+  std::vector<uint8_t> next(n, 0);
+  std::vector<double> worst(n, 0.0);
+  for (size_t c = 0; c < channels.size(); ++c) {
+    const Residuals r = residuals(*channels[c], fits.W, rejected);
+    sigma[c] = r.sigma;
     for (size_t i = 0; i < n; ++i) {
-      if (!next[i]) continue;
-      for (size_t j = i >= 2 ? i - 2 : 0; j <= std::min(n - 1, i + 2); ++j)
-        if (j != i && worst[j] > worst[i]) next[i] = 0;
+      const double z = std::fabs(r.z[i]) / r.sigma;
+      worst[i] = std::max(worst[i], z);
+      if (z > outlier_z) next[i] = 1;
     }
-    // Already rejected samples stay rejected while they still stand out.
-    for (size_t i = 0; i < n; ++i)
-      if (rejected[i] && worst[i] > o.outlier_z) next[i] = 1;
-    // At most 5 % of the rows: beyond that it is not outliers but a bad window or model.
-    size_t count = std::count(next.begin(), next.end(), 1);
-    const size_t cap = n / 20;
-    if (count > cap) {
-      std::vector<double> z = worst;
-      std::nth_element(z.begin(), z.begin() + static_cast<long>(n - cap - 1), z.end());
-      const double cut = z[n - cap - 1];
-      for (size_t i = 0; i < n; ++i) next[i] = worst[i] > cut && next[i];
-    }
-    if (next == rejected) break;
-    rejected = next;
-    weights();
   }
-  if (passes == 0)
-    for (size_t c = 0; c < channels.size(); ++c) sigma[c] = residuals(*channels[c], W, rejected).sigma;
-  // The noise scale after the last refit.
-  for (size_t c = 0; c < channels.size(); ++c) sigma[c] = residuals(*channels[c], W, rejected).sigma;
-  out.outlier = rejected;
-  out.outliers = static_cast<size_t>(std::count(rejected.begin(), rejected.end(), 1));
-  out.angle_noise[0] = sigma[0];
-  out.angle_noise[1] = sigma[1];
-  if (have_rates) {
-    out.rate_noise[0] = sigma[2];
-    out.rate_noise[1] = sigma[3];
+  // A glitch raises its neighbours' residuals too (they were fitted with it): flag
+  // only the largest within ±2 rows; the next pass, without it, judges the others.
+  for (size_t i = 0; i < n; ++i) {
+    if (!next[i]) continue;
+    for (size_t j = i >= 2 ? i - 2 : 0; j <= std::min(n - 1, i + 2); ++j)
+      if (j != i && worst[j] > worst[i]) next[i] = 0;
   }
+  // Already rejected samples stay rejected while they still stand out.
+  for (size_t i = 0; i < n; ++i)
+    if (rejected[i] && worst[i] > outlier_z) next[i] = 1;
+  // At most 5 % of the rows: beyond that it is not outliers but a bad window or model.
+  size_t count = std::count(next.begin(), next.end(), 1);
+  const size_t cap = n / 20;
+  if (count > cap) {
+    std::vector<double> z = worst;
+    std::nth_element(z.begin(), z.begin() + static_cast<long>(n - cap - 1), z.end());
+    const double cut = z[n - cap - 1];
+    for (size_t i = 0; i < n; ++i) next[i] = worst[i] > cut && next[i];
+  }
+  return next;
+}
 
-  // Which path gives the quieter acceleration: σ_θ ||w2|| from angles, σ_ω ||w1|| from rates.
-  if (have_rates) {
-    double via_angles = 0, via_rates = 0;
-    const size_t mid = n / 2;
-    for (int j = 0; j < 2; ++j) {
-      via_angles += out.angle_noise[j] * norm(W[mid].w[2]);
-      via_rates += out.rate_noise[j] * norm(W[mid].w[1]);
-    }
-    out.rates_used = o.use_rates == "rates" || via_rates < via_angles;
-  }
-
+// θ̂, ω̂, α̂ (from the angles, or ω̂ and α̂ from the rates), their kernels and where the
+// window is complete, at every row.
+void estimates(const MotionLog& log, const std::vector<LocalWeights>& W, const DifferentiatorOptions& o,
+               SmoothedLog& out) {
+  const size_t n = log.size();
+  const std::vector<double>& t = log.t;
   const std::vector<double>* th[2] = {&log.theta1, &log.theta2};
   const std::vector<double>* om[2] = {&log.omega1, &log.omega2};
   for (int j = 0; j < 2; ++j) {
@@ -263,9 +243,59 @@ SmoothedLog smoothLog(const MotionLog& log, const DifferentiatorOptions& o) {
       }
     }
     out.kernel[i] = kernelPieces(t, i, lw, out.rates_used ? 1 : 2);
-    out.complete[i] = t[i] - t.front() >= o.half_window_s - tol &&
-                      t.back() - t[i] >= o.half_window_s - tol;
+    out.complete[i] = t[i] - t.front() >= o.half_window_s - tol && t.back() - t[i] >= o.half_window_s - tol;
   }
+}
+
+}  // namespace
+
+SmoothedLog smoothLog(const MotionLog& log, const DifferentiatorOptions& o) {
+  if (o.degree < 2) throw InputError("DifferentiatorOptions::degree must be at least 2");
+  if (!(o.half_window_s > 0)) throw InputError("DifferentiatorOptions::half_window_s must be > 0 s");
+  const size_t n = log.size();
+  const bool have_rates = log.hasVelocities() && o.use_rates != RateUse::kAngles;
+  const std::vector<const std::vector<double>*> channels =
+      have_rates ? std::vector<const std::vector<double>*>{&log.theta1, &log.theta2, &log.omega1,
+                                                           &log.omega2}
+                 : std::vector<const std::vector<double>*>{&log.theta1, &log.theta2};
+
+  SmoothedLog out;
+  std::vector<uint8_t> rejected(n, 0);
+  LocalFits fits(log.t, o);
+  fits.update(rejected);
+  const std::vector<LocalWeights>& W = fits.W;
+  std::vector<double> sigma(channels.size(), 0.0);
+  const int passes = o.outlier_z > 0 ? std::max(1, o.outlier_passes) : 0;
+  for (int pass = 0; pass < passes; ++pass) {
+    std::vector<uint8_t> next = nextRejected(channels, fits, rejected, o.outlier_z, sigma);
+    if (next == rejected) break;
+    rejected = next;
+    fits.update(rejected);
+  }
+  if (passes == 0)
+    for (size_t c = 0; c < channels.size(); ++c) sigma[c] = residuals(*channels[c], W, rejected).sigma;
+  // The noise scale after the last refit.
+  for (size_t c = 0; c < channels.size(); ++c) sigma[c] = residuals(*channels[c], W, rejected).sigma;
+  out.outlier = rejected;
+  out.outliers = static_cast<size_t>(std::count(rejected.begin(), rejected.end(), 1));
+  out.angle_noise[0] = sigma[0];
+  out.angle_noise[1] = sigma[1];
+  if (have_rates) {
+    out.rate_noise[0] = sigma[2];
+    out.rate_noise[1] = sigma[3];
+  }
+
+  // Which path gives the quieter acceleration: σ_θ ||w2|| from angles, σ_ω ||w1|| from rates.
+  if (have_rates) {
+    double via_angles = 0, via_rates = 0;
+    const size_t mid = n / 2;
+    for (int j = 0; j < 2; ++j) {
+      via_angles += out.angle_noise[j] * norm(W[mid].w[2]);
+      via_rates += out.rate_noise[j] * norm(W[mid].w[1]);
+    }
+    out.rates_used = o.use_rates == RateUse::kRates || via_rates < via_angles;
+  }
+  estimates(log, W, o, out);
   return out;
 }
 

@@ -198,170 +198,208 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
+namespace {
+
+// One equation-error fit: its problem's storage and its stages.
+class EquationFit {
+ public:
+  EquationFit(const BipedModel& model, const ParameterSet& ps, const std::vector<PreparedLog>& logs,
+              const std::vector<double>& initial, const FitOptions& options, FitResult& res)
+      : model_(model), ps_(ps), logs_(logs), options_(options), res_(res), p_(ps.size()), x_(ps.clamp(initial)) {
+    torqueScales();
+    // Gaussian priors (--prior-sigma) centred on the model's values; their weight is
+    // raised later to the sandwich's inflation, so data whose residuals correlate do not
+    // outweigh the prior by the count of their residuals alone.
+    centre_ = ps.values(model);
+    for (const auto& q : ps.params()) prior_sigma_.push_back(q.prior_sigma);
+  }
+
+  // Stage 1: least squares with the torque scales; stage 2: each equation scaled by its
+  // robust residual spread, Huber loss; then the covariance.
+  void run() {
+    {
+      ceres::Problem problem;
+      build(false, problem);
+      solve(false, problem);
+      robustScales();
+    }
+    ceres::Problem problem;
+    build(true, problem);
+    ceres::Solver::Summary summary = solve(true, problem);
+    uncertainty(problem, summary);
+    markPriors(res_.uncertainty, prior_sigma_);
+    res_.converged = summary.termination_type == ceres::CONVERGENCE;
+    res_.cost = summary.final_cost;
+    res_.values = x_;
+    res_.residuals = nres_;
+    rmsResidual();
+  }
+
+ private:
+  const BipedModel& model_;
+  const ParameterSet& ps_;
+  const std::vector<PreparedLog>& logs_;
+  const FitOptions& options_;
+  FitResult& res_;
+  const size_t p_;
+  std::vector<double> x_;
+  bool use_[2] = {false, false};  // which equations carry data
+  double scale_[2] = {0, 0};      // a first scale per equation: the torque's RMS
+  double sigma_[2] = {0, 0};
+  std::vector<std::unique_ptr<RawResiduals>> raws_;
+  std::vector<double> centre_, prior_sigma_;
+  double prior_weight_ = 1.0;  // read by the prior blocks at every evaluation
+  std::vector<std::pair<ceres::ResidualBlockId, double>> prior_blocks_;
+  std::vector<std::vector<ceres::ResidualBlockId>> ordered_;
+  size_t nres_ = 0;
+
+  void torqueScales() {
+    size_t count[2] = {0, 0};
+    for (const auto& L : logs_) {
+      const bool known[2] = {L.log.tau1_known, L.log.tau2_known};
+      for (const auto& o : L.outputs)
+        for (int j = 0; j < 2; ++j)
+          if (known[j]) {
+            use_[j] = true;
+            scale_[j] += L.tau[j][o.row] * L.tau[j][o.row];
+            ++count[j];
+          }
+    }
+    for (int j = 0; j < 2; ++j) scale_[j] = count[j] ? std::sqrt(scale_[j] / count[j]) : 1.0;
+    for (int j = 0; j < 2; ++j)
+      if (!(scale_[j] > 1e-9)) scale_[j] = 1.0;  // a passive joint: torque identically 0
+    sigma_[0] = scale_[0];
+    sigma_[1] = scale_[1];
+  }
+
+  void build(bool robust, ceres::Problem& problem) {
+    ordered_.clear();
+    raws_.clear();
+    nres_ = 0;
+    res_.samples = 0;
+    problem.AddParameterBlock(x_.data(), static_cast<int>(p_));
+    ps_.setBounds(problem, x_.data());
+    const double inv[2] = {1.0 / sigma_[0], 1.0 / sigma_[1]};
+    for (const auto& L : logs_) {
+      ordered_.emplace_back();
+      raws_.push_back(std::make_unique<RawResiduals>(model_, ps_, L));
+      const bool known[2] = {L.log.tau1_known && use_[0], L.log.tau2_known && use_[1]};
+      if (!known[0] && !known[1]) continue;
+      for (size_t b = 0; b < L.outputs.size(); b += kRowsPerBlock) {
+        std::vector<const PreparedLog::Output*> outs;
+        for (size_t k = b; k < std::min(L.outputs.size(), b + kRowsPerBlock); ++k) outs.push_back(&L.outputs[k]);
+        auto* cost = new FilteredCost(raws_.back().get(), outs, known, inv, p_, robust ? options_.huber : 0.0);
+        ordered_.back().push_back(problem.AddResidualBlock(cost, nullptr, x_.data()));
+        nres_ += static_cast<size_t>(cost->num_residuals());
+        res_.samples += outs.size();
+      }
+    }
+    prior_blocks_ =
+        addGaussianPriors(problem, x_.data(), static_cast<int>(p_), centre_, prior_sigma_, &prior_weight_);
+    nres_ += prior_blocks_.size();
+    if (nres_ <= p_)
+      throw InputError("equation error: " + std::to_string(nres_) + " residuals for " + std::to_string(p_) +
+                       " parameters (logs too short for the differentiator and filter windows?)");
+  }
+
+  ceres::Solver::Summary solve(bool robust, ceres::Problem& problem) {
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = options_.max_iterations;
+    so.num_threads = 1;
+    so.function_tolerance = 1e-10;
+    so.parameter_tolerance = 1e-10;
+    so.gradient_tolerance = 1e-12;
+    so.minimizer_progress_to_stdout = options_.verbose;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    res_.summary += std::string("== equation error, ") + (robust ? "Huber" : "least squares") + " stage ==\n" +
+                    summary.FullReport() + "\n";
+    return summary;
+  }
+
+  // Each equation's scale: the robust spread of its residuals at the first fit.
+  void robustScales() {
+    BipedModel m = model_;
+    ps_.apply(m, x_);
+    std::vector<double> r[2];
+    for (const auto& L : logs_) {
+      const TorquePrediction tp = predictTorques(m, L);
+      const bool known[2] = {L.log.tau1_known, L.log.tau2_known};
+      for (int j = 0; j < 2; ++j)
+        if (known[j])
+          for (size_t i = 0; i < tp.t.size(); ++i) r[j].push_back(std::fabs(tp.measured[j][i] - tp.predicted[j][i]));
+    }
+    for (int j = 0; j < 2; ++j)
+      if (use_[j]) sigma_[j] = std::max(1.4826 * median(r[j]), 1e-9 * scale_[j]);
+  }
+
+  // Neighbouring residuals share most of their differentiator and filter windows: the
+  // lag of the sandwich in residual blocks of kRowsPerBlock rows.
+  int hacLag() const {
+    std::vector<double> dts;
+    for (const auto& L : logs_)
+      for (size_t i = 1; i < L.log.size(); ++i) dts.push_back(L.log.t[i] - L.log.t[i - 1]);
+    const double dt = median(dts);
+    const double H = logs_.empty() ? 0.0 : logs_.front().smooth_window_s + logs_.front().filter_s;
+    return dt > 0 ? static_cast<int>(std::ceil(2.0 * H / dt / kRowsPerBlock)) : 0;
+  }
+
+  void uncertainty(ceres::Problem& problem, ceres::Solver::Summary& summary) {
+    UncertaintyOptions uo;
+    uo.ordered_blocks = ordered_;
+    uo.hac_lag = hacLag();
+    std::vector<std::string> paths;
+    std::vector<double> lower, upper;
+    for (const auto& q : ps_.params()) {
+      paths.push_back(q.path);
+      lower.push_back(q.lower);
+      upper.push_back(q.upper);
+    }
+    uo.prior_blocks = prior_blocks_;
+    res_.uncertainty = computeUncertainty(problem, x_.data(), paths, lower, upper, summary.final_cost, nres_, p_, uo);
+    if (!prior_blocks_.empty() && res_.uncertainty.sandwich && res_.uncertainty.inflation > 1.0) {
+      // The magnitude adjustment (uncertainty.h): the prior weighted by the inflation,
+      // solved again, and its residuals' variance in the sandwich that weight.
+      prior_weight_ = std::min(res_.uncertainty.inflation, 1e4);
+      for (auto& b : uo.prior_blocks) b.second = prior_weight_;
+      summary = solve(true, problem);
+      res_.uncertainty =
+          computeUncertainty(problem, x_.data(), paths, lower, upper, summary.final_cost, nres_, p_, uo);
+    }
+  }
+
+  void rmsResidual() {
+    BipedModel fitted = model_;
+    ps_.apply(fitted, x_);
+    double ss = 0;
+    size_t n = 0;
+    for (const auto& L : logs_) {
+      const TorquePrediction tp = predictTorques(fitted, L);
+      const bool known[2] = {L.log.tau1_known, L.log.tau2_known};
+      for (int j = 0; j < 2; ++j)
+        if (known[j])
+          for (size_t i = 0; i < tp.t.size(); ++i) {
+            const double e = tp.measured[j][i] - tp.predicted[j][i];
+            ss += e * e;
+            ++n;
+          }
+    }
+    res_.rms_residual = n ? std::sqrt(ss / n) : 0.0;
+    res_.rms_units = "N m";
+  }
+};
+
+}  // namespace
+
 FitResult fitEquationError(const BipedModel& model, const ParameterSet& ps,
                            const std::vector<PreparedLog>& logs, const std::vector<double>& initial,
                            const FitOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   FitResult res;
   res.method = "equation";
-  const size_t p = ps.size();
-  if (p > static_cast<size_t>(kMaxParams)) throw InputError("--fit: at most 12 parameters");
-  std::vector<double> x = initial;
-  x = ps.clamp(x);
-
-  // Which equations carry data, and a first scale per equation (the torque's RMS).
-  bool use[2] = {false, false};
-  double scale[2] = {0, 0};
-  size_t count[2] = {0, 0};
-  for (const auto& L : logs) {
-    const bool known[2] = {L.log.tau1_known, L.log.tau2_known};
-    for (const auto& o : L.outputs)
-      for (int j = 0; j < 2; ++j)
-        if (known[j]) {
-          use[j] = true;
-          scale[j] += L.tau[j][o.row] * L.tau[j][o.row];
-          ++count[j];
-        }
-  }
-  for (int j = 0; j < 2; ++j) scale[j] = count[j] ? std::sqrt(scale[j] / count[j]) : 1.0;
-  for (int j = 0; j < 2; ++j)
-    if (!(scale[j] > 1e-9)) scale[j] = 1.0;  // a passive joint: torque identically 0
-
-  double sigma[2] = {scale[0], scale[1]};
-  std::vector<std::unique_ptr<RawResiduals>> raws;
-  // Gaussian priors (--prior-sigma) centred on the model's values; their weight is
-  // raised below to the sandwich's inflation, so data whose residuals correlate do not
-  // outweigh the prior by the count of their residuals alone.
-  const std::vector<double> centre = ps.values(model);
-  std::vector<double> prior_sigma;
-  for (const auto& q : ps.params()) prior_sigma.push_back(q.prior_sigma);
-  double prior_weight = 1.0;
-  std::vector<std::pair<ceres::ResidualBlockId, double>> prior_blocks;
-  auto build = [&](bool robust, ceres::Problem& problem,
-                   std::vector<std::vector<ceres::ResidualBlockId>>& ordered, size_t& nres) {
-    ordered.clear();
-    raws.clear();
-    nres = 0;
-    res.samples = 0;
-    problem.AddParameterBlock(x.data(), static_cast<int>(p));
-    ps.setBounds(problem, x.data());
-    const double inv[2] = {1.0 / sigma[0], 1.0 / sigma[1]};
-    for (const auto& L : logs) {
-      ordered.emplace_back();
-      raws.push_back(std::make_unique<RawResiduals>(model, ps, L));
-      const bool known[2] = {L.log.tau1_known && use[0], L.log.tau2_known && use[1]};
-      if (!known[0] && !known[1]) continue;
-      for (size_t b = 0; b < L.outputs.size(); b += kRowsPerBlock) {
-        std::vector<const PreparedLog::Output*> outs;
-        for (size_t k = b; k < std::min(L.outputs.size(), b + kRowsPerBlock); ++k) outs.push_back(&L.outputs[k]);
-        auto* cost = new FilteredCost(raws.back().get(), outs, known, inv, p, robust ? options.huber : 0.0);
-        ordered.back().push_back(problem.AddResidualBlock(cost, nullptr, x.data()));
-        nres += static_cast<size_t>(cost->num_residuals());
-        res.samples += outs.size();
-      }
-    }
-    prior_blocks = addGaussianPriors(problem, x.data(), static_cast<int>(p), centre, prior_sigma, &prior_weight);
-    nres += prior_blocks.size();
-    if (nres <= p)
-      throw InputError("equation error: " + std::to_string(nres) + " residuals for " +
-                       std::to_string(p) + " parameters (logs too short for the differentiator and filter windows?)");
-  };
-  auto solve = [&](bool robust, ceres::Problem& problem) {
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.max_num_iterations = options.max_iterations;
-    so.num_threads = 1;
-    so.function_tolerance = 1e-10;
-    so.parameter_tolerance = 1e-10;
-    so.gradient_tolerance = 1e-12;
-    so.minimizer_progress_to_stdout = options.verbose;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    res.summary += std::string("== equation error, ") + (robust ? "Huber" : "least squares") +
-                   " stage ==\n" + summary.FullReport() + "\n";
-    return summary;
-  };
-
-  // Stage 1: least squares with the torque scales; stage 2: each equation scaled by its
-  // robust residual spread, Huber loss.
-  {
-    ceres::Problem problem;
-    std::vector<std::vector<ceres::ResidualBlockId>> ordered;
-    size_t nres = 0;
-    build(false, problem, ordered, nres);
-    solve(false, problem);
-    BipedModel m = model;
-    ps.apply(m, x);
-    std::vector<double> r[2];
-    for (const auto& L : logs) {
-      const TorquePrediction tp = predictTorques(m, L);
-      const bool known[2] = {L.log.tau1_known, L.log.tau2_known};
-      for (int j = 0; j < 2; ++j)
-        if (known[j])
-          for (size_t i = 0; i < tp.t.size(); ++i)
-            r[j].push_back(std::fabs(tp.measured[j][i] - tp.predicted[j][i]));
-    }
-    for (int j = 0; j < 2; ++j)
-      if (use[j]) sigma[j] = std::max(1.4826 * median(r[j]), 1e-9 * scale[j]);
-  }
-  ceres::Problem problem;
-  std::vector<std::vector<ceres::ResidualBlockId>> ordered;
-  size_t nres = 0;
-  build(true, problem, ordered, nres);
-  ceres::Solver::Summary summary = solve(true, problem);
-
-  // Neighbouring residuals share most of their differentiator and filter windows.
-  UncertaintyOptions uo;
-  uo.ordered_blocks = ordered;
-  {
-    std::vector<double> dts;
-    for (const auto& L : logs)
-      for (size_t i = 1; i < L.log.size(); ++i) dts.push_back(L.log.t[i] - L.log.t[i - 1]);
-    const double dt = median(dts);
-    const double H = logs.empty() ? 0.0 : logs.front().smooth_window_s + logs.front().filter_s;
-    // The lag in residual blocks of kRowsPerBlock rows.
-    uo.hac_lag = dt > 0 ? static_cast<int>(std::ceil(2.0 * H / dt / kRowsPerBlock)) : 0;
-  }
-  std::vector<std::string> paths;
-  std::vector<double> lower, upper;
-  for (const auto& q : ps.params()) {
-    paths.push_back(q.path);
-    lower.push_back(q.lower);
-    upper.push_back(q.upper);
-  }
-  uo.prior_blocks = prior_blocks;
-  res.uncertainty = computeUncertainty(problem, x.data(), paths, lower, upper, summary.final_cost, nres, p, uo);
-  if (!prior_blocks.empty() && res.uncertainty.sandwich && res.uncertainty.inflation > 1.0) {
-    // The magnitude adjustment (uncertainty.h): the prior weighted by the inflation,
-    // solved again, and its residuals' variance in the sandwich that weight.
-    prior_weight = std::min(res.uncertainty.inflation, 1e4);
-    for (auto& b : uo.prior_blocks) b.second = prior_weight;
-    summary = solve(true, problem);
-    res.uncertainty = computeUncertainty(problem, x.data(), paths, lower, upper, summary.final_cost, nres, p, uo);
-  }
-  markPriors(res.uncertainty, prior_sigma);
-  res.converged = summary.termination_type == ceres::CONVERGENCE;
-  res.cost = summary.final_cost;
-  res.values = x;
-  res.residuals = nres;
-
-  BipedModel fitted = model;
-  ps.apply(fitted, x);
-  double ss = 0;
-  size_t n = 0;
-  for (const auto& L : logs) {
-    const TorquePrediction tp = predictTorques(fitted, L);
-    const bool known[2] = {L.log.tau1_known, L.log.tau2_known};
-    for (int j = 0; j < 2; ++j)
-      if (known[j])
-        for (size_t i = 0; i < tp.t.size(); ++i) {
-          const double e = tp.measured[j][i] - tp.predicted[j][i];
-          ss += e * e;
-          ++n;
-        }
-  }
-  res.rms_residual = n ? std::sqrt(ss / n) : 0.0;
-  res.rms_units = "N m";
+  if (ps.size() > static_cast<size_t>(kMaxParams)) throw InputError("IdentifyOptions::fit: at most 12 parameters");
+  EquationFit(model, ps, logs, initial, options, res).run();
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <sstream>
 
+#include "biped/io/csv.h"
 #include "biped/io/error.h"
 
 namespace biped::identify {
@@ -42,19 +41,6 @@ const std::vector<Entry>& table() {
   return t;
 }
 
-// The non-empty, trimmed items of a comma-separated list.
-std::vector<std::string> listItems(const std::string& list) {
-  std::vector<std::string> out;
-  std::stringstream ss(list);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    item.erase(0, item.find_first_not_of(" \t"));
-    item.erase(item.find_last_not_of(" \t") + 1);
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 }  // namespace
 
 const std::vector<std::string>& ParameterSet::fittablePaths() {
@@ -66,22 +52,32 @@ const std::vector<std::string>& ParameterSet::fittablePaths() {
   return paths;
 }
 
-ParameterSet ParameterSet::parse(const std::string& list) {
+const std::string& pathOf(Target t) {
+  static const std::vector<std::string> paths = [] {
+    std::vector<std::string> p(table().size());
+    for (const auto& e : table()) p[static_cast<size_t>(e.target)] = e.path;
+    return p;
+  }();
+  return paths[static_cast<size_t>(t)];
+}
+
+std::optional<Target> targetOf(const std::string& path) {
+  for (const auto& e : table())
+    if (path == e.path) return e.target;
+  return std::nullopt;
+}
+
+ParameterSet ParameterSet::of(const std::vector<Target>& fit) {
   ParameterSet ps;
-  for (const std::string& item : listItems(list)) {
-    auto it = std::find_if(table().begin(), table().end(),
-                           [&](const Entry& e) { return item == e.path; });
-    if (it == table().end()) {
-      std::string known;
-      for (const auto& e : table()) known += (known.empty() ? "" : ", ") + std::string(e.path);
-      throw InputError("--fit '" + item + "': not a fittable parameter (choose from " + known + ")");
-    }
+  for (Target t : fit) {
+    auto it = std::find_if(table().begin(), table().end(), [&](const Entry& e) { return t == e.target; });
+    if (it == table().end()) throw InputError("IdentifyOptions::fit: not a fittable parameter");
     for (const auto& p : ps.params_)
-      if (p.path == item) throw InputError("--fit '" + item + "': listed twice");
+      if (p.target == t) throw InputError("IdentifyOptions::fit: " + std::string(it->path) + " listed twice");
     ps.params_.push_back({it->path, it->target, it->lower, it->upper, it->unit});
   }
-  if (ps.params_.empty()) throw InputError("--fit: no parameters given");
-  if (ps.params_.size() > 12) throw InputError("--fit: at most 12 parameters at once");
+  if (ps.params_.empty()) throw InputError("IdentifyOptions::fit: no parameters given");
+  if (ps.params_.size() > 12) throw InputError("IdentifyOptions::fit: at most 12 parameters at once");
   return ps;
 }
 
@@ -126,27 +122,19 @@ bool isLinkTerm(Target t) {
 }
 }  // namespace
 
-void ParameterSet::setPriors(const std::string& spec, const BipedModel& m) {
+void ParameterSet::setPriors(const std::vector<PriorSigma>& priors, const BipedModel& m) {
   for (auto& p : params_) p.prior_sigma = 0.0;
-  for (const std::string& item : listItems(spec)) {
-    const size_t eq = item.find('=');
-    if (eq == std::string::npos)
-      throw InputError("--prior-sigma '" + item + "': expected PATH=REL or links=REL");
-    const std::string key = item.substr(0, eq), num = item.substr(eq + 1);
-    char* end = nullptr;
-    const double rel = std::strtod(num.c_str(), &end);
-    if (num.empty() || *end != '\0' || !(rel > 0) || !std::isfinite(rel))
-      throw InputError("--prior-sigma '" + item + "': the relative sigma must be a number > 0");
-    const bool group = key == "links";
-    if (!group && std::none_of(table().begin(), table().end(), [&](const Entry& e) { return key == e.path; }))
-      throw InputError("--prior-sigma '" + item + "': '" + key + "' is not a fittable parameter (or 'links')");
+  for (const PriorSigma& q : priors) {
+    const std::string entry = (q.links ? std::string("links") : pathOf(q.target)) + "=" + io::formatDouble(q.rel);
+    if (!(q.rel > 0) || !std::isfinite(q.rel))
+      throw InputError("IdentifyOptions::prior_sigma '" + entry + "': the relative sigma must be a number > 0");
     for (auto& p : params_) {
-      if (!(group ? isLinkTerm(p.target) : p.path == key)) continue;
+      if (!(q.links ? isLinkTerm(p.target) : p.target == q.target)) continue;
       const double v = fieldValue(m, p.path);
       if (!(std::fabs(v) > 0))
-        throw InputError("--prior-sigma '" + item + "': the model's " + p.path +
+        throw InputError("IdentifyOptions::prior_sigma '" + entry + "': the model's " + p.path +
                          " is 0, so a sigma relative to it is 0; leave it without a prior");
-      p.prior_sigma = rel * std::fabs(v);
+      p.prior_sigma = q.rel * std::fabs(v);
     }
   }
 }

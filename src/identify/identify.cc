@@ -66,106 +66,93 @@ constexpr int kGridIterations = 10;
 
 }  // namespace
 
-void IdentifyOptions::validate() const {
-  if (method != "equation" && method != "output" && method != "both")
-    throw InputError("--method '" + method + "': expected equation, output or both");
-  ParameterSet::parse(fit);
-  if (!(output.segment_s > 0)) throw InputError("--segment must be > 0 s");
-  if (!(output.max_substep_s > 0)) throw InputError("--substep must be > 0 s");
-  if (!(equation.huber > 0)) throw InputError("--huber must be > 0");
+const char* methodName(FitMethod m) {
+  switch (m) {
+    case FitMethod::kEquation: return "equation";
+    case FitMethod::kOutput: return "output";
+    case FitMethod::kBoth: break;
+  }
+  return "both";
 }
 
-IdentifyResult identify(const BipedModel& model, const std::vector<PreparedLog>& logs,
-                        const IdentifyOptions& o) {
-  o.validate();
-  if (logs.empty()) throw InputError("identify: no logs given");
-  IdentifyResult r;
-  r.prior = model;
-  r.output_options = o.output;
-  r.params = ParameterSet::parse(o.fit);
-  r.params.setPriors(o.prior_sigma, model);
-  r.prior_values = r.params.values(model);
-  if (r.params.fitsTrunkMass())
-    for (const auto& L : logs)
-      if (!L.log.trunk_mass.empty())
-        for (size_t i = 1; i < L.log.size(); ++i)
-          if (L.log.trunk_mass[i] != L.log.trunk_mass[0])
-            throw InputError(L.log.where(i) + ": column 'trunk_mass' varies; trunk.mass can only be "
-                             "fitted on logs with a constant trunk mass");
-  for (const auto& L : logs) {
-    r.log_notes.push_back(logNote(L));
-    if (L.log.timing == TorqueTiming::kHeldSampled && L.clock.switches_unexplained > L.log.size() / 100)
-      r.warnings.push_back(L.log.source + ": the torque changes " + std::to_string(L.clock.switches_unexplained) +
-                           " times between rows with no controller instant at " + g(1.0 / L.clock.period_s) +
-                           " Hz: is controller_rate right?");
+void IdentifyOptions::validate() const {
+  ParameterSet::of(fit);
+  if (!(output.segment_s > 0)) throw InputError("IdentifyOptions::output.segment_s must be > 0 s");
+  if (!(output.max_substep_s > 0)) throw InputError("IdentifyOptions::output.max_substep_s must be > 0 s");
+  if (!(equation.huber > 0)) throw InputError("IdentifyOptions::equation.huber must be > 0");
+}
+
+namespace {
+
+void checkTrunkMass(const ParameterSet& ps, const std::vector<PreparedLog>& logs) {
+  if (!ps.fitsTrunkMass()) return;
+  for (const auto& L : logs)
+    if (!L.log.trunk_mass.empty())
+      for (size_t i = 1; i < L.log.size(); ++i)
+        if (L.log.trunk_mass[i] != L.log.trunk_mass[0])
+          throw InputError(L.log.where(i) + ": column 'trunk_mass' varies; trunk.mass can only be "
+                           "fitted on logs with a constant trunk mass");
+}
+
+// The best point of the delay grid: short output-error solves (no re-weighting, so
+// every cost is on the same noise levels) from every fitted delay at 0 .. 20 ms.
+std::pair<double, std::vector<double>> delayGridStart(const BipedModel& model, const ParameterSet& ps,
+                                                      const std::vector<PreparedLog>& logs,
+                                                      const std::vector<double>& prior, const IdentifyOptions& o) {
+  OutputErrorOptions go = o.output;
+  go.max_iterations = kGridIterations;
+  go.reweight_passes = 0;
+  go.uncertainty = false;
+  go.progress = nullptr;
+  double best = INFINITY, best_d = 0;
+  std::vector<double> best_x;
+  for (int k = 0; k <= kGridPoints; ++k) {
+    const double d = kGridStepS * k;
+    std::vector<double> x0 = prior;
+    for (int i : ps.delayIndices()) x0[static_cast<size_t>(i)] = d;
+    const FitResult f = fitOutputError(model, ps, logs, ps.clamp(x0), go);
+    if (f.common_cost < best) best = f.common_cost, best_d = d, best_x = f.values;
   }
-  // Fit; parameters the data cannot see or separate (structural) are then fixed at
-  // the prior and the others refitted, so the calibrated model stays consistent.
-  // Output error is started from the equation-error fit, from the prior (and, with
-  // fitted delays, from the best point of a delay grid), and the start that ends at the
-  // lowest common-weight cost (FitResult::common_cost) is kept: equation error on
-  // twice-differentiated noisy positions can land far from the answer, and output
-  // error does not always come back from there.
-  auto run = [&](const ParameterSet& ps) {
-    const std::vector<double> prior = ps.clamp(ps.values(model));
-    r.has_equation = r.has_output = false;
-    r.starts.clear();
-    std::vector<std::pair<std::string, std::vector<double>>> starts;
-    if (o.method != "output") {
-      r.equation = fitEquationError(model, ps, logs, prior, o.equation);
-      r.has_equation = true;
-      starts.emplace_back("equation error", r.equation.values);
-    }
-    if (o.method == "equation") return;
-    starts.emplace_back("prior", prior);
-    const std::vector<int> delays = ps.delayIndices();
-    if (o.delay_grid && !delays.empty()) {
-      // Short solves (no re-weighting: every cost on the same noise levels), the one
-      // that ends lowest continued as a start of its own.
-      OutputErrorOptions go = o.output;
-      go.max_iterations = kGridIterations;
-      go.reweight_passes = 0;
-      go.uncertainty = false;
-      go.progress = nullptr;
-      double best = INFINITY, best_d = 0;
-      std::vector<double> best_x;
-      for (int k = 0; k <= kGridPoints; ++k) {
-        const double d = kGridStepS * k;
-        std::vector<double> x0 = prior;
-        for (int i : delays) x0[static_cast<size_t>(i)] = d;
-        const FitResult f = fitOutputError(model, ps, logs, ps.clamp(x0), go);
-        if (f.common_cost < best) best = f.common_cost, best_d = d, best_x = f.values;
-      }
-      starts.emplace_back("delay grid (" + g(1e3 * best_d, 3) + " ms)", best_x);
-    }
-    bool have = false;
-    for (const auto& [from, x0] : starts) {
-      FitResult f = fitOutputError(model, ps, logs, x0, o.output);
-      r.starts.push_back({from, x0, f.values, f.common_cost, f.converged});
-      // Compared at common weights (FitResult::common_cost), not by each one's cost.
-      if (!have || f.common_cost < r.output.common_cost) r.output = std::move(f), have = true;
-    }
-    r.has_output = true;
-  };
-  run(r.params);
-  ParameterSet fitted = r.params;
-  std::vector<ParameterEstimate> est = r.final().uncertainty.params;
-  std::vector<std::string> keep;
-  std::vector<ParameterEstimate> fixed;
-  std::vector<int> drop;
-  for (size_t i = 0; i < est.size(); ++i) {
-    if (est[i].structural) fixed.push_back(est[i]), drop.push_back(static_cast<int>(i));
-    else keep.push_back(est[i].path);
+  return {best_d, best_x};
+}
+
+// Fits `ps` by the method asked for. Output error is started from the equation-error
+// fit, from the prior (and, with fitted delays, from the best point of a delay grid),
+// and the start that ends at the lowest common-weight cost (FitResult::common_cost) is
+// kept: equation error on twice-differentiated noisy positions can land far from the
+// answer, and output error does not always come back from there.
+void fitWith(const BipedModel& model, const ParameterSet& ps, const std::vector<PreparedLog>& logs,
+             const IdentifyOptions& o, IdentifyResult& r) {
+  const std::vector<double> prior = ps.clamp(ps.values(model));
+  r.has_equation = r.has_output = false;
+  r.starts.clear();
+  std::vector<std::pair<std::string, std::vector<double>>> starts;
+  if (o.method != FitMethod::kOutput) {
+    r.equation = fitEquationError(model, ps, logs, prior, o.equation);
+    r.has_equation = true;
+    starts.emplace_back("equation error", r.equation.values);
   }
-  if (!fixed.empty() && !keep.empty()) {
-    std::string names;
-    for (const auto& f : fixed) names += (names.empty() ? "" : ", ") + f.path;
-    r.warnings.push_back("refitted without " + names + " (kept at the prior: not identifiable from these logs)");
-    fitted = r.params.without(drop);  // the priors kept
-    run(fitted);
-    est = r.final().uncertainty.params;
+  if (o.method == FitMethod::kEquation) return;
+  starts.emplace_back("prior", prior);
+  if (o.delay_grid && !ps.delayIndices().empty()) {
+    // The one that ends lowest continued as a start of its own.
+    auto [d, x] = delayGridStart(model, ps, logs, prior, o);
+    starts.emplace_back("delay grid (" + g(1e3 * d, 3) + " ms)", x);
   }
-  // Merge back in the order of --fit.
+  bool have = false;
+  for (const auto& [from, x0] : starts) {
+    FitResult f = fitOutputError(model, ps, logs, x0, o.output);
+    r.starts.push_back({from, x0, f.values, f.common_cost, f.converged});
+    // Compared at common weights (FitResult::common_cost), not by each one's cost.
+    if (!have || f.common_cost < r.output.common_cost) r.output = std::move(f), have = true;
+  }
+  r.has_output = true;
+}
+
+// The estimates in the order of --fit: the refit's, and the prior for the parameters
+// fixed as structural (`fixed`); the calibrated model from them.
+void mergeEstimates(const BipedModel& model, const std::vector<ParameterEstimate>& fixed,
+                    const std::vector<ParameterEstimate>& est, IdentifyResult& r) {
   r.estimates.clear();
   std::vector<double> written = r.prior_values;
   for (size_t i = 0; i < r.params.size(); ++i) {
@@ -187,43 +174,92 @@ IdentifyResult identify(const BipedModel& model, const std::vector<PreparedLog>&
   }
   r.calibrated = model;
   r.params.apply(r.calibrated, written);
-  const FitResult& f = r.final();
-  // The covariance block of the parameters with an interval.
-  if (f.uncertainty.covariance_ok) {
-    std::vector<size_t> idx;
-    for (size_t i = 0; i < f.uncertainty.params.size(); ++i)
-      if (f.uncertainty.params[i].identifiable) {
-        idx.push_back(i);
-        r.covariance_paths.push_back(f.uncertainty.params[i].path);
-      }
-    for (size_t a : idx) {
-      r.covariance.emplace_back();
-      for (size_t b : idx) r.covariance.back().push_back(f.uncertainty.covariance[a][b]);
+}
+
+// The covariance block of the parameters with an interval.
+void covarianceBlock(const FitResult& f, IdentifyResult& r) {
+  if (!f.uncertainty.covariance_ok) return;
+  std::vector<size_t> idx;
+  for (size_t i = 0; i < f.uncertainty.params.size(); ++i)
+    if (f.uncertainty.params[i].identifiable) {
+      idx.push_back(i);
+      r.covariance_paths.push_back(f.uncertainty.params[i].path);
     }
+  for (size_t a : idx) {
+    r.covariance.emplace_back();
+    for (size_t b : idx) r.covariance.back().push_back(f.uncertainty.covariance[a][b]);
   }
+}
+
+// Validation: residuals of the motion simulated with the fitted model (after equation
+// error, an output-error pass with the parameters held, where both torques are known).
+void validateFit(const BipedModel& model, const ParameterSet& fitted, const std::vector<PreparedLog>& logs,
+                 const IdentifyOptions& o, IdentifyResult& r) {
+  bool both_torques = true;
+  for (const auto& L : logs) both_torques = both_torques && L.log.tau1_known && L.log.tau2_known;
+  if (r.has_output) {
+    r.validation = validateResiduals(simulationResiduals(model, fitted, logs, r.output, o.output));
+  } else if (both_torques) {
+    OutputErrorOptions vo = o.output;
+    vo.fix_parameters = true;
+    r.validation_fit = fitOutputError(model, fitted, logs, r.equation.values, vo);
+    r.validation = validateResiduals(simulationResiduals(model, fitted, logs, r.validation_fit, vo));
+  }
+  if (r.validation.done && !r.validation.passed) {
+    for (const auto& s : r.validation.findings) r.warnings.push_back("validation: " + s);
+    r.warnings.push_back("the model fails its residual tests: the intervals assume a model that fits and "
+                         "are not to be trusted");
+    for (auto& e : r.estimates) e.trustworthy = false;
+  }
+}
+
+}  // namespace
+
+IdentifyResult identify(const BipedModel& model, const std::vector<PreparedLog>& logs,
+                        const IdentifyOptions& o) {
+  o.validate();
+  if (logs.empty()) throw InputError("identify: no logs given");
+  IdentifyResult r;
+  r.prior = model;
+  r.output_options = o.output;
+  r.params = ParameterSet::of(o.fit);
+  r.params.setPriors(o.prior_sigma, model);
+  r.prior_values = r.params.values(model);
+  checkTrunkMass(r.params, logs);
+  for (const auto& L : logs) {
+    r.log_notes.push_back(logNote(L));
+    if (L.log.timing == TorqueTiming::kHeldSampled && L.clock.switches_unexplained > L.log.size() / 100)
+      r.warnings.push_back(L.log.source + ": the torque changes " + std::to_string(L.clock.switches_unexplained) +
+                           " times between rows with no controller instant at " + g(1.0 / L.clock.period_s) +
+                           " Hz: is controller_rate right?");
+  }
+  // Fit; parameters the data cannot see or separate (structural) are then fixed at
+  // the prior and the others refitted, so the calibrated model stays consistent.
+  fitWith(model, r.params, logs, o, r);
+  ParameterSet fitted = r.params;
+  std::vector<ParameterEstimate> est = r.final().uncertainty.params;
+  std::vector<std::string> keep;
+  std::vector<ParameterEstimate> fixed;
+  std::vector<int> drop;
+  for (size_t i = 0; i < est.size(); ++i) {
+    if (est[i].structural) fixed.push_back(est[i]), drop.push_back(static_cast<int>(i));
+    else keep.push_back(est[i].path);
+  }
+  if (!fixed.empty() && !keep.empty()) {
+    std::string names;
+    for (const auto& f : fixed) names += (names.empty() ? "" : ", ") + f.path;
+    r.warnings.push_back("refitted without " + names + " (kept at the prior: not identifiable from these logs)");
+    fitted = r.params.without(drop);  // the priors kept
+    fitWith(model, fitted, logs, o, r);
+    est = r.final().uncertainty.params;
+  }
+  mergeEstimates(model, fixed, est, r);
+  const FitResult& f = r.final();
+  covarianceBlock(f, r);
   for (const auto& w : f.uncertainty.warnings) r.warnings.push_back(w);
   for (const auto& x : fixed) r.warnings.push_back(x.path + " " + x.note);
   if (!f.converged) r.warnings.push_back(notConverged(f));
-
-  // Validation: residuals of the motion simulated with the fitted model.
-  if (o.validate_model) {
-    bool both_torques = true;
-    for (const auto& L : logs) both_torques = both_torques && L.log.tau1_known && L.log.tau2_known;
-    if (r.has_output) {
-      r.validation = validateResiduals(simulationResiduals(model, fitted, logs, r.output, o.output));
-    } else if (both_torques) {
-      OutputErrorOptions vo = o.output;
-      vo.fix_parameters = true;
-      r.validation_fit = fitOutputError(model, fitted, logs, r.equation.values, vo);
-      r.validation = validateResiduals(simulationResiduals(model, fitted, logs, r.validation_fit, vo));
-    }
-    if (r.validation.done && !r.validation.passed) {
-      for (const auto& s : r.validation.findings) r.warnings.push_back("validation: " + s);
-      r.warnings.push_back("the model fails its residual tests: the intervals assume a model that fits and "
-                           "are not to be trusted");
-      for (auto& e : r.estimates) e.trustworthy = false;
-    }
-  }
+  if (o.validate_model) validateFit(model, fitted, logs, o, r);
   return r;
 }
 

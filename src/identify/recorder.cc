@@ -20,15 +20,22 @@ enum : uint64_t { kSensorStream = 1, kLoggerClock = 2, kGlitches = 3 };
 
 }  // namespace
 
+const char* excitationName(ExcitationKind k) {
+  switch (k) {
+    case ExcitationKind::kMultisine: return "multisine";
+    case ExcitationKind::kNone: return "none";
+    case ExcitationKind::kChirp: break;
+  }
+  return "chirp";
+}
+
 Excitation::Excitation(const ExcitationOptions& o, double duration, int channel)
     : o_(o), duration_(std::max(duration, 1e-9)), channel_(channel) {
-  if (o.kind != "multisine" && o.kind != "chirp" && o.kind != "none")
-    throw InputError("--excitation '" + o.kind + "': expected multisine, chirp or none");
   if (!(o.f_min > 0) || !(o.f_max > o.f_min))
-    throw InputError("excitation band: need 0 < f_min < f_max, got " + io::formatDouble(o.f_min) +
+    throw InputError("ExcitationOptions::f_min, f_max: need 0 < f_min < f_max, got " + io::formatDouble(o.f_min) +
                      ", " + io::formatDouble(o.f_max) + " Hz");
-  if (!(o.amplitude >= 0)) throw InputError("--amplitude must be >= 0 N m");
-  if (o.kind == "multisine") {
+  if (!(o.amplitude >= 0)) throw InputError("ExcitationOptions::amplitude must be >= 0 N m");
+  if (o.kind == ExcitationKind::kMultisine) {
     const int n = std::max(1, o.components);
     // Evenly spaced lines with Schroeder phases (low crest factor); a second channel
     // takes the lines halfway between, so the two inputs are uncorrelated.
@@ -45,12 +52,12 @@ Excitation::Excitation(const ExcitationOptions& o, double duration, int channel)
 }
 
 double Excitation::raw(double t) const {
-  if (o_.kind == "multisine") {
+  if (o_.kind == ExcitationKind::kMultisine) {
     double s = 0.0;
     for (size_t k = 0; k < freq_.size(); ++k) s += std::sin(2 * M_PI * freq_[k] * t + phase_[k]);
     return s;
   }
-  if (o_.kind == "chirp") {
+  if (o_.kind == ExcitationKind::kChirp) {
     // Linear sweep f_min → f_max over the duration (the second channel sweeps down).
     const double f0 = channel_ == 0 ? o_.f_min : o_.f_max;
     const double f1 = channel_ == 0 ? o_.f_max : o_.f_min;
@@ -62,16 +69,18 @@ double Excitation::raw(double t) const {
 double Excitation::at(double t) const { return gain_ * raw(t); }
 
 void RecordOptions::validate() const {
-  if (!(duration_s > 0)) throw InputError("--duration must be > 0 s");
-  if (!(rate_hz > 0)) throw InputError("--rate must be > 0 Hz");
-  if (!(log_rate_hz >= 0)) throw InputError("--log-rate must be >= 0 Hz (0: the control rate)");
+  if (!(duration_s > 0)) throw InputError("RecordOptions::duration_s must be > 0 s");
+  if (!(rate_hz > 0)) throw InputError("RecordOptions::rate_hz must be > 0 Hz");
+  if (!(log_rate_hz >= 0)) throw InputError("RecordOptions::log_rate_hz must be >= 0 Hz (0: the control rate)");
   const double step = 1.0 / (log_rate_hz > 0 ? log_rate_hz : rate_hz);
   if (!(log_jitter_s >= 0 && log_jitter_s < 0.5 * step))
-    throw InputError("--log-jitter must be in [0, half the logger step " + io::formatDouble(0.5 * step) + " s)");
-  if (!(noise >= 0)) throw InputError("--noise must be >= 0 rad");
-  if (!(quantization >= 0)) throw InputError("--quantization must be >= 0 rad");
-  if (!(outlier_fraction >= 0 && outlier_fraction < 0.5)) throw InputError("--outliers must be in [0, 0.5)");
-  if (!(lqr_mass > 0)) throw InputError("record: the LQR design mass must be > 0 kg");
+    throw InputError("RecordOptions::log_jitter_s must be in [0, half the logger step " +
+                     io::formatDouble(0.5 * step) + " s)");
+  if (!(noise >= 0)) throw InputError("RecordOptions::noise must be >= 0 rad");
+  if (!(quantization >= 0)) throw InputError("RecordOptions::quantization must be >= 0 rad");
+  if (!(outlier_fraction >= 0 && outlier_fraction < 0.5))
+    throw InputError("RecordOptions::outlier_fraction must be in [0, 0.5)");
+  if (!(lqr_mass > 0)) throw InputError("RecordOptions::lqr_mass must be > 0 kg");
 }
 
 RecordResult record(const BipedModel& model, const RecordOptions& o) {

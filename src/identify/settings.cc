@@ -6,7 +6,7 @@
 
 namespace biped::identify {
 
-std::vector<SettingsCandidate> defaultCandidates(const std::vector<std::string>& fits) {
+std::vector<SettingsCandidate> defaultCandidates(const std::vector<std::vector<Target>>& fits) {
   std::vector<SettingsCandidate> c;
   for (const auto& fit : fits)
     for (double w : {0.03, 0.05, 0.08})
@@ -16,11 +16,9 @@ std::vector<SettingsCandidate> defaultCandidates(const std::vector<std::string>&
 
 SettingsChoice chooseSettings(const BipedModel& model, const std::vector<MotionLog>& logs,
                               const IdentifyOptions& base, const std::vector<SettingsCandidate>& candidates,
-                              const std::string& scorer) {
-  if (logs.size() < 2) throw InputError("--settings auto: needs at least two --log files to cross-validate on");
-  if (scorer != "biped" && scorer != "dfki" && scorer != "both")
-    throw InputError("--score '" + scorer + "': expected biped, dfki or both");
-  if (candidates.empty()) throw InputError("--settings auto: no candidates");
+                              Scorer scorer) {
+  if (logs.size() < 2) throw InputError("chooseSettings: needs at least two logs to cross-validate on");
+  if (candidates.empty()) throw InputError("chooseSettings: no candidates");
   SettingsChoice choice;
   choice.scorer = scorer;
   // The scorers' view of every log, and the prior's score on it (the normalization).
@@ -51,7 +49,7 @@ SettingsChoice chooseSettings(const BipedModel& model, const std::vector<MotionL
       t.biped.push_back(bipedScore(r.calibrated, scoring[out]));
       t.dfki.push_back(dfkiScore(r.calibrated, logs[out]));
       const double b = t.biped.back().pooled / prior_b[out].pooled, d = t.dfki.back().pooled / prior_d[out].pooled;
-      total += scorer == "biped" ? b : scorer == "dfki" ? d : 0.5 * (b + d);
+      total += scorer == Scorer::kBiped ? b : scorer == Scorer::kDfki ? d : 0.5 * (b + d);
     }
     t.score = total / static_cast<double>(logs.size());
     if (t.score < best) best = t.score, choice.best = c;

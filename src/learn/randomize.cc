@@ -12,6 +12,7 @@
 #include "biped/io/csv.h"
 #include "biped/io/error.h"
 #include "biped/io/json.h"
+#include "biped/identify/result.h"
 #include "biped/control/actuation_margin.h"
 #include "biped/control/lqr.h"
 #include "biped/model/mass_schedule.h"
@@ -113,111 +114,87 @@ bool Uncertainty::factorize() {
   return worst <= 1e-6 * big;
 }
 
-Uncertainty readUncertainty(const std::string& path, const BipedModel& model, double scale) {
-  if (!(scale >= 0) || !std::isfinite(scale))
-    throw InputError("--uncertainty-scale must be a finite number >= 0");
-  const io::Json j = io::Json::parse(io::readFile(path), path);
-  auto fail = [&](const std::string& key, const std::string& what) {
-    throw InputError(path + ": key '" + key + "': " + what);
-  };
-  if (!j.isObject() || !j.has("parameters") || !j["parameters"].isObject())
-    fail("parameters", "missing (expected identify.json written by biped identify)");
-  Uncertainty u;
-  u.source = path;
-  u.scale = scale;
-  std::vector<std::string> names;
-  std::vector<double> values, std_errors;
-  BipedModel probe = model;
-  for (const auto& [name, p] : j["parameters"].items()) {
-    if (!findField(probe, name))
-      fail("parameters." + name, "not a field of the model (expected e.g. ankle.stiffness)");
-    if (!p.isObject() || !p.has("value") || !p["value"].isNumber())
-      fail("parameters." + name + ".value", "expected a number");
-    names.push_back(name);
-    values.push_back(p["value"].number());
-    const bool has_se = p.has("std_error") && p["std_error"].isNumber();
-    std_errors.push_back(has_se ? p["std_error"].number() : NAN);
-    if (has_se && !(p["std_error"].number() >= 0))
-      fail("parameters." + name + ".std_error", "must be >= 0");
-  }
-  const size_t n = names.size();
+namespace {
+
+// Σ of an identification over its parameters, and which of them have an error bar:
+// the covariance block where the file has one, else the correlation (in the
+// parameters' order) times the standard errors, else the standard errors alone. A
+// parameter without a standard error (unresolved) is held at its value.
+Eigen::MatrixXd covarianceOf(const identify::Result& r, std::vector<bool>& known) {
+  const size_t n = r.parameters.size();
   Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
-  std::vector<bool> known(n, false);
-  if (j.has("covariance")) {
-    const io::Json& c = j["covariance"];
-    if (!c.isObject() || !c.has("parameters") || !c.has("matrix"))
-      fail("covariance", "expected {\"parameters\": [...], \"matrix\": [[...]]}");
-    const io::Json& cp = c["parameters"];
-    const io::Json& cm = c["matrix"];
-    const size_t m = cp.size();
-    if (!cp.isArray() || !cm.isArray() || cm.size() != m)
-      fail("covariance.matrix", "expected a square matrix with one row per covariance.parameters entry");
-    std::vector<size_t> at(m);
-    for (size_t i = 0; i < m; ++i) {
-      const std::string& name = cp[i].string();
-      auto it = std::find(names.begin(), names.end(), name);
-      if (it == names.end()) fail("covariance.parameters", "'" + name + "' is not under \"parameters\"");
-      at[i] = static_cast<size_t>(it - names.begin());
-      known[at[i]] = true;
+  known.assign(n, false);
+  if (r.has_covariance) {
+    std::vector<size_t> at;
+    for (const auto& name : r.covariance_parameters) {
+      size_t i = 0;
+      while (i < n && r.parameters[i].path != name) ++i;
+      at.push_back(i);  // the reader checked every name is a parameter
+      known[i] = true;
     }
-    for (size_t i = 0; i < m; ++i) {
-      if (!cm[i].isArray() || cm[i].size() != m)
-        fail("covariance.matrix", "row " + std::to_string(i) + ": expected " + std::to_string(m) + " numbers");
-      for (size_t k = 0; k < m; ++k) {
-        if (!cm[i][k].isNumber()) fail("covariance.matrix", "row " + std::to_string(i) + ": expected numbers");
-        C(at[i], at[k]) = cm[i][k].number();
-      }
-    }
-  } else {
-    // Correlation in the parameters' order times the standard errors; a parameter
-    // without a standard error (unresolved) is held at its value.
-    if (!j.has("correlation")) {
-      for (size_t i = 0; i < n; ++i)
-        if (std::isfinite(std_errors[i])) {
-          C(i, i) = std_errors[i] * std_errors[i];
-          known[i] = true;
-        }
-    } else {
-      const io::Json& r = j["correlation"];
-      if (!r.isArray() || r.size() != n)
-        fail("correlation", "expected " + std::to_string(n) + " rows (one per parameter, in their order)");
-      for (size_t i = 0; i < n; ++i) {
-        if (!r[i].isArray() || r[i].size() != n)
-          fail("correlation", "row " + std::to_string(i) + ": expected " + std::to_string(n) + " numbers");
-        for (size_t k = 0; k < n; ++k) {
-          if (!r[i][k].isNumber()) fail("correlation", "row " + std::to_string(i) + ": expected numbers");
-          if (std::isfinite(std_errors[i]) && std::isfinite(std_errors[k]))
-            C(i, k) = r[i][k].number() * std_errors[i] * std_errors[k];
-        }
-        known[i] = std::isfinite(std_errors[i]);
-      }
-    }
+    for (size_t i = 0; i < at.size(); ++i)
+      for (size_t k = 0; k < at.size(); ++k) C(at[i], at[k]) = r.covariance[i][k];
+    return C;
   }
-  if (!C.allFinite()) fail(j.has("covariance") ? "covariance.matrix" : "correlation", "not finite");
-  if ((C - C.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1e-300, C.cwiseAbs().maxCoeff()))
-    fail(j.has("covariance") ? "covariance.matrix" : "correlation", "not symmetric");
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(C);
-  if (n > 0 && es.eigenvalues().minCoeff() < -1e-9 * std::max(1e-300, es.eigenvalues().cwiseAbs().maxCoeff()))
-    fail(j.has("covariance") ? "covariance.matrix" : "correlation", "not positive semi-definite");
+  auto se = [&](size_t i) { return r.parameters[i].std_error; };
   for (size_t i = 0; i < n; ++i) {
-    if (!known[i] || !(C(i, i) >= 0)) {
-      u.held.push_back(names[i]);
+    known[i] = std::isfinite(se(i));
+    if (r.correlation.empty()) {
+      if (known[i]) C(i, i) = se(i) * se(i);
       continue;
     }
+    for (size_t k = 0; k < n; ++k)
+      if (std::isfinite(se(i)) && std::isfinite(se(k))) C(i, k) = r.correlation[i][k] * se(i) * se(k);
   }
+  return C;
+}
+
+}  // namespace
+
+Uncertainty uncertaintyOf(const identify::Result& r, const BipedModel& model, double scale) {
+  if (!(scale >= 0) || !std::isfinite(scale))
+    throw InputError("--uncertainty-scale must be a finite number >= 0");
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw InputError(r.source + ": key '" + key + "': " + what);
+  };
+  BipedModel probe = model;
+  for (const auto& p : r.parameters)
+    if (!findField(probe, p.path))
+      fail("parameters." + p.path, "not a field of the model (expected e.g. ankle.stiffness)");
+  std::vector<bool> known;
+  const Eigen::MatrixXd C = covarianceOf(r, known);
+  const std::string key = r.has_covariance ? "covariance.matrix" : "correlation";
+  if (!C.allFinite()) fail(key, "not finite");
+  if ((C - C.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1e-300, C.cwiseAbs().maxCoeff()))
+    fail(key, "not symmetric");
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(C);
+  const size_t n = r.parameters.size();
+  if (n > 0 && es.eigenvalues().minCoeff() < -1e-9 * std::max(1e-300, es.eigenvalues().cwiseAbs().maxCoeff()))
+    fail(key, "not positive semi-definite");
+  Uncertainty u;
+  u.source = r.source;
+  u.scale = scale;
   std::vector<size_t> keep;
-  for (size_t i = 0; i < n; ++i)
+  for (size_t i = 0; i < n; ++i) {
     if (known[i]) keep.push_back(i);
+    if (!known[i] || !(C(i, i) >= 0)) u.held.push_back(r.parameters[i].path);
+  }
   for (size_t i : keep) {
-    u.parameters.push_back(names[i]);
-    u.mean.push_back(values[i]);
+    u.parameters.push_back(r.parameters[i].path);
+    u.mean.push_back(r.parameters[i].value);
   }
   u.covariance.assign(keep.size(), std::vector<double>(keep.size()));
   for (size_t a = 0; a < keep.size(); ++a)
     for (size_t b = 0; b < keep.size(); ++b) u.covariance[a][b] = C(keep[a], keep[b]);
   if (u.parameters.size() > 64) fail("parameters", "more than 64 parameters");
-  if (!u.factorize()) fail(j.has("covariance") ? "covariance.matrix" : "correlation", "not positive semi-definite");
+  if (!u.factorize()) fail(key, "not positive semi-definite");
   return u;
+}
+
+Uncertainty readUncertainty(const std::string& path, const BipedModel& model, double scale) {
+  if (!(scale >= 0) || !std::isfinite(scale))
+    throw InputError("--uncertainty-scale must be a finite number >= 0");
+  return uncertaintyOf(identify::readResult(path), model, scale);
 }
 
 EpisodeDraw drawEpisode(const RandomizeSpec& s, const BipedModel& nominal, Rng& rng, double progress) {

@@ -37,10 +37,10 @@ const std::string& logText() {
   return text;
 }
 
-void fit(benchmark::State& st, const std::string& method, bool validate = true) {
+void fit(benchmark::State& st, FitMethod method, bool validate = true) {
   const BipedModel m = prior();
   IdentifyOptions o;
-  o.fit = "ankle.stiffness,ankle.damping,knee.damping";
+  o.fit = {Target::kAnkleStiffness, Target::kAnkleDamping, Target::kKneeDamping};
   o.method = method;
   o.validate_model = validate;
   const std::string& text = logText();
@@ -57,20 +57,20 @@ void fit(benchmark::State& st, const std::string& method, bool validate = true) 
   st.counters["rows"] = 6001;
 }
 
-void BM_EquationErrorFit30s200Hz(benchmark::State& st) { fit(st, "equation", false); }
+void BM_EquationErrorFit30s200Hz(benchmark::State& st) { fit(st, FitMethod::kEquation, false); }
 BENCHMARK(BM_EquationErrorFit30s200Hz)->Unit(benchmark::kMillisecond);
 
 // The same with the residual tests after it (segment states fitted for the fixed model).
-void BM_EquationErrorFitAndValidation30s200Hz(benchmark::State& st) { fit(st, "equation", true); }
+void BM_EquationErrorFitAndValidation30s200Hz(benchmark::State& st) { fit(st, FitMethod::kEquation, true); }
 BENCHMARK(BM_EquationErrorFitAndValidation30s200Hz)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // Multiple shooting (0.1 s segments, continuity, one re-weighting), started at the
 // prior, and the residual tests: the default --method both adds the equation-error fit
 // above in front and a second output-error start from it.
-void BM_OutputErrorFit30s200Hz(benchmark::State& st) { fit(st, "output"); }
+void BM_OutputErrorFit30s200Hz(benchmark::State& st) { fit(st, FitMethod::kOutput); }
 BENCHMARK(BM_OutputErrorFit30s200Hz)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-void BM_BothMethods30s200Hz(benchmark::State& st) { fit(st, "both"); }
+void BM_BothMethods30s200Hz(benchmark::State& st) { fit(st, FitMethod::kBoth); }
 BENCHMARK(BM_BothMethods30s200Hz)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // The differentiator alone (local quartic over ±50 ms at every row, outlier passes).

@@ -83,6 +83,20 @@ const Case kCases[] = {
     {"sweep: duplicated config name", "s.yaml",
      "model: models/paper_biped.yaml\nconfigs: [{name: a}, {name: a}]\nseeds: 1\n",
      "sweep {D}/s.yaml --out {D}/out", "key 'configs[1].name': 'a' appears twice"},
+    // The library names the options' fields (IdentifyOptions::output.segment_s, ...);
+    // the command line names the flag.
+    {"identify: option out of range", "", "",
+     "identify --model models/paper_biped.yaml --log {D}/none.csv --segment 0 --out {D}/out.csv",
+     "--segment must be > 0 s"},
+    {"identify: --prior-sigma on a zero value", "", "",
+     "identify --model models/paper_biped.yaml --log {D}/none.csv --fit knee.stiffness --prior-sigma "
+     "knee.stiffness=0.1 --out {D}/out.csv",
+     "--prior-sigma 'knee.stiffness=0.1': the model's knee.stiffness is 0"},
+    {"record: option out of range", "", "", "record --model models/paper_biped.yaml --duration 0 --out {D}/out.csv",
+     "--duration must be > 0 s"},
+    {"record: logger jitter too large", "", "",
+     "record --model models/paper_biped.yaml --log-rate 190 --log-jitter 0.01 --out {D}/out.csv",
+     "--log-jitter must be in [0, half the logger step"},
     {"scenario: misspelt key", "sc.yaml", "duration: 1\npushs: []\n",
      "scenario --model models/paper_biped.yaml --controller lqr --scenario {D}/sc.yaml --out {D}/out",
      "{D}/sc.yaml:2: unknown key 'pushs'"},

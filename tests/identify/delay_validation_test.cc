@@ -25,7 +25,7 @@ class Delayed : public ::testing::Test {
     RecordOptions o;
     o.duration_s = 12;
     o.rate_hz = 200;
-    o.excitation.kind = "multisine";
+    o.excitation.kind = ExcitationKind::kMultisine;
     o.excitation.amplitude = 1.5;
     o.noise = 0.002;
     o.seed = 11;
@@ -42,7 +42,7 @@ PreparedLog* Delayed::log_ = nullptr;
 
 TEST_F(Delayed, ValidationFlagsTheDelayNotFitted) {
   IdentifyOptions o;
-  o.fit = "ankle.stiffness,ankle.damping,knee.stiffness,knee.damping";
+  o.fit = cli::parseFitList("ankle.stiffness,ankle.damping,knee.stiffness,knee.damping");
   const IdentifyResult r = identify(paper(), {*log_}, o);
   ASSERT_TRUE(r.validation.done);
   EXPECT_FALSE(r.validation.passed);
@@ -54,7 +54,7 @@ TEST_F(Delayed, ValidationFlagsTheDelayNotFitted) {
 
 TEST_F(Delayed, FittedDelayWithinOneMillisecondAndValidationPasses) {
   IdentifyOptions o;
-  o.fit = "ankle.stiffness,ankle.damping,knee.stiffness,knee.damping,ankle.delay";
+  o.fit = cli::parseFitList("ankle.stiffness,ankle.damping,knee.stiffness,knee.damping,ankle.delay");
   const IdentifyResult r = identify(paper(), {*log_}, o);
   ASSERT_EQ(r.estimates.size(), 5u);
   const ParameterEstimate& d = r.estimates[4];

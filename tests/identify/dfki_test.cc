@@ -13,6 +13,7 @@
 #include "biped/identify/score.h"
 #include "biped/model/model_yaml.h"
 #include "biped/plant/biped_dynamics.h"
+#include "cli/identify_options.h"
 
 namespace biped::identify {
 namespace {
@@ -95,8 +96,8 @@ TEST(DfkiHeldOut, FrictionFittedOnOneLogPredictsTheOthersNoWorseThanModel2) {
   const BipedModel theirs2 = loadModel(src + "/models/dfki_c1_model2.yaml");
   const ColumnMap map = readColumnMap(src + "/calibration/dfki_c1_columns.yaml");
   IdentifyOptions o;
-  o.fit = "ankle.damping,ankle.coulomb,knee.damping,knee.coulomb";
-  o.method = "equation";
+  o.fit = cli::parseFitList("ankle.damping,ankle.coulomb,knee.damping,knee.coulomb");
+  o.method = FitMethod::kEquation;
   o.differentiator.half_window_s = 0.05;  // README.md, "Identifying joint parameters": window and filter
   o.differentiator.filter_s = 0.15;
   std::vector<PreparedLog> train = {prepareLog(readMotionLog(kLogs[0], map), prior, o.differentiator)};

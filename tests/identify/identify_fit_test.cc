@@ -4,6 +4,8 @@
 // meaningless number.
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include <cmath>
 
 #include "biped/identify/identify.h"
@@ -61,10 +63,10 @@ TEST(IdentifyExact, NoiseFreeLogRecoversEveryJointTerm) {
   const BipedModel prior = paper();
   std::vector<PreparedLog> logs = {asLog(rec.measured, prior, true)};
   IdentifyOptions io;
-  io.fit = "ankle.stiffness,ankle.damping,ankle.coulomb,knee.stiffness,knee.damping";
+  io.fit = cli::parseFitList("ankle.stiffness,ankle.damping,ankle.coulomb,knee.stiffness,knee.damping");
   const double want[5] = {2.5, 0.15, 0.05, 1.0, 0.03};
   for (std::string method : {"equation", "output"}) {
-    io.method = method;
+    io.method = cli::parseFitMethod(method);
     const IdentifyResult r = identify(prior, logs, io);
     for (size_t i = 0; i < 5; ++i)
       EXPECT_NEAR(r.final().values[i], want[i], (method == "output" ? 1e-4 : 1e-3) * (1 + want[i]))
@@ -86,7 +88,7 @@ class MustShow : public ::testing::Test {
   }
   static IdentifyResult fit(const Trajectory& tr, bool rates) {
     IdentifyOptions io;
-    io.fit = "ankle.stiffness,ankle.damping,knee.damping";
+    io.fit = cli::parseFitList("ankle.stiffness,ankle.damping,knee.damping");
     const BipedModel prior = paper();
     return identify(prior, {asLog(tr, prior, rates)}, io);
   }
@@ -112,8 +114,8 @@ TEST_F(MustShow, OnePercentOutliers) {
   // Without rejecting them, the equation-error start is visibly worse: its largest
   // relative error at least doubles.
   IdentifyOptions io;
-  io.fit = "ankle.stiffness,ankle.damping,knee.damping";
-  io.method = "equation";
+  io.fit = cli::parseFitList("ankle.stiffness,ankle.damping,knee.damping");
+  io.method = FitMethod::kEquation;
   io.validate_model = false;
   const BipedModel prior = paper();
   DifferentiatorOptions keep_all;
@@ -143,7 +145,7 @@ TEST(IdentifyFlags, PaperStiffnessIsWeaklyDeterminedAndKeepsItsInterval) {
   o.duration_s = 15;
   const RecordResult rec = record(m, o);
   IdentifyOptions io;
-  io.fit = "ankle.stiffness,ankle.damping";
+  io.fit = cli::parseFitList("ankle.stiffness,ankle.damping");
   const IdentifyResult r = identify(m, {asLog(rec.measured, m, true)}, io);
   ASSERT_EQ(r.estimates.size(), 2u);
   const ParameterEstimate& k = r.estimates[0];
@@ -165,8 +167,8 @@ TEST(IdentifyFlags, InseparableParametersKeepThePriorAndTheRestIsRefitted) {
   const RecordResult rec = record(truth, o);
   const BipedModel prior = paper(kTruth);
   IdentifyOptions io;
-  io.fit = "ankle.damping,shank.inertia,ankle.armature";
-  io.method = "equation";
+  io.fit = cli::parseFitList("ankle.damping,shank.inertia,ankle.armature");
+  io.method = FitMethod::kEquation;
   const IdentifyResult r = identify(prior, {asLog(rec.measured, prior, true)}, io);
   ASSERT_EQ(r.estimates.size(), 3u);
   EXPECT_TRUE(r.estimates[0].identifiable) << r.estimates[0].note;
@@ -181,11 +183,55 @@ TEST(IdentifyFlags, InseparableParametersKeepThePriorAndTheRestIsRefitted) {
   EXPECT_EQ(r.calibrated.ankle.damping, r.estimates[0].value);
 }
 
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(IdentifyFlags, RejectsUnknownFitPaths) {
-  EXPECT_THROW(ParameterSet::parse("ankle.stifness"), InputError);
-  EXPECT_THROW(ParameterSet::parse("gravity"), InputError);
-  EXPECT_THROW(ParameterSet::parse("ankle.damping,ankle.damping"), InputError);
-  EXPECT_EQ(ParameterSet::parse("ankle.damping, knee.coulomb").size(), 2u);
+  // The command line's parser names the flag.
+  EXPECT_NE(errorOf([] { cli::parseFitList("ankle.stifness"); }).find("--fit 'ankle.stifness'"), std::string::npos);
+  EXPECT_THROW(cli::parseFitList("gravity"), InputError);
+  EXPECT_NE(errorOf([] { cli::parseFitList("ankle.damping,ankle.damping"); }).find("--fit 'ankle.damping': listed twice"),
+            std::string::npos);
+  EXPECT_EQ(cli::parseFitList("ankle.damping, knee.coulomb").size(), 2u);
+  // The library names the field.
+  EXPECT_EQ(errorOf([] { ParameterSet::of({Target::kAnkleDamping, Target::kAnkleDamping}); }),
+            "IdentifyOptions::fit: ankle.damping listed twice");
+  EXPECT_EQ(errorOf([] { ParameterSet::of({}); }), "IdentifyOptions::fit: no parameters given");
+  EXPECT_EQ(ParameterSet::of({Target::kAnkleDamping, Target::kKneeCoulomb}).size(), 2u);
+}
+
+TEST(IdentifyFlags, LibraryErrorsNameFieldsAndTheCommandLineNamesFlags) {
+  IdentifyOptions io;
+  io.output.segment_s = 0;
+  const std::string seg = errorOf([&] { io.validate(); });
+  EXPECT_EQ(seg, "IdentifyOptions::output.segment_s must be > 0 s");
+  EXPECT_EQ(cli::flagMessage(seg), "--segment must be > 0 s");
+  io = IdentifyOptions();
+  io.equation.huber = -1;
+  EXPECT_EQ(cli::flagMessage(errorOf([&] { io.validate(); })), "--huber must be > 0");
+  RecordOptions ro;
+  ro.lqr_mass = 8.5;
+  ro.duration_s = 0;
+  const std::string dur = errorOf([&] { ro.validate(); });
+  EXPECT_EQ(dur, "RecordOptions::duration_s must be > 0 s");
+  EXPECT_EQ(cli::flagMessage(dur), "--duration must be > 0 s");
+  ro.duration_s = 1;
+  ro.log_rate_hz = 190;
+  ro.log_jitter_s = 0.01;
+  EXPECT_EQ(cli::flagMessage(errorOf([&] { ro.validate(); })).rfind("--log-jitter must be in [0, half", 0), 0u);
+  ExcitationOptions eo;
+  eo.amplitude = -1;
+  const std::string amp = errorOf([&] { Excitation(eo, 1.0); });
+  EXPECT_EQ(amp, "ExcitationOptions::amplitude must be >= 0 N m");
+  EXPECT_EQ(cli::flagMessage(amp), "--amplitude must be >= 0 N m");
+  EXPECT_EQ(cli::parseFitMethod("output"), FitMethod::kOutput);
+  EXPECT_THROW(cli::parseFitMethod("outputs"), InputError);
 }
 
 
@@ -198,8 +244,8 @@ TEST(IdentifyFlags, AnOutputErrorStoppedAtItsCapSaysHowFarTheValuesStillMoved) {
   o.duration_s = 6;
   const RecordResult rec = record(truth, o);
   IdentifyOptions io;
-  io.fit = "ankle.stiffness,ankle.damping,knee.damping";
-  io.method = "output";
+  io.fit = cli::parseFitList("ankle.stiffness,ankle.damping,knee.damping");
+  io.method = FitMethod::kOutput;
   io.validate_model = false;
   io.output.max_iterations = 3;
   const IdentifyResult r = identify(prior, {asLog(rec.measured, prior, true)}, io);

@@ -6,6 +6,7 @@
 
 #include "biped/control/trajectory.h"
 #include "biped/identify/prepared_log.h"
+#include "cli/identify_options.h"
 #include "biped/model/model_yaml.h"
 
 namespace biped::identify::testing {

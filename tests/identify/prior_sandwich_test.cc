@@ -98,11 +98,11 @@ TEST(Priors, PullAWeaklyDeterminedParameterTowardTheModelWithASmallerSigma) {
   const std::vector<PreparedLog> logs = {asLog(rec.measured, model, false)};
   for (const std::string method : {"equation", "output"}) {
     IdentifyOptions io;
-    io.fit = "ankle.stiffness,ankle.damping";
-    io.method = method;
+    io.fit = cli::parseFitList("ankle.stiffness,ankle.damping");
+    io.method = cli::parseFitMethod(method);
     io.validate_model = false;
     const IdentifyResult free = identify(model, logs, io);
-    io.prior_sigma = "ankle.stiffness=0.1";
+    io.prior_sigma = cli::parsePriorSigmas("ankle.stiffness=0.1");
     const IdentifyResult with = identify(model, logs, io);
     ASSERT_EQ(free.estimates.size(), 2u);
     ASSERT_EQ(with.estimates.size(), 2u);
@@ -125,12 +125,14 @@ TEST(Priors, PullAWeaklyDeterminedParameterTowardTheModelWithASmallerSigma) {
 
 TEST(Priors, BadEntryIsOneLineNamingIt) {
   const BipedModel m = paper({"ankle.stiffness=2.5"});
-  ParameterSet ps = ParameterSet::parse("ankle.stiffness,knee.stiffness,shank.com");
-  auto message = [&](const std::string& spec) -> std::string {
+  ParameterSet ps = ParameterSet::of({Target::kAnkleStiffness, Target::kKneeStiffness, Target::kShankCom});
+  // Text goes through the command line's parser (the flag named), then the library
+  // (the field named; the command line names the flag).
+  auto message = [&](const std::string& spec, bool flags = true) -> std::string {
     try {
-      ps.setPriors(spec, m);
+      ps.setPriors(cli::parsePriorSigmas(spec), m);
     } catch (const InputError& e) {
-      return e.what();
+      return flags ? cli::flagMessage(e.what()) : e.what();
     }
     return "";
   };
@@ -141,7 +143,11 @@ TEST(Priors, BadEntryIsOneLineNamingIt) {
     EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 0) << msg;
   }
   // The paper's knee has no spring: a sigma relative to 0 is refused by name.
-  EXPECT_NE(message("knee.stiffness=0.1").find("knee.stiffness is 0"), std::string::npos);
+  EXPECT_NE(message("knee.stiffness=0.1").find("--prior-sigma 'knee.stiffness=0.1': the model's knee.stiffness is 0"),
+            std::string::npos);
+  EXPECT_NE(message("knee.stiffness=0.1", false)
+                .find("IdentifyOptions::prior_sigma 'knee.stiffness=0.1': the model's knee.stiffness is 0"),
+            std::string::npos);
   // Good entries: links covers the fitted link terms only; parameters not fitted are ignored.
   EXPECT_EQ(message("ankle.stiffness=0.1, links=0.2,trunk.inertia=0.3"), "");
   EXPECT_NEAR(ps.params()[0].prior_sigma, 0.25, 1e-12);

@@ -208,7 +208,7 @@ RecordOptions uneven(uint64_t seed) {
   o.rate_hz = 200;
   o.log_rate_hz = 200;
   o.log_jitter_s = 0.001;
-  o.excitation.kind = "multisine";
+  o.excitation.kind = ExcitationKind::kMultisine;
   o.excitation.amplitude = 1.5;
   o.noise = 0.002;
   o.seed = seed;

@@ -26,7 +26,7 @@ void fitAndCheck(uint64_t seed, bool control_at_rows) {
   o.log_rate_hz = 200;
   o.log_jitter_s = 0.001;
   o.control_at_rows = control_at_rows;
-  o.excitation.kind = "multisine";
+  o.excitation.kind = ExcitationKind::kMultisine;
   o.excitation.amplitude = 1.5;
   o.noise = 0.002;
   o.seed = seed;
@@ -35,7 +35,7 @@ void fitAndCheck(uint64_t seed, bool control_at_rows) {
       paper({"ankle.stiffness=2.5", "ankle.damping=0.15", "knee.stiffness=1.0", "knee.damping=0.03"}), o);
   const BipedModel prior = paper();
   IdentifyOptions io;
-  io.fit = "ankle.stiffness,ankle.damping,knee.stiffness,knee.damping";
+  io.fit = cli::parseFitList("ankle.stiffness,ankle.damping,knee.stiffness,knee.damping");
   const TorqueTiming timing = control_at_rows ? TorqueTiming::kZoh : TorqueTiming::kHeldSampled;
   const IdentifyResult r = identify(prior, {asLog(rec.measured, prior, false, {}, timing, 200)}, io);
   const double truth[4] = {2.5, 0.15, 1.0, 0.03}, tol[4] = {0.03, 0.10, 0.15, 0.15};

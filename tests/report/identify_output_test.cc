@@ -32,9 +32,9 @@ TEST(IdentifyJson, WeakParameterKeepsItsIntervalAndTheCovarianceBlockIsComplete)
   o.lqr_mass = 6.25;
   const RecordResult rec = record(m, o);
   IdentifyOptions io;
-  io.fit = "ankle.stiffness,ankle.damping";
+  io.fit = cli::parseFitList("ankle.stiffness,ankle.damping");
   const IdentifyResult r = identify::identify(m, {asLog(rec.measured, m, true)}, io);
-  const io::Json j = identifyJson(r);
+  const io::Json j = identify::toJson(identify::resultOf(r));
   const io::Json& k = j["parameters"]["ankle.stiffness"];
   EXPECT_TRUE(k["weakly_determined"].boolean());
   EXPECT_TRUE(k["identifiable"].boolean());
@@ -63,7 +63,7 @@ TEST(IdentifyJson, WeakParameterKeepsItsIntervalAndTheCovarianceBlockIsComplete)
 
   char tmpl[] = "/tmp/biped_identify_report_XXXXXX";
   const std::string dir = mkdtemp(tmpl);
-  writeIdentifyReport(r, {asLog(rec.measured, m, true)}, dir);
+  writeIdentifyReport(r, identify::resultOf(r), {asLog(rec.measured, m, true)}, dir);
   for (const char* f : {"identify.json", "ceres_summary.txt", "torque_fit.svg", "torque_residuals.svg",
                         "angle_fit.svg", "validation.svg"})
     EXPECT_FALSE(io::readFile(dir + "/" + f).empty()) << f;

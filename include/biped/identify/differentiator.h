@@ -24,15 +24,17 @@
 
 namespace biped::identify {
 
+// Where the log has velocity columns: kAuto takes α̂ and ω̂ from whichever (angles or
+// rates) gives the smaller noise for the estimated noise levels; kAngles ignores the
+// velocity columns; kRates always uses them.
+enum class RateUse { kAuto, kAngles, kRates };
+
 struct DifferentiatorOptions {
   double half_window_s = 0.05;  // H, s (the window is 2H wide)
   int degree = 4;               // of the local polynomial (≥ 2)
   double outlier_z = 6.0;       // robust z-score above which a sample is an outlier; 0: off
   int outlier_passes = 3;
-  // Where the log has velocity columns: "auto" takes α̂ and ω̂ from whichever (angles
-  // or rates) gives the smaller noise for the estimated noise levels; "angles" ignores
-  // the velocity columns; "rates" always uses them.
-  std::string use_rates = "auto";
+  RateUse use_rates = RateUse::kAuto;
   // Equation error low-passes both sides of the equation with a local polynomial
   // smoother of this half window (s) and degree, so fast terms the differentiator window
   // cannot follow (gravity and Coriolis on fast swings, friction switching) are filtered

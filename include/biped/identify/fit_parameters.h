@@ -1,7 +1,8 @@
 #pragma once
-// Which model fields a fit estimates (`--fit ankle.stiffness,ankle.damping,...`), their
-// lower bounds, and the model with those fields replaced by a scalar type T (double or
+// Which model fields a fit estimates (a list of Target, `--fit ankle.stiffness,...` in the
+// command line), their lower bounds, and the model with those fields replaced by a scalar type T (double or
 // a Ceres Jet), so every residual is written once and differentiated automatically.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,20 @@ enum class Target {
   kAnkleStiffness, kAnkleDamping, kAnkleCoulomb, kAnkleArmature, kAnkleDelay,
   kKneeStiffness, kKneeDamping, kKneeCoulomb, kKneeArmature, kKneeDelay,
   kShankMass, kShankCom, kShankInertia, kTrunkMass, kTrunkCom, kTrunkInertia,
+};
+
+// The dotted model path of a target ("ankle.damping"), and the target of a path
+// (nullopt: not fittable).
+const std::string& pathOf(Target t);
+std::optional<Target> targetOf(const std::string& path);
+
+// A Gaussian prior on fitted parameters: the standard deviation `rel` relative to the
+// model's value of `target`, or of every fitted link term ({shank,trunk}.{mass,com,
+// inertia}) when `links`.
+struct PriorSigma {
+  bool links = false;
+  Target target = Target::kAnkleStiffness;
+  double rel = 0.0;
 };
 
 struct FitParameter {
@@ -35,8 +50,9 @@ constexpr double kMaxDelay = 0.1;
 
 class ParameterSet {
  public:
-  // Parses "a.b,c.d" (no duplicates, known paths only); InputError lists the choices.
-  static ParameterSet parse(const std::string& list);
+  // The set of `fit`, in its order (at least one, at most 12, no duplicates); InputError
+  // names IdentifyOptions::fit.
+  static ParameterSet of(const std::vector<Target>& fit);
   static const std::vector<std::string>& fittablePaths();
 
   const std::vector<FitParameter>& params() const { return params_; }
@@ -57,12 +73,11 @@ class ParameterSet {
   std::vector<double> values(const BipedModel& m) const;  // current model values
   void apply(BipedModel& m, const std::vector<double>& v) const;
 
-  // Gaussian priors (`--prior-sigma`): "PATH=REL,..." with REL the prior's standard
-  // deviation relative to the model's value of PATH, or "links=REL" for every fitted
-  // link term ({shank,trunk}.{mass,com,inertia}); "" clears them. Entries for
-  // parameters not fitted are ignored; a model value of 0 cannot carry a relative σ
-  // (InputError names the entry).
-  void setPriors(const std::string& spec, const BipedModel& m);
+  // Gaussian priors (`--prior-sigma`), each entry's σ relative to the model's value;
+  // an empty list clears them. Entries for parameters not fitted are ignored; a rel
+  // that is not > 0, or a model value of 0 (no relative σ), is an InputError naming
+  // IdentifyOptions::prior_sigma and the entry.
+  void setPriors(const std::vector<PriorSigma>& priors, const BipedModel& m);
   bool hasPriors() const;
   // The set without the parameters at `drop` (indices), priors kept.
   ParameterSet without(const std::vector<int>& drop) const;

@@ -15,23 +15,29 @@
 
 namespace biped::identify {
 
+// Equation error, output error, or both (output error started from the equation-error
+// fit and from the prior).
+enum class FitMethod { kEquation, kOutput, kBoth };
+const char* methodName(FitMethod m);  // "equation", "output", "both"
+
 struct IdentifyOptions {
-  std::string fit = "ankle.stiffness,ankle.damping,knee.stiffness,knee.damping";
-  std::string method = "both";  // equation | output | both
+  std::vector<Target> fit = {Target::kAnkleStiffness, Target::kAnkleDamping, Target::kKneeStiffness,
+                             Target::kKneeDamping};
+  FitMethod method = FitMethod::kBoth;
   DifferentiatorOptions differentiator;
   FitOptions equation;
   OutputErrorOptions output;
   bool validate_model = true;   // residual tests (validation.h) after the fit
-  // Gaussian priors centred on the model's values (`--prior-sigma`, ParameterSet::setPriors):
-  // "PATH=REL,...|links=REL", REL relative to the model's value; "" none.
-  std::string prior_sigma;
+  // Gaussian priors centred on the model's values (`--prior-sigma`, ParameterSet::setPriors),
+  // each σ relative to the model's value; empty: none.
+  std::vector<PriorSigma> prior_sigma;
   // Fitted delays: a further output-error start from the best point of a delay grid
   // (identify.cc: every fitted delay at 0, 2.5, ..., 20 ms, the rest at the prior, 10
   // iterations each). With held commands the cost has local minima about one command
   // period apart, from which a start near 0 does not always come back.
   bool delay_grid = true;
 
-  // Throws InputError naming the option at fault.
+  // Throws InputError naming the field at fault (IdentifyOptions::output.segment_s, ...).
   void validate() const;
 };
 

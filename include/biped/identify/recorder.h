@@ -23,11 +23,14 @@
 namespace biped::identify {
 
 // An excitation torque signal, N m, as a function of time.
+enum class ExcitationKind { kMultisine, kChirp, kNone };
+const char* excitationName(ExcitationKind k);  // "multisine", "chirp", "none"
+
 struct ExcitationOptions {
   // Defaults by measurement on models/paper_biped.yaml (docs/identify.md): a 2 N m chirp
   // over 0.2-2 Hz keeps |theta1| < 0.16 rad and gave the smallest standard errors of
   // the balanced settings tried; 4 N m multisines made the robot fall.
-  std::string kind = "chirp";      // multisine | chirp | none
+  ExcitationKind kind = ExcitationKind::kChirp;
   double amplitude = 2.0;          // N m, peak of the signal
   double f_min = 0.2, f_max = 2.0; // Hz, band of the multisine / sweep of the chirp
   int components = 16;             // multisine: sines evenly spaced over the band
@@ -67,7 +70,7 @@ struct RecordOptions {
   double lqr_mass = 0.0;           // kg the LQR is designed at (required > 0)
   double fall_angle = 0.5;         // rad: |θ1| or |θ2| beyond this counts as a fall
 
-  // Throws InputError naming the option at fault.
+  // Throws InputError naming the field at fault (RecordOptions::duration_s, ...).
   void validate() const;
 };
 

@@ -17,8 +17,11 @@ namespace biped::identify {
 struct SettingsCandidate {
   double window_s = 0.05;  // differentiator half window
   double filter_s = 0.1;   // equation-error residual filter half window
-  std::string fit;         // parameters fitted
+  std::vector<Target> fit; // parameters fitted
 };
+
+// Which held-out score ranks the candidates: the project's, DFKI's, or both.
+enum class Scorer { kBiped, kDfki, kBoth };
 
 struct SettingsTrial {
   SettingsCandidate candidate;
@@ -28,16 +31,17 @@ struct SettingsTrial {
 
 struct SettingsChoice {
   SettingsCandidate best;
-  std::string scorer;                 // biped | dfki | both
+  Scorer scorer = Scorer::kBoth;
   std::vector<SettingsTrial> trials;  // in candidate order
 };
 
 // The default grid: windows {0.03, 0.05, 0.08} s × filters {0.05, 0.1, 0.15} s × `fits`.
-std::vector<SettingsCandidate> defaultCandidates(const std::vector<std::string>& fits);
+std::vector<SettingsCandidate> defaultCandidates(const std::vector<std::vector<Target>>& fits);
 
-// Needs at least two logs. `base` gives everything but the candidate's fields.
+// Needs at least two logs and a candidate (InputError otherwise). `base` gives
+// everything but the candidate's fields.
 SettingsChoice chooseSettings(const BipedModel& model, const std::vector<MotionLog>& logs,
                               const IdentifyOptions& base, const std::vector<SettingsCandidate>& candidates,
-                              const std::string& scorer);
+                              Scorer scorer);
 
 }  // namespace biped::identify

@@ -18,6 +18,10 @@
 #include "biped/learn/rng.h"
 #include "biped/model/biped_model.h"
 
+namespace biped::identify {
+struct Result;  // identify/result.h
+}
+
 namespace biped::learn {
 
 // A closed interval drawn uniformly; lo == hi is a fixed value.
@@ -52,12 +56,14 @@ struct Uncertainty {
   bool factorize();
 };
 
-// Reads `path` (identify.json of biped identify): "parameters" {name: {value,
-// std_error, ...}}, and "covariance" {"parameters": [...], "matrix": [[...]]} or, when
-// absent, "correlation" (in the parameters' order) times the standard errors.
-// Parameters with a null std_error are held at their value. Throws InputError naming
-// the file and key on a parameter that is not a field of `model`, a covariance of the
-// wrong shape, or one that is not symmetric positive semi-definite.
+// The distribution of an identification's result (identify/result.h): its values, and
+// Σ from "covariance" or, when absent, "correlation" (in the parameters' order) times
+// the standard errors. Parameters with a null std_error are held at their value.
+// Throws InputError naming the file and key on a parameter that is not a field of
+// `model`, or a covariance that is not symmetric positive semi-definite.
+Uncertainty uncertaintyOf(const identify::Result& result, const BipedModel& model, double scale);
+// uncertaintyOf(identify::readResult(path), ...): identify.json of biped identify (a
+// malformed file is an InputError naming it and the key).
 Uncertainty readUncertainty(const std::string& path, const BipedModel& model, double scale);
 
 // A push on the body during an episode: with `probability` per episode, one push of
