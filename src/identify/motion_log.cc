@@ -200,28 +200,31 @@ std::string MotionLog::where(size_t i) const {
   return source + ":" + std::to_string(i < line.size() ? line[i] : 0);
 }
 
+namespace {
+
+// The header's line: the first non-comment line before the first data row.
+int headerLine(const std::string& text) {
+  int lineno = 0;
+  size_t pos = 0;
+  while (pos < text.size()) {
+    size_t e = text.find('\n', pos);
+    if (e == std::string::npos) e = text.size();
+    ++lineno;
+    std::string l = text.substr(pos, e - pos);
+    const size_t b = l.find_first_not_of(" \t\r");
+    if (b != std::string::npos && l[b] != '#') return lineno;
+    pos = e + 1;
+  }
+  return 1;
+}
+
+}  // namespace
+
 MotionLog parseMotionLog(const std::string& text, const std::string& source,
                          const ColumnMap& map, size_t min_rows) {
   const io::CsvTable table = io::CsvTable::parse(text, source);
   const size_t n = table.rows();
-  // The header's line: the first non-comment line before the first data row.
-  int header_line = 1;
-  {
-    int lineno = 0;
-    size_t pos = 0;
-    while (pos < text.size()) {
-      size_t e = text.find('\n', pos);
-      if (e == std::string::npos) e = text.size();
-      ++lineno;
-      std::string l = text.substr(pos, e - pos);
-      const size_t b = l.find_first_not_of(" \t\r");
-      if (b != std::string::npos && l[b] != '#') {
-        header_line = lineno;
-        break;
-      }
-      pos = e + 1;
-    }
-  }
+  const int header_line = headerLine(text);
   const std::string header_where = source + ":" + std::to_string(header_line);
   const bool from_map = !map.optional_spec_columns;
   auto missing = [&](const std::string& what, const Channel& ch) {
