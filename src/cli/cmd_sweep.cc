@@ -22,9 +22,16 @@ struct Args {
   std::string collect;
 };
 
+// sweep::collect, the cells not done named with this command's --index.
+std::string collect(const std::string& dir) {
+  const std::string missing = sweep::missingCells(dir);
+  if (!missing.empty()) throw InputError(dir + ": cells not done yet: " + missing + " (run them with --index)");
+  return sweep::collect(dir);
+}
+
 void run(const Args& a) {
   if (!a.collect.empty()) {
-    std::printf("%s", sweep::collect(a.collect).c_str());
+    std::printf("%s", collect(a.collect).c_str());
     std::printf("\nwrote %sresults.csv and %sresults.md\n", io::joinPath(a.collect, "").c_str(),
                 io::joinPath(a.collect, "").c_str());
     return;
@@ -63,7 +70,7 @@ void run(const Args& a) {
   });
   bar.finish();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("\n%s", sweep::collect(a.out).c_str());
+  std::printf("\n%s", collect(a.out).c_str());
   std::printf("\n%zu cells run (%zu already done) in %.1f s on %d threads; wrote %sresults.csv and "
               "%sresults.md\n",
               ran, spec.cellCount() - ran, s, threads, io::joinPath(a.out, "").c_str(), io::joinPath(a.out, "").c_str());

@@ -17,6 +17,7 @@
 #include "biped/io/error.h"
 #include "biped/io/json.h"
 #include "biped/learn/randomize.h"
+#include "biped/learn/train_checks.h"
 #include "biped/learn/trainer.h"
 #include "biped/model/model_yaml.h"
 #include "biped/report/train_output.h"
@@ -37,45 +38,47 @@ struct Args {
   double uncertainty_scale = 1.0;
 };
 
+// The training config of the run: the file or the default with --set, adapted to the
+// model, the seed and --uncertainty applied; its warnings on stderr.
+learn::TrainConfig runConfig(const Args& a, const BipedModel& model, const std::vector<std::string>& sets) {
+  learn::TrainConfig config = learn::adaptToModel(learn::loadTrainConfig(a.config, sets), model);
+  config.seed = a.seed;
+  if (!a.uncertainty.empty())
+    config.randomize.uncertainty = learn::readUncertainty(a.uncertainty, model, a.uncertainty_scale);
+  for (const std::string& w : learn::trainingWarnings(config, model))
+    std::fprintf(stderr, "biped: warning: %s\n", w.c_str());
+  return config;
+}
+
+// Trains every seed (learn::trainSeeds), with a progress bar over all of them on a terminal.
+std::vector<std::unique_ptr<learn::Trainer>> trainWithProgress(const learn::TrainConfig& config,
+                                                               const BipedModel& model,
+                                                               const std::vector<long>& seeds,
+                                                               learn::MultiTrainOptions& opt) {
+  ProgressBar bar("train", config.episodes * static_cast<long>(seeds.size()));
+  std::mutex mu;
+  std::vector<long> done(seeds.size(), 0);
+  opt.on_progress = [&](size_t i, long episode) {
+    if (!bar.active()) return;
+    long sum = 0;
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      done[i] = episode;
+      for (long d : done) sum += d;
+    }
+    bar.update(sum);
+  };
+  auto trainers = learn::trainSeeds(config, model, seeds, opt);
+  opt.on_progress = nullptr;  // it refers to this function's bar
+  bar.finish();
+  return trainers;
+}
+
 void run(const Args& a) {
   // "config.x=v" and bare training-config paths go to the config, model paths to the model.
   auto routed = routeSets(a.model.sets, {"config"}, "config");
   const BipedModel model = loadModel(a.model.path, routed["model"]);
-  learn::TrainConfig config = learn::adaptToModel(learn::loadTrainConfig(a.config, routed["config"]), model);
-  config.seed = a.seed;
-  if (!a.uncertainty.empty()) {
-    config.randomize.uncertainty = learn::readUncertainty(a.uncertainty, model, a.uncertainty_scale);
-    const auto& u = config.randomize.uncertainty;
-    for (size_t i = 0; i < u.parameters.size(); ++i) {
-      const double mv = fieldValue(model, u.parameters[i]);
-      if (std::fabs(mv - u.mean[i]) > 1e-9 * std::max(1.0, std::fabs(u.mean[i])))
-        std::fprintf(stderr, "biped: warning: %s: %s is %s in the model but %s in the identification; "
-                     "the training plants are drawn around the identification's value\n",
-                     a.uncertainty.c_str(), u.parameters[i].c_str(), io::formatDouble(mv).c_str(),
-                     io::formatDouble(u.mean[i]).c_str());
-    }
-  }
-  {
-    // Delay and lag ranges no linear controller of the model's LQR design survives:
-    // their episodes teach only failure (the collapse of such runs, docs/learn.md).
-    std::vector<double> masses = config.random_mass ? std::vector<double>{config.mass_min, config.mass_max}
-                                                    : std::vector<double>{model.initialTrunkMass()};
-    const double dt = config.dt > 0 ? config.dt : model.control_dt;
-    const double share = learn::unbalanceableActuationShare(config.randomize, model, dt, masses);
-    if (share >= 0.05)  // a far corner of a few percent does not stall training (U(0, 3 ms) x U(0, 5 ms): 0.4 %, trains)
-      std::fprintf(stderr, "biped: warning: randomize: %.1f %% of the delay x lag ranges (delay [%s, %s] s, lag [%s, %s] s) "
-                   "are beyond what the model's LQR balances even on the linearized plant; episodes there "
-                   "teach the table only failure (narrow the ranges or use a curriculum)\n",
-                   100 * share, io::formatDouble(config.randomize.delay.lo).c_str(),
-                   io::formatDouble(config.randomize.delay.hi).c_str(), io::formatDouble(config.randomize.lag.lo).c_str(),
-                   io::formatDouble(config.randomize.lag.hi).c_str());
-  }
-  if (config.prior == "lqr" && config.prior_gain == "lag_margin")
-    for (const learn::PriorBinDesign& p : learn::priorDesign(config, model))
-      if (p.mid_mass_fallback)
-        std::fprintf(stderr, "biped: warning: learning.prior_gain: lag_margin: no rate cost up to 10^4 x the reward's "
-                     "gives the %s kg bin's prior the mid-mass design's lag margin; that bin uses the mid-mass "
-                     "(%s kg) design\n", io::formatDouble(p.mass).c_str(), io::formatDouble(p.design_mass).c_str());
+  const learn::TrainConfig config = runConfig(a, model, routed["config"]);
   if (a.seeds < 1) throw InputError("--seeds must be >= 1");
   if (a.seed < 0) throw InputError("--seed must be >= 0");
   std::vector<long> seeds;
@@ -88,29 +91,14 @@ void run(const Args& a) {
   };
   for (size_t i = 0; i < seeds.size(); ++i) io::ensureDirectory(seedDir(i));
 
-  // Progress bar on a terminal only: episodes over every seed.
-  ProgressBar bar("train", config.episodes * static_cast<long>(seeds.size()));
-  std::mutex mu;
-  std::vector<long> done(seeds.size(), 0);
   const auto t0 = std::chrono::steady_clock::now();
   learn::MultiTrainOptions opt;
   opt.threads = threads;
   opt.resume = a.resume;
   opt.checkpoint_path = [&](size_t i) { return io::joinPath(seedDir(i), "checkpoint.qckpt"); };
-  opt.on_progress = [&](size_t i, long episode) {
-    if (!bar.active()) return;
-    long sum = 0;
-    {
-      std::lock_guard<std::mutex> lock(mu);
-      done[i] = episode;
-      for (long d : done) sum += d;
-    }
-    bar.update(sum);
-  };
   opt.stop_after = a.stop_after;
-  auto trainers = learn::trainSeeds(config, model, seeds, opt);
+  auto trainers = trainWithProgress(config, model, seeds, opt);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  bar.finish();
   if (a.stop_after > 0 && !trainers[0]->done()) {
     std::printf("stopped after %ld of %ld episodes; checkpoint in %s; continue with --resume\n",
                 trainers[0]->episode(), config.episodes, opt.checkpoint_path(0).c_str());

@@ -58,6 +58,14 @@ void addPlantOptions(CLI::App* cmd, PlantArgs& args, const std::string& default_
   cmd->add_option("--substep", args.options.substep, "Analytic twin's largest step in s (RK4's fixed step; vern7 takes at least dt/substep)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  // The Simbody plant refuses a fixed step with its own integrators naming the field;
+  // here it is the --fixed-step option.
+  cmd->parse_complete_callback([&args] {
+    const bool own = args.options.integrator == "vern7" || args.options.integrator == "dp5";
+    if (args.kind == "simbody" && own && args.options.fixed_step != 0)
+      throw InputError("simbody plant: --fixed-step applies to Simbody's own integrators "
+                       "(rkm, rkf, rk3, rk2), not to " + args.options.integrator);
+  });
 }
 
 void addLqrOptions(CLI::App* cmd, ControllerArgs& args) {

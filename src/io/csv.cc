@@ -133,6 +133,56 @@ bool fastRow(const char* c, const char* e, size_t ncols, double* out) {
   return true;
 }
 
+// The header row [b, e): comma-separated column names, none empty, none twice.
+// `where` names the line in errors.
+std::vector<std::string> headerNames(const char* b, const char* e, const std::string& where) {
+  std::vector<std::string> names;
+  std::set<std::string> seen;
+  for (const char* c = b;;) {
+    const char* comma = static_cast<const char*>(std::memchr(c, ',', static_cast<size_t>(e - c)));
+    const char* ce = comma ? comma : e;
+    const char* cb = c;
+    trim(cb, ce);
+    std::string name(cb, ce);
+    if (name.empty()) throw InputError(where + ": header has an empty column name");
+    if (!seen.insert(name).second)
+      throw InputError(where + ": column '" + name + "' appears twice in the header");
+    names.push_back(std::move(name));
+    if (!comma) break;
+    c = comma + 1;
+  }
+  return names;
+}
+
+// A row fastRow refused, parsed again cell by cell into out[0..names.size()) to name
+// the fault: the cell count, a cell that is not a number, a non-finite value.
+void checkedRow(const char* b, const char* e, const std::vector<std::string>& names, const std::string& where,
+                double* out) {
+  const size_t ncols = names.size();
+  const long cells = std::count(b, e, ',') + 1;
+  if (cells != static_cast<long>(ncols))
+    throw InputError(where + ": row has " + std::to_string(cells) + " cells, header has " +
+                     std::to_string(ncols));
+  const char* c = b;
+  for (size_t col = 0; col < ncols; ++col) {
+    const char* comma =
+        col + 1 < ncols ? static_cast<const char*>(std::memchr(c, ',', static_cast<size_t>(e - c)))
+                        : nullptr;
+    const char* cb = c;
+    const char* ce = comma ? comma : e;
+    trim(cb, ce);
+    double v = 0;
+    if (!parseNumber(cb, ce, v))
+      throw InputError(where + ": column '" + names[col] + "': expected a number, got '" +
+                       std::string(cb, ce) + "'");
+    if (!std::isfinite(v))
+      throw InputError(where + ": column '" + names[col] + "': value is " +
+                       std::string(cb, ce) + " (must be finite)");
+    out[col] = v;
+    if (comma) c = comma + 1;
+  }
+}
+
 }  // namespace
 
 CsvTable CsvTable::parse(const std::string& text, const std::string& source) {
@@ -156,20 +206,7 @@ CsvTable CsvTable::parse(const std::string& text, const std::string& source) {
     trim(b, e);
     if (b == e || *b == '#') continue;
     if (!have_header) {
-      std::set<std::string> seen;
-      for (const char* c = b;;) {
-        const char* comma = static_cast<const char*>(std::memchr(c, ',', static_cast<size_t>(e - c)));
-        const char* ce = comma ? comma : e;
-        const char* cb = c;
-        trim(cb, ce);
-        std::string name(cb, ce);
-        if (name.empty()) throw InputError(where() + ": header has an empty column name");
-        if (!seen.insert(name).second)
-          throw InputError(where() + ": column '" + name + "' appears twice in the header");
-        t.names_.push_back(std::move(name));
-        if (!comma) break;
-        c = comma + 1;
-      }
+      t.names_ = headerNames(b, e, where());
       ncols = t.names_.size();
       t.columns_.assign(ncols, {});
       // Reserve for the rows still to come: one per remaining line at most, and a row
@@ -187,28 +224,8 @@ CsvTable CsvTable::parse(const std::string& text, const std::string& source) {
       t.line_.push_back(lineno);
       continue;
     }
-    const long cells = std::count(b, e, ',') + 1;
-    if (cells != static_cast<long>(ncols))
-      throw InputError(where() + ": row has " + std::to_string(cells) + " cells, header has " +
-                       std::to_string(ncols));
-    const char* c = b;
-    for (size_t col = 0; col < ncols; ++col) {
-      const char* comma =
-          col + 1 < ncols ? static_cast<const char*>(std::memchr(c, ',', static_cast<size_t>(e - c)))
-                          : nullptr;
-      const char* cb = c;
-      const char* ce = comma ? comma : e;
-      trim(cb, ce);
-      double v = 0;
-      if (!parseNumber(cb, ce, v))
-        throw InputError(where() + ": column '" + t.names_[col] + "': expected a number, got '" +
-                         std::string(cb, ce) + "'");
-      if (!std::isfinite(v))
-        throw InputError(where() + ": column '" + t.names_[col] + "': value is " +
-                         std::string(cb, ce) + " (must be finite)");
-      t.columns_[col].push_back(v);
-      if (comma) c = comma + 1;
-    }
+    checkedRow(b, e, t.names_, where(), row.data());
+    for (size_t col = 0; col < ncols; ++col) t.columns_[col].push_back(row[col]);
     t.line_.push_back(lineno);
   }
   if (!have_header) throw InputError(source + ": empty file (no header row)");

@@ -18,8 +18,9 @@ PolicyFit checkPolicyFit(const Policy& policy, const std::string& source, const 
   if (std::fabs(policy.info.dt - dt) > 1e-9 * std::max(1.0, dt)) {
     fit.refusal = source + ": the policy was trained at control period dt = " +
                   formatDouble(policy.info.dt) + " s and cannot run at dt = " + formatDouble(dt) +
-                  " s (its actions are held for its own dt); run with --dt " +
-                  formatDouble(policy.info.dt) + " or retrain";
+                  " s (its actions are held for its own dt); run it at dt = " +
+                  formatDouble(policy.info.dt) + " s or retrain";
+    fit.dt_mismatch = true;
     return fit;
   }
   double max1 = 0, max2 = 0;

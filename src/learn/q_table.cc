@@ -186,7 +186,16 @@ std::string encodePolicy(const Policy& p) {
   return out;
 }
 
-Policy decodePolicy(const std::string& s, const std::string& source) {
+namespace {
+
+// The file's framing around the header: signature, version, lengths and checksum.
+struct PolicyFraming {
+  uint32_t version = 0;
+  uint32_t hlen = 0;    // header bytes
+  uint64_t count = 0;   // values
+};
+
+PolicyFraming checkFraming(const std::string& s, const std::string& source) {
   auto fail = [&](const std::string& what) -> void { throw InputError(source + ": " + what); };
   if (s.size() < 8 || std::memcmp(s.data(), kMagic, 8) != 0)
     fail("not a biped policy file (no BQTABLE signature; expected a policy.qtable written by biped train)");
@@ -209,12 +218,12 @@ Policy decodePolicy(const std::string& s, const std::string& source) {
   const uint64_t stored = getU64(s, expected - 8);
   if (stored != fnv1a64(s.data(), expected - 8))
     fail("corrupt policy file (checksum mismatch: changed or damaged after it was written)");
+  return {version, hlen, count};
+}
 
-  const std::string header = s.substr(16, hlen);
-  io::FieldReader r(io::parseYaml(header, source + " (header)"), source + " (header)");
-  if (r.string("format") != "biped-qtable") r.fail("format", "expected 'biped-qtable'");
-  Policy p;
-  p.info.dt = r.positive("dt");
+// The header's state grid: coordinates, edges, eigen transforms, interpolation and
+// previous-command bins, checked against its cell count.
+StateGrid readPolicyGrid(io::FieldReader& r, uint32_t version) {
   Coordinates coords;
   try {
     coords = parseCoordinates(r.string("coordinates"));
@@ -263,21 +272,41 @@ Policy decodePolicy(const std::string& s, const std::string& source) {
   if (static_cast<size_t>(cells) != grid.cells())
     r.fail("cells", "the edges make " + std::to_string(grid.cells()) + " cells, the header says " +
                         std::to_string(cells));
+  return grid;
+}
+
+// The header's action list, [tau1, tau2] pairs.
+std::vector<Torque2> readPolicyActions(io::FieldReader& r) {
   std::vector<Torque2> actions;
-  {
-    YAML::Node a = r.raw("actions");
-    if (!a.IsSequence() || a.size() == 0) r.fail("actions", "expected a list of [tau1, tau2] pairs");
-    for (size_t i = 0; i < a.size(); ++i) {
-      if (!a[i].IsSequence() || a[i].size() != 2)
-        r.fail("actions", "element " + std::to_string(i) + ": expected [tau1, tau2]");
-      try {
-        actions.emplace_back(a[i][0].as<double>(), a[i][1].as<double>());
-      } catch (const YAML::Exception&) {
-        r.fail("actions", "element " + std::to_string(i) + ": expected two numbers");
-      }
-      if (!actions.back().allFinite()) r.fail("actions", "element " + std::to_string(i) + ": not finite");
+  YAML::Node a = r.raw("actions");
+  if (!a.IsSequence() || a.size() == 0) r.fail("actions", "expected a list of [tau1, tau2] pairs");
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (!a[i].IsSequence() || a[i].size() != 2)
+      r.fail("actions", "element " + std::to_string(i) + ": expected [tau1, tau2]");
+    try {
+      actions.emplace_back(a[i][0].as<double>(), a[i][1].as<double>());
+    } catch (const YAML::Exception&) {
+      r.fail("actions", "element " + std::to_string(i) + ": expected two numbers");
     }
+    if (!actions.back().allFinite()) r.fail("actions", "element " + std::to_string(i) + ": not finite");
   }
+  return actions;
+}
+
+}  // namespace
+
+Policy decodePolicy(const std::string& s, const std::string& source) {
+  auto fail = [&](const std::string& what) -> void { throw InputError(source + ": " + what); };
+  const PolicyFraming framing = checkFraming(s, source);
+  const uint32_t hlen = framing.hlen;
+  const uint64_t count = framing.count;
+  const std::string header = s.substr(16, hlen);
+  io::FieldReader r(io::parseYaml(header, source + " (header)"), source + " (header)");
+  if (r.string("format") != "biped-qtable") r.fail("format", "expected 'biped-qtable'");
+  Policy p;
+  p.info.dt = r.positive("dt");
+  StateGrid grid = readPolicyGrid(r, framing.version);
+  std::vector<Torque2> actions = readPolicyActions(r);
   p.info.seed = r.integer("seed", 0L);
   p.info.episodes = r.integer("episodes", 0L);
   p.info.env_steps = r.integer("env_steps", 0L);

@@ -106,31 +106,32 @@ std::string label(const ReproduceRow& r) {
   return s + ", " + g(r.trunk_mass) + " kg";
 }
 
-}  // namespace
-
-PaperReproduction reproducePaper(const ReproduceOptions& o) {
-  auto log = [&](const std::string& s) {
-    if (o.log) o.log(s);
-  };
-  PaperReproduction out;
-  const double dt = o.paper.dt > 0 ? o.paper.dt : o.model.control_dt;
-  out.dt = dt;
+// One reproduction in progress: its options, control period, output and rows so far.
+struct Reproduction {
+  const ReproduceOptions& o;
+  double dt;
+  PaperReproduction& out;
   std::vector<std::unique_ptr<RowRuns>> runs;
-  const auto t_all = Clock::now();
-
-  auto seedsOf = [&](int n) {
+  void log(const std::string& s) const {
+    if (o.log) o.log(s);
+  }
+  std::vector<long> seedsOf(int n) const {
     std::vector<long> s;
     for (int i = 0; i < n; ++i) s.push_back(o.first_seed + i);
     return s;
-  };
-  auto evaluateTables = [&](RowRuns& r) {
-    for (const auto& t : r.tables)
-      r.evals.push_back(evaluateController(
-          r.model, QPolicyController(t), r.spec));
-    summarize(r);
-  };
+  }
+};
 
-  // 1. The paper's configuration: one training per (alpha, gamma, mass, seed).
+void evaluateTables(RowRuns& r) {
+  for (const auto& t : r.tables)
+    r.evals.push_back(evaluateController(
+        r.model, QPolicyController(t), r.spec));
+  summarize(r);
+}
+
+// 1. The paper's configuration: one training per (alpha, gamma, mass, seed).
+void paperRows(Reproduction& x) {
+  const ReproduceOptions& o = x.o;
   for (const auto& [alpha, gamma] : o.alpha_gamma) {
     for (double mass : o.masses) {
       auto r = std::make_unique<RowRuns>();
@@ -139,91 +140,96 @@ PaperReproduction reproducePaper(const ReproduceOptions& o) {
       r->row.gamma = gamma;
       r->row.trunk_mass = mass;
       r->model = atMass(o.model, mass);
-      r->spec = evalSpec(o, dt, mass);
+      r->spec = evalSpec(o, x.dt, mass);
       TrainConfig c = o.paper;
-      c.alpha = {alpha, alpha, "constant", 1.0};
+      c.alpha = {alpha, alpha, ScheduleShape::kConstant, 1.0};
       c.gamma = gamma;
       c.random_mass = false;
       const auto t0 = Clock::now();
       MultiTrainOptions mt;
       mt.threads = o.threads;
-      auto trainers = trainSeeds(c, r->model, seedsOf(o.paper_seeds), mt);
+      auto trainers = trainSeeds(c, r->model, x.seedsOf(o.paper_seeds), mt);
       r->row.train_wall_s = since(t0);
       for (auto& t : trainers) {
         r->row.longest_episode_steps = std::max(r->row.longest_episode_steps, t->longestEpisode());
         r->row.train_env_steps += t->envSteps();
         Policy p = t->policy();
         r->tables.push_back(std::make_shared<const QTable>(p.table));
-        out.policies.push_back({slug(r->row) + "_seed" + std::to_string(t->config().seed), std::move(p)});
+        x.out.policies.push_back({slug(r->row) + "_seed" + std::to_string(t->config().seed), std::move(p)});
       }
       evaluateTables(*r);
-      log("paper alpha " + g(alpha) + " gamma " + g(gamma) + " mass " + g(mass) + " kg: " +
-          std::to_string(o.paper_seeds) + " seeds x " + std::to_string(c.episodes) +
-          " episodes, longest training episode " + std::to_string(r->row.longest_episode_steps) +
-          " steps, success " + fmt(r->row.success_rate, 3));
-      runs.push_back(std::move(r));
+      x.log("paper alpha " + g(alpha) + " gamma " + g(gamma) + " mass " + g(mass) + " kg: " +
+            std::to_string(o.paper_seeds) + " seeds x " + std::to_string(c.episodes) +
+            " episodes, longest training episode " + std::to_string(r->row.longest_episode_steps) +
+            " steps, success " + fmt(r->row.success_rate, 3));
+      x.runs.push_back(std::move(r));
     }
   }
+}
 
-  // 2. The working configuration: trained once per seed (random trunk mass), evaluated
-  //    at every mass.
-  {
-    const auto t0 = Clock::now();
-    MultiTrainOptions mt;
-    mt.threads = o.threads;
-    log("working config: training " + std::to_string(o.working_seeds) + " seed(s) x " +
-        std::to_string(o.working.episodes) + " episodes on the " + o.working.plant + " plant ...");
-    auto trainers = trainSeeds(o.working, o.model, seedsOf(o.working_seeds), mt);
-    const double wall = since(t0);
-    long steps = 0, longest = 0;
-    std::vector<std::shared_ptr<const QTable>> tables;
-    for (auto& t : trainers) {
-      steps += t->envSteps();
-      longest = std::max(longest, t->longestEpisode());
-      Policy p = t->policy();
-      tables.push_back(std::make_shared<const QTable>(p.table));
-      out.policies.push_back({"working_seed" + std::to_string(t->config().seed), std::move(p)});
-    }
-    log("working config: trained in " + fmt(wall, 1) + " s (" + std::to_string(steps) + " environment steps)");
-    for (double mass : o.masses) {
-      auto r = std::make_unique<RowRuns>();
-      r->row.config = "working";
-      r->row.trunk_mass = mass;
-      r->row.longest_episode_steps = longest;
-      r->row.train_env_steps = steps;
-      r->row.train_wall_s = wall;
-      r->model = atMass(o.model, mass);
-      r->spec = evalSpec(o, dt, mass);
-      r->tables = tables;
-      evaluateTables(*r);
-      log("working config at " + g(mass) + " kg: success " + fmt(r->row.success_rate, 3));
-      runs.push_back(std::move(r));
-    }
+// 2. The working configuration: trained once per seed (random trunk mass), evaluated
+//    at every mass.
+void workingRows(Reproduction& x) {
+  const ReproduceOptions& o = x.o;
+  const auto t0 = Clock::now();
+  MultiTrainOptions mt;
+  mt.threads = o.threads;
+  x.log("working config: training " + std::to_string(o.working_seeds) + " seed(s) x " +
+        std::to_string(o.working.episodes) + " episodes on the " + plantName(o.working.plant) + " plant ...");
+  auto trainers = trainSeeds(o.working, o.model, x.seedsOf(o.working_seeds), mt);
+  const double wall = since(t0);
+  long steps = 0, longest = 0;
+  std::vector<std::shared_ptr<const QTable>> tables;
+  for (auto& t : trainers) {
+    steps += t->envSteps();
+    longest = std::max(longest, t->longestEpisode());
+    Policy p = t->policy();
+    tables.push_back(std::make_shared<const QTable>(p.table));
+    x.out.policies.push_back({"working_seed" + std::to_string(t->config().seed), std::move(p)});
   }
+  x.log("working config: trained in " + fmt(wall, 1) + " s (" + std::to_string(steps) + " environment steps)");
+  for (double mass : o.masses) {
+    auto r = std::make_unique<RowRuns>();
+    r->row.config = "working";
+    r->row.trunk_mass = mass;
+    r->row.longest_episode_steps = longest;
+    r->row.train_env_steps = steps;
+    r->row.train_wall_s = wall;
+    r->model = atMass(o.model, mass);
+    r->spec = evalSpec(o, x.dt, mass);
+    r->tables = tables;
+    evaluateTables(*r);
+    x.log("working config at " + g(mass) + " kg: success " + fmt(r->row.success_rate, 3));
+    x.runs.push_back(std::move(r));
+  }
+}
 
-  // 3. LQR, designed once at the middle of the phase masses.
+// 3. LQR, designed once at the middle of the phase masses.
+void lqrRows(Reproduction& x) {
+  const ReproduceOptions& o = x.o;
   for (double mass : o.masses) {
     auto r = std::make_unique<RowRuns>();
     r->row.config = "lqr";
     r->row.trunk_mass = mass;
     r->model = atMass(o.model, mass);
-    r->spec = evalSpec(o, dt, mass);
+    r->spec = evalSpec(o, x.dt, mass);
     const double design = 0.5 * (o.model.phase.trunk_mass_double_support + o.model.phase.trunk_mass_single_support);
-    auto lqr = std::make_unique<LqrController>(LqrController::design(o.model, design, dt));
+    auto lqr = std::make_unique<LqrController>(LqrController::design(o.model, design, x.dt));
     r->evals.push_back(evaluateController(r->model, *lqr, r->spec));
     r->lqr = std::move(lqr);
     summarize(*r);
     r->row.longest_episode_steps = r->row.longest_eval_steps;
-    log("lqr at " + g(mass) + " kg: success " + fmt(r->row.success_rate, 3));
-    runs.push_back(std::move(r));
+    x.log("lqr at " + g(mass) + " kg: success " + fmt(r->row.success_rate, 3));
+    x.runs.push_back(std::move(r));
   }
+}
 
-  for (const auto& r : runs) out.rows.push_back(r->row);
-
-  // Phase portraits: every row's best run, and the paper's Fig. 4/5 side by side.
-  const FailureBounds bounds = o.paper.failure;
+// Phase portraits: every row's best run, and the paper's Fig. 4/5 side by side.
+void portraits(Reproduction& x) {
+  PaperReproduction& out = x.out;
+  const auto& runs = x.runs;
   for (const auto& r : runs) out.best_runs.push_back({slug(r->row), label(r->row), bestRun(*r)});
-  for (double mass : o.masses) {
+  for (double mass : x.o.masses) {
     PaperReproduction::SideBySide side;
     side.trunk_mass = mass;
     for (size_t i = 0; i < runs.size(); ++i) {
@@ -235,9 +241,25 @@ PaperReproduction reproducePaper(const ReproduceOptions& o) {
     }
     out.side_by_side.push_back(std::move(side));
   }
+}
+
+}  // namespace
+
+PaperReproduction reproducePaper(const ReproduceOptions& o) {
+  PaperReproduction out;
+  const double dt = o.paper.dt > 0 ? o.paper.dt : o.model.control_dt;
+  out.dt = dt;
+  const auto t_all = Clock::now();
+  Reproduction x{o, dt, out, {}};
+  paperRows(x);
+  workingRows(x);
+  lqrRows(x);
+  for (const auto& r : x.runs) out.rows.push_back(r->row);
+  portraits(x);
 
   // The physics of the failure, computed from the model: on the evaluation plant,
   // and a quick search on the twin for the summary sentence.
+  const FailureBounds bounds = o.paper.failure;
   const std::vector<double> levels = o.paper.ankle_levels;
   for (double mass : o.masses) {
     out.analyses.push_back(analysePaperSetting(atMass(o.model, mass), mass, dt, levels, bounds, o.eval_plant));

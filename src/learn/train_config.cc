@@ -17,10 +17,30 @@ namespace biped::learn {
 using io::FieldReader;
 using io::formatDouble;
 
+namespace {
+// The config file's words, indexed by the enums' values.
+const std::vector<std::string> kShapeNames = {"linear", "exponential", "constant"};
+const std::vector<std::string> kPlantNames = {"analytic", "simbody"};
+const std::vector<std::string> kPriorNames = {"none", "lqr"};
+const std::vector<std::string> kPriorGainNames = {"per_bin", "lag_margin", "mid_mass"};
+
+// The enum of `key`'s word among `names` (absent: `base`).
+template <class E>
+E readEnum(FieldReader& r, const std::string& key, const std::vector<std::string>& names, E base) {
+  const std::string word = r.choice(key, names, names[static_cast<size_t>(base)]);
+  return static_cast<E>(std::find(names.begin(), names.end(), word) - names.begin());
+}
+}  // namespace
+
+const char* shapeName(ScheduleShape s) { return kShapeNames[static_cast<size_t>(s)].c_str(); }
+const char* plantName(TrainPlant p) { return kPlantNames[static_cast<size_t>(p)].c_str(); }
+const char* priorName(Prior p) { return kPriorNames[static_cast<size_t>(p)].c_str(); }
+const char* priorGainName(PriorGain g) { return kPriorGainNames[static_cast<size_t>(g)].c_str(); }
+
 double Schedule::at(double progress) const {
-  if (shape == "constant") return start;
+  if (shape == ScheduleShape::kConstant) return start;
   const double p = std::clamp(progress / over, 0.0, 1.0);
-  if (shape == "linear") return start + (end - start) * p;
+  if (shape == ScheduleShape::kLinear) return start + (end - start) * p;
   // exponential: geometric interpolation (both ends > 0), else linear
   if (start > 0 && end > 0) return start * std::pow(end / start, p);
   return start + (end - start) * p;
@@ -31,7 +51,6 @@ void TrainConfig::validate(const std::string& source) const {
     throw InputError(source + ": " + key + ": " + what);
   };
   auto finite = [](double v) { return std::isfinite(v); };
-  if (plant != "analytic" && plant != "simbody") fail("plant", "'" + plant + "' (expected analytic or simbody)");
   plant_options.validate(source + ": plant_options");
   if (!(dt >= 0) || !finite(dt)) fail("dt", "must be >= 0 s");
   if (episodes < 1) fail("episodes", "must be >= 1");
@@ -61,9 +80,6 @@ void TrainConfig::validate(const std::string& source) const {
   if (!(planning.alpha.start > 0 && planning.alpha.start <= 1)) fail("learning.planning.alpha.start", "must be in (0, 1]");
   if (!(planning.alpha.end >= 0 && planning.alpha.end <= 1)) fail("learning.planning.alpha.end", "must be in [0, 1]");
   if (!(planning.alpha.over > 0 && planning.alpha.over <= 1)) fail("learning.planning.alpha.over", "must be in (0, 1]");
-  if (prior != "none" && prior != "lqr") fail("learning.prior", "'" + prior + "' (expected none or lqr)");
-  if (prior_gain != "per_bin" && prior_gain != "lag_margin" && prior_gain != "mid_mass")
-    fail("learning.prior_gain", "'" + prior_gain + "' (expected per_bin, lag_margin or mid_mass)");
   for (double v : {reward.failure, reward.step, reward.angle_cost, reward.rate_cost, reward.torque_cost,
                    reward.torque_rate_cost})
     if (!finite(v)) fail("reward", "every term must be finite");
@@ -103,7 +119,7 @@ TrainConfig TrainConfig::defaults() {
   // modes, coarse in the two stable ones), 11 torque levels, one table for every
   // trunk mass in [4, 8.5] kg.
   TrainConfig c;
-  c.plant = "analytic";
+  c.plant = TrainPlant::kAnalytic;
   c.plant_options.substep = 0.02;  // vern7: one substep per 20 ms step where that meets its tolerance
   c.episodes = 400;  // each after one planning sweep
   c.max_steps = 500;
@@ -126,18 +142,18 @@ TrainConfig TrainConfig::defaults() {
                     0.025, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1, 1.5, 2.5, 4, 6, 10};
   // The episodes' own updates are off: on top of the sweeps they enlarge the residual
   // cycle (docs/learn.md, the ablation); the sweeps learn the values.
-  c.alpha = {0.0, 0.0, "constant", 1.0};
-  c.epsilon = {0.01, 0.0, "linear", 0.8};
+  c.alpha = {0.0, 0.0, ScheduleShape::kConstant, 1.0};
+  c.epsilon = {0.01, 0.0, ScheduleShape::kLinear, 0.8};
   c.gamma = 0.99;
   c.planning.every = 1;
   c.planning.sweeps = 1;
-  c.planning.alpha = {0.5, 0.1, "linear", 1.0};
+  c.planning.alpha = {0.5, 0.1, ScheduleShape::kLinear, 1.0};
   c.planning.states = PlanningStates::kSampled;
   c.adapt_to_model = true;
-  c.prior = "lqr";
+  c.prior = Prior::kLqr;
   // Each mass bin's prior with at least the mid-mass design's linear lag margin at the
   // bin's mass (the heavy bin's rate cost x 11; docs/learn.md, the linear margins).
-  c.prior_gain = "lag_margin";
+  c.prior_gain = PriorGain::kLagMargin;
   c.reward = {-1.0, 0.0, 0.01, 1e-4, 1e-4};
   c.initial = State4(0.05, 0.05, 0.05, 0.05);
   c.random_mass = true;
@@ -179,16 +195,16 @@ TrainConfig TrainConfig::paper() {
   c.eigen_masses.clear();
   c.interpolate = false;
   c.previous_command_edges.clear();
-  c.prior = "none";
-  c.prior_gain = "per_bin";
+  c.prior = Prior::kNone;
+  c.prior_gain = PriorGain::kPerBin;
   c.randomize = RandomizeSpec{};
   c.estimator = EstimatorSpec{};
   c.check.initial = false;
   c.check.amplitude_weight = 0.0;
   c.ankle_levels = {-10.0, 10.0};
   c.knee_levels = {0.0};
-  c.alpha = {0.5, 0.5, "constant", 1.0};
-  c.epsilon = {0.1, 0.1, "constant", 1.0};
+  c.alpha = {0.5, 0.5, ScheduleShape::kConstant, 1.0};
+  c.epsilon = {0.1, 0.1, ScheduleShape::kConstant, 1.0};
   c.gamma = 0.85;
   c.lambda = 0.0;
   c.q_init = 0.0;
@@ -208,7 +224,7 @@ Schedule readSchedule(FieldReader r, const Schedule& base) {
   Schedule s = base;
   s.start = r.number("start", base.start, 0.0);
   s.end = r.number("end", base.end, 0.0);
-  s.shape = r.choice("shape", {"linear", "exponential", "constant"}, base.shape);
+  s.shape = readEnum(r, "shape", kShapeNames, base.shape);
   s.over = r.number("over", base.over, 1e-9, 1.0);
   r.finish();
   return s;
@@ -243,98 +259,101 @@ std::string list(const std::vector<double>& v) {
   return s + "]";
 }
 
-}  // namespace
+// plant_options: the integrator and its steps.
+PlantOptions readPlantOptions(FieldReader p, const PlantOptions& base) {
+  PlantOptions o = base;
+  o.substep = p.positive("substep", base.substep);
+  o.integrator = p.choice("integrator", PlantOptions::integrators(), base.integrator);
+  o.accuracy = p.positive("accuracy", base.accuracy);
+  o.fixed_step = p.number("fixed_step", base.fixed_step, 0.0);
+  p.finish();
+  return o;
+}
 
-static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& source,
-                            const TrainConfig& base = TrainConfig::defaults()) {
-  FieldReader r(root, source);
-  TrainConfig c = base;
-  c.plant = r.choice("plant", {"analytic", "simbody"}, base.plant);
-  {
-    FieldReader p = r.child("plant_options", true);
-    c.plant_options.substep = p.positive("substep", base.plant_options.substep);
-    c.plant_options.integrator =
-        p.choice("integrator", PlantOptions::integrators(), base.plant_options.integrator);
-    c.plant_options.accuracy = p.positive("accuracy", base.plant_options.accuracy);
-    c.plant_options.fixed_step = p.number("fixed_step", base.plant_options.fixed_step, 0.0);
-    p.finish();
+// state.mass: none, {edges} or {bins, min, max}.
+void readMassAxis(FieldReader& s, const std::string& source, const TrainConfig& base, TrainConfig& c) {
+  // `mass: none`: no trunk-mass axis (the default has one).
+  const bool no_mass = s.has("mass") && s.raw("mass").IsScalar() && s.raw("mass").Scalar() == "none";
+  if (no_mass) c.mass_axis = MassAxisSpec{};
+  FieldReader m = no_mass ? FieldReader(YAML::Node(), source, s.path("mass")) : s.child("mass", true);
+  if (m.has("edges")) {
+    c.mass_axis = MassAxisSpec{};
+    c.mass_axis.edges = m.numbers("edges");
+  } else if (m.has("bins") || m.has("min") || m.has("max")) {
+    c.mass_axis = MassAxisSpec{};
+    c.mass_axis.bins = static_cast<int>(m.integer("bins", base.mass_axis.bins, 0, 4096));
+    c.mass_axis.min = m.number("min", base.mass_axis.min);
+    c.mass_axis.max = m.number("max", base.mass_axis.max);
   }
-  c.dt = r.number("dt", base.dt, 0.0, 10.0);
-  c.episodes = r.integer("episodes", base.episodes, 1, 1000000000L);
-  c.max_steps = r.integer("max_steps", base.max_steps, 1, 100000000L);
+  try {
+    c.mass_axis.resolve();
+  } catch (const std::invalid_argument& e) {
+    m.fail(m.has("edges") ? "edges" : "bins", e.what());
+  }
+  m.finish();
+}
 
-  {
-    FieldReader s = r.child("state", true);
-    const std::string coords =
-        s.choice("coordinates", {"angles", "modal", "eigen"}, coordinatesName(base.coordinates));
-    c.coordinates = parseCoordinates(coords);
-    // Changing the coordinates without giving the axes would silently reuse axes
-    // cut for other quantities: refuse it.
-    const bool changed = c.coordinates != base.coordinates;
-    const auto& names = axisNames(c.coordinates);
-    for (int i = 0; i < 4; ++i) {
-      if (changed && !s.has(names[i]))
-        s.fail(names[i], "missing: coordinates changed to '" + coords +
-                             "', so every axis must be given");
-      c.axes[i] = readAxis(s.child(names[i], true), base.axes[i]);
-    }
-    // `mass: none`: no trunk-mass axis (the default has one).
-    const bool no_mass = s.has("mass") && s.raw("mass").IsScalar() && s.raw("mass").Scalar() == "none";
-    if (no_mass) c.mass_axis = MassAxisSpec{};
-    FieldReader m = no_mass ? FieldReader(YAML::Node(), source, s.path("mass")) : s.child("mass", true);
-    if (m.has("edges")) {
-      c.mass_axis = MassAxisSpec{};
-      c.mass_axis.edges = m.numbers("edges");
-    } else if (m.has("bins") || m.has("min") || m.has("max")) {
-      c.mass_axis = MassAxisSpec{};
-      c.mass_axis.bins = static_cast<int>(m.integer("bins", base.mass_axis.bins, 0, 4096));
-      c.mass_axis.min = m.number("min", base.mass_axis.min);
-      c.mass_axis.max = m.number("max", base.mass_axis.max);
-    }
-    try {
-      c.mass_axis.resolve();
-    } catch (const std::invalid_argument& e) {
-      m.fail(m.has("edges") ? "edges" : "bins", e.what());
-    }
-    m.finish();
-    c.interpolate = s.choice("interpolation", {"none", "multilinear"},
-                             base.interpolate ? "multilinear" : "none") == "multilinear";
-    if (s.has("previous_command")) {
-      YAML::Node pc = s.raw("previous_command");
-      if (pc.IsScalar() && pc.Scalar() == "none") {
-        c.previous_command_edges.clear();
-      } else if (pc.IsScalar() && pc.Scalar() == "levels") {
-        c.previous_command_edges = {std::nan("")};  // resolved below, once the levels are read
-      } else {
-        FieldReader pr = s.child("previous_command");
-        c.previous_command_edges = pr.numbers("edges");
-        if (c.previous_command_edges.empty()) pr.fail("edges", "give at least one edge (or use 'none')");
-        for (size_t i = 1; i < c.previous_command_edges.size(); ++i)
-          if (!(c.previous_command_edges[i] > c.previous_command_edges[i - 1]))
-            pr.fail("edges", "edges must be strictly ascending");
-        pr.finish();
-      }
-    } else {
-      c.previous_command_edges = base.previous_command_edges;
-    }
-    c.eigen_masses = s.numbers("eigen_masses", base.eigen_masses);
-    for (double m : c.eigen_masses)
-      if (!(m > 0)) s.fail("eigen_masses", "every mass must be > 0 kg");
-    const size_t mass_bins = c.mass_axis.resolve().size() + 1;
-    if (c.eigen_masses.size() > 1 && c.eigen_masses.size() != mass_bins)
-      s.fail("eigen_masses", "give one mass or one per mass bin (" + std::to_string(mass_bins) + ")");
-    s.finish();
+// state.previous_command: none, levels (a NaN edge, resolved once the levels are read)
+// or {edges}.
+void readPreviousCommand(FieldReader& s, const TrainConfig& base, TrainConfig& c) {
+  if (!s.has("previous_command")) {
+    c.previous_command_edges = base.previous_command_edges;
+    return;
   }
-  {
-    FieldReader a = r.child("actions", true);
-    c.ankle_levels = a.numbers("ankle", base.ankle_levels);
-    c.knee_levels = a.numbers("knee", base.knee_levels);
-    if (c.ankle_levels.empty()) a.fail("ankle", "needs at least one torque level");
-    if (c.knee_levels.empty()) a.fail("knee", "needs at least one torque level (0: passive)");
-    if (c.ankle_levels.size() * c.knee_levels.size() > 1024)
-      a.fail("ankle", "more than 1024 actions");
-    a.finish();
+  YAML::Node pc = s.raw("previous_command");
+  if (pc.IsScalar() && pc.Scalar() == "none") {
+    c.previous_command_edges.clear();
+  } else if (pc.IsScalar() && pc.Scalar() == "levels") {
+    c.previous_command_edges = {std::nan("")};  // resolved below, once the levels are read
+  } else {
+    FieldReader pr = s.child("previous_command");
+    c.previous_command_edges = pr.numbers("edges");
+    if (c.previous_command_edges.empty()) pr.fail("edges", "give at least one edge (or use 'none')");
+    for (size_t i = 1; i < c.previous_command_edges.size(); ++i)
+      if (!(c.previous_command_edges[i] > c.previous_command_edges[i - 1]))
+        pr.fail("edges", "edges must be strictly ascending");
+    pr.finish();
   }
+}
+
+// state: coordinates, the four axes, the mass axis, interpolation, previous command,
+// eigen masses.
+void readState(FieldReader s, const std::string& source, const TrainConfig& base, TrainConfig& c) {
+  const std::string coords =
+      s.choice("coordinates", {"angles", "modal", "eigen"}, coordinatesName(base.coordinates));
+  c.coordinates = parseCoordinates(coords);
+  // Changing the coordinates without giving the axes would silently reuse axes
+  // cut for other quantities: refuse it.
+  const bool changed = c.coordinates != base.coordinates;
+  const auto& names = axisNames(c.coordinates);
+  for (int i = 0; i < 4; ++i) {
+    if (changed && !s.has(names[i]))
+      s.fail(names[i], "missing: coordinates changed to '" + coords +
+                           "', so every axis must be given");
+    c.axes[i] = readAxis(s.child(names[i], true), base.axes[i]);
+  }
+  readMassAxis(s, source, base, c);
+  c.interpolate = s.choice("interpolation", {"none", "multilinear"},
+                           base.interpolate ? "multilinear" : "none") == "multilinear";
+  readPreviousCommand(s, base, c);
+  c.eigen_masses = s.numbers("eigen_masses", base.eigen_masses);
+  for (double m : c.eigen_masses)
+    if (!(m > 0)) s.fail("eigen_masses", "every mass must be > 0 kg");
+  const size_t mass_bins = c.mass_axis.resolve().size() + 1;
+  if (c.eigen_masses.size() > 1 && c.eigen_masses.size() != mass_bins)
+    s.fail("eigen_masses", "give one mass or one per mass bin (" + std::to_string(mass_bins) + ")");
+  s.finish();
+}
+
+// actions: the ankle and knee torque levels; then previous_command: levels resolved.
+void readActions(FieldReader a, const TrainConfig& base, TrainConfig& c) {
+  c.ankle_levels = a.numbers("ankle", base.ankle_levels);
+  c.knee_levels = a.numbers("knee", base.knee_levels);
+  if (c.ankle_levels.empty()) a.fail("ankle", "needs at least one torque level");
+  if (c.knee_levels.empty()) a.fail("knee", "needs at least one torque level (0: passive)");
+  if (c.ankle_levels.size() * c.knee_levels.size() > 1024)
+    a.fail("ankle", "more than 1024 actions");
+  a.finish();
   if (c.previous_command_edges.size() == 1 && std::isnan(c.previous_command_edges[0])) {
     // previous_command: levels: one bin per ankle level, cut midway between them.
     std::vector<double> lv = c.ankle_levels;
@@ -343,94 +362,118 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
     c.previous_command_edges.clear();
     for (size_t i = 1; i < lv.size(); ++i) c.previous_command_edges.push_back(0.5 * (lv[i - 1] + lv[i]));
   }
-  {
-    FieldReader l = r.child("learning", true);
-    c.alpha = readSchedule(l.child("alpha", true), base.alpha);
-    if (!(c.alpha.start >= 0 && c.alpha.start <= 1)) l.fail("alpha", "alpha.start must be in [0, 1]");
-    if (c.alpha.end > 1) l.fail("alpha", "alpha.end must be <= 1");
-    c.epsilon = readSchedule(l.child("epsilon", true), base.epsilon);
-    if (c.epsilon.start > 1 || c.epsilon.end > 1) l.fail("epsilon", "epsilon must be in [0, 1]");
-    c.gamma = l.number("gamma", base.gamma, 0.0, 1.0);
-    c.lambda = l.number("lambda", base.lambda, 0.0, 1.0);
-    c.q_init = l.number("q_init", base.q_init);
-    c.prior = l.choice("prior", {"none", "lqr"}, base.prior);
-    c.prior_gain = l.choice("prior_gain", {"per_bin", "lag_margin", "mid_mass"}, base.prior_gain);
-    {
-      FieldReader pl = l.child("planning", true);
-      c.planning.every = pl.integer("every", base.planning.every, 0, 1000000000L);
-      c.planning.sweeps = pl.integer("sweeps", base.planning.sweeps, 1, 1000000L);
-      c.planning.alpha = readSchedule(pl.child("alpha", true), base.planning.alpha);
-      if (!(c.planning.alpha.start > 0 && c.planning.alpha.start <= 1) || c.planning.alpha.end > 1)
-        pl.fail("alpha", "alpha.start must be in (0, 1] and alpha.end <= 1");
-      c.planning.actuation = pl.boolean("actuation", base.planning.actuation);
-      c.planning.states = pl.choice("states", {"nodes", "sampled"},
-                                    base.planning.states == PlanningStates::kNodes ? "nodes" : "sampled") == "nodes"
-                              ? PlanningStates::kNodes
-                              : PlanningStates::kSampled;
-      pl.finish();
-    }
-    l.finish();
-  }
-  {
-    FieldReader w = r.child("reward", true);
-    c.reward.failure = w.number("failure", base.reward.failure);
-    c.reward.step = w.number("step", base.reward.step);
-    c.reward.angle_cost = w.number("angle_cost", base.reward.angle_cost, 0.0);
-    c.reward.rate_cost = w.number("rate_cost", base.reward.rate_cost, 0.0);
-    c.reward.torque_cost = w.number("torque_cost", base.reward.torque_cost, 0.0);
-    c.reward.torque_rate_cost = w.number("torque_rate_cost", base.reward.torque_rate_cost, 0.0);
-    c.reward.rate_cost_lag_margin =
-        w.choice("rate_cost_per_bin", {"none", "lag_margin"}, base.reward.rate_cost_lag_margin ? "lag_margin" : "none") ==
-        "lag_margin";
-    w.finish();
-  }
-  {
-    FieldReader f = r.child("failure", true);
-    c.failure.theta1 = f.positive("theta1", base.failure.theta1);
-    c.failure.theta2 = f.positive("theta2", base.failure.theta2);
-    f.finish();
-  }
-  {
-    FieldReader i = r.child("initial", true);
-    const char* names[4] = {"theta1", "theta2", "omega1", "omega2"};
-    for (int k = 0; k < 4; ++k) c.initial[k] = i.number(names[k], base.initial[k], 0.0);
-    i.finish();
-  }
-  {
-    FieldReader m = r.child("trunk_mass", true);
-    c.random_mass = m.boolean("random", base.random_mass);
-    c.mass_min = m.positive("min", base.mass_min);
-    c.mass_max = m.positive("max", base.mass_max);
-    if (c.mass_max < c.mass_min) m.fail("max", "must be >= trunk_mass.min");
-    m.finish();
-  }
-  {
-    FieldReader k = r.child("check", true);
-    c.check.every = k.integer("every", base.check.every, 0);
-    c.check.episodes = k.integer("episodes", base.check.episodes, 1);
-    c.check.masses = k.numbers("masses", base.check.masses);
-    for (double m : c.check.masses)
-      if (!(m > 0)) k.fail("masses", "every mass must be > 0 kg");
-    c.check.keep_best = k.boolean("keep_best", base.check.keep_best);
-    c.check.randomized = k.integer("randomized", base.check.randomized, 0);
-    c.check.amplitude_weight = k.number("amplitude_weight", base.check.amplitude_weight, 0.0);
-    c.check.initial = k.boolean("initial", base.check.initial);
-    if (c.check.keep_best && c.check.every == 0) k.fail("keep_best", "needs check.every > 0");
-    k.finish();
-  }
+}
+
+// learning.planning.
+PlanningSpec readPlanning(FieldReader pl, const PlanningSpec& base) {
+  PlanningSpec p = base;
+  p.every = pl.integer("every", base.every, 0, 1000000000L);
+  p.sweeps = pl.integer("sweeps", base.sweeps, 1, 1000000L);
+  p.alpha = readSchedule(pl.child("alpha", true), base.alpha);
+  if (!(p.alpha.start > 0 && p.alpha.start <= 1) || p.alpha.end > 1)
+    pl.fail("alpha", "alpha.start must be in (0, 1] and alpha.end <= 1");
+  p.actuation = pl.boolean("actuation", base.actuation);
+  p.states = pl.choice("states", {"nodes", "sampled"},
+                       base.states == PlanningStates::kNodes ? "nodes" : "sampled") == "nodes"
+                 ? PlanningStates::kNodes
+                 : PlanningStates::kSampled;
+  pl.finish();
+  return p;
+}
+
+// learning: schedules, discount, trace, initial values and prior, planning.
+void readLearning(FieldReader l, const TrainConfig& base, TrainConfig& c) {
+  c.alpha = readSchedule(l.child("alpha", true), base.alpha);
+  if (!(c.alpha.start >= 0 && c.alpha.start <= 1)) l.fail("alpha", "alpha.start must be in [0, 1]");
+  if (c.alpha.end > 1) l.fail("alpha", "alpha.end must be <= 1");
+  c.epsilon = readSchedule(l.child("epsilon", true), base.epsilon);
+  if (c.epsilon.start > 1 || c.epsilon.end > 1) l.fail("epsilon", "epsilon must be in [0, 1]");
+  c.gamma = l.number("gamma", base.gamma, 0.0, 1.0);
+  c.lambda = l.number("lambda", base.lambda, 0.0, 1.0);
+  c.q_init = l.number("q_init", base.q_init);
+  c.prior = readEnum(l, "prior", kPriorNames, base.prior);
+  c.prior_gain = readEnum(l, "prior_gain", kPriorGainNames, base.prior_gain);
+  c.planning = readPlanning(l.child("planning", true), base.planning);
+  l.finish();
+}
+
+// reward, failure, initial and trunk_mass: what an episode is.
+void readEpisode(FieldReader& r, const TrainConfig& base, TrainConfig& c) {
+  FieldReader w = r.child("reward", true);
+  c.reward.failure = w.number("failure", base.reward.failure);
+  c.reward.step = w.number("step", base.reward.step);
+  c.reward.angle_cost = w.number("angle_cost", base.reward.angle_cost, 0.0);
+  c.reward.rate_cost = w.number("rate_cost", base.reward.rate_cost, 0.0);
+  c.reward.torque_cost = w.number("torque_cost", base.reward.torque_cost, 0.0);
+  c.reward.torque_rate_cost = w.number("torque_rate_cost", base.reward.torque_rate_cost, 0.0);
+  c.reward.rate_cost_lag_margin =
+      w.choice("rate_cost_per_bin", {"none", "lag_margin"}, base.reward.rate_cost_lag_margin ? "lag_margin" : "none") ==
+      "lag_margin";
+  w.finish();
+
+  FieldReader f = r.child("failure", true);
+  c.failure.theta1 = f.positive("theta1", base.failure.theta1);
+  c.failure.theta2 = f.positive("theta2", base.failure.theta2);
+  f.finish();
+
+  FieldReader i = r.child("initial", true);
+  const char* names[4] = {"theta1", "theta2", "omega1", "omega2"};
+  for (int k = 0; k < 4; ++k) c.initial[k] = i.number(names[k], base.initial[k], 0.0);
+  i.finish();
+
+  FieldReader m = r.child("trunk_mass", true);
+  c.random_mass = m.boolean("random", base.random_mass);
+  c.mass_min = m.positive("min", base.mass_min);
+  c.mass_max = m.positive("max", base.mass_max);
+  if (c.mass_max < c.mass_min) m.fail("max", "must be >= trunk_mass.min");
+  m.finish();
+}
+
+// check: the greedy checks and keep-best.
+void readCheck(FieldReader k, const TrainConfig& base, TrainConfig& c) {
+  c.check.every = k.integer("every", base.check.every, 0);
+  c.check.episodes = k.integer("episodes", base.check.episodes, 1);
+  c.check.masses = k.numbers("masses", base.check.masses);
+  for (double m : c.check.masses)
+    if (!(m > 0)) k.fail("masses", "every mass must be > 0 kg");
+  c.check.keep_best = k.boolean("keep_best", base.check.keep_best);
+  c.check.randomized = k.integer("randomized", base.check.randomized, 0);
+  c.check.amplitude_weight = k.number("amplitude_weight", base.check.amplitude_weight, 0.0);
+  c.check.initial = k.boolean("initial", base.check.initial);
+  if (c.check.keep_best && c.check.every == 0) k.fail("keep_best", "needs check.every > 0");
+  k.finish();
+}
+
+EstimatorSpec readEstimator(FieldReader e, const EstimatorSpec& base) {
+  EstimatorSpec x = base;
+  x.kind = e.choice("kind", {"none", "kalman"}, base.kind);
+  x.sigma_theta = e.number("sigma_theta", base.sigma_theta, 0.0);
+  x.sigma_omega = e.number("sigma_omega", base.sigma_omega, 0.0);
+  x.sigma_torque = e.number("sigma_torque", base.sigma_torque, 0.0);
+  x.sigma_push = e.number("sigma_push", base.sigma_push, 0.0);
+  x.gate = e.number("gate", base.gate, 0.0);
+  if (x.active() && !(x.sigma_theta > 0 || x.sigma_omega > 0))
+    e.fail("sigma_theta", "the filter needs a sensor noise > 0 on angles or rates");
+  e.finish();
+  return x;
+}
+
+TrainConfig readTrainConfig(const YAML::Node& root, const std::string& source,
+                            const TrainConfig& base = TrainConfig::defaults()) {
+  FieldReader r(root, source);
+  TrainConfig c = base;
+  c.plant = readEnum(r, "plant", kPlantNames, base.plant);
+  c.plant_options = readPlantOptions(r.child("plant_options", true), base.plant_options);
+  c.dt = r.number("dt", base.dt, 0.0, 10.0);
+  c.episodes = r.integer("episodes", base.episodes, 1, 1000000000L);
+  c.max_steps = r.integer("max_steps", base.max_steps, 1, 100000000L);
+  readState(r.child("state", true), source, base, c);
+  readActions(r.child("actions", true), base, c);
+  readLearning(r.child("learning", true), base, c);
+  readEpisode(r, base, c);
+  readCheck(r.child("check", true), base, c);
   c.randomize = readRandomize(r.child("randomize", true), base.randomize);
-  {
-    FieldReader e = r.child("estimator", true);
-    c.estimator.kind = e.choice("kind", {"none", "kalman"}, base.estimator.kind);
-    c.estimator.sigma_theta = e.number("sigma_theta", base.estimator.sigma_theta, 0.0);
-    c.estimator.sigma_omega = e.number("sigma_omega", base.estimator.sigma_omega, 0.0);
-    c.estimator.sigma_torque = e.number("sigma_torque", base.estimator.sigma_torque, 0.0);
-    c.estimator.sigma_push = e.number("sigma_push", base.estimator.sigma_push, 0.0);
-    c.estimator.gate = e.number("gate", base.estimator.gate, 0.0);
-    if (c.estimator.active() && !(c.estimator.sigma_theta > 0 || c.estimator.sigma_omega > 0))
-      e.fail("sigma_theta", "the filter needs a sensor noise > 0 on angles or rates");
-    e.finish();
-  }
+  c.estimator = readEstimator(r.child("estimator", true), base.estimator);
   c.adapt_to_model = r.boolean("adapt_to_model", base.adapt_to_model);
   c.progress_every = r.integer("progress_every", base.progress_every, 1);
   c.checkpoint_every = r.integer("checkpoint_every", base.checkpoint_every, 0);
@@ -438,6 +481,8 @@ static TrainConfig readTrainConfig(const YAML::Node& root, const std::string& so
   r.finish();
   return c;
 }
+
+}  // namespace
 
 TrainConfig adaptToModel(const TrainConfig& config, const BipedModel& model) {
   if (!config.adapt_to_model) return config;
@@ -475,21 +520,11 @@ TrainConfig loadTrainConfig(const std::string& path, const std::vector<std::stri
   return readTrainConfig(io::loadYaml(path, overrides), path);
 }
 
-std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_comment) {
-  std::ostringstream o;
-  if (!header_comment.empty()) {
-    std::istringstream in(header_comment);
-    std::string line;
-    while (std::getline(in, line)) o << "# " << line << "\n";
-  }
+namespace {
+
+// state: (the coordinates and every axis, as the reader reads them).
+void writeState(std::ostream& o, const TrainConfig& c) {
   auto f = [](double v) { return formatDouble(v); };
-  o << "plant: " << c.plant << "              # training plant: analytic (twin) | simbody\n";
-  o << "plant_options: {substep: " << f(c.plant_options.substep)
-    << ", integrator: " << c.plant_options.integrator << ", accuracy: " << f(c.plant_options.accuracy)
-    << ", fixed_step: " << f(c.plant_options.fixed_step) << "}\n";
-  o << "dt: " << f(c.dt) << "                  # s, control period (0: the model's control_dt)\n";
-  o << "episodes: " << c.episodes << "\n";
-  o << "max_steps: " << c.max_steps << "           # control steps per episode\n";
   o << "state:\n";
   o << "  coordinates: " << coordinatesName(c.coordinates) << "    # angles | modal | eigen\n";
   const auto& names = axisNames(c.coordinates);
@@ -514,11 +549,16 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
     o << "  previous_command: none\n";
   else
     o << "  previous_command: {edges: " << list(c.previous_command_edges) << "}   # N m\n";
+}
+
+// actions: and learning:.
+void writeLearning(std::ostream& o, const TrainConfig& c) {
+  auto f = [](double v) { return formatDouble(v); };
   o << "actions:                 # N m; the action set is ankle x knee\n";
   o << "  ankle: " << list(c.ankle_levels) << "\n";
   o << "  knee: " << list(c.knee_levels) << "\n";
   auto sched = [&](const char* name, const Schedule& s) {
-    o << "  " << name << ": {start: " << f(s.start) << ", end: " << f(s.end) << ", shape: " << s.shape
+    o << "  " << name << ": {start: " << f(s.start) << ", end: " << f(s.end) << ", shape: " << shapeName(s.shape)
       << ", over: " << f(s.over) << "}\n";
   };
   o << "learning:\n";
@@ -527,14 +567,19 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
   o << "  gamma: " << f(c.gamma) << "\n";
   o << "  lambda: " << f(c.lambda) << "            # Watkins Q(lambda); 0: one-step Q-learning\n";
   o << "  q_init: " << f(c.q_init) << "\n";
-  o << "  prior: " << c.prior << "             # none | lqr\n";
-  o << "  prior_gain: " << c.prior_gain << "   # per_bin | lag_margin | mid_mass\n";
+  o << "  prior: " << priorName(c.prior) << "             # none | lqr\n";
+  o << "  prior_gain: " << priorGainName(c.prior_gain) << "   # per_bin | lag_margin | mid_mass\n";
   o << "  planning: {every: " << c.planning.every << ", sweeps: " << c.planning.sweeps
     << ", alpha: {start: " << f(c.planning.alpha.start) << ", end: " << f(c.planning.alpha.end)
-    << ", shape: " << c.planning.alpha.shape << ", over: " << f(c.planning.alpha.over) << "}"
+    << ", shape: " << shapeName(c.planning.alpha.shape) << ", over: " << f(c.planning.alpha.over) << "}"
     << ", states: " << (c.planning.states == PlanningStates::kNodes ? "nodes" : "sampled")
     << ", actuation: " << (c.planning.actuation ? "true" : "false")
     << "}   # sweeps on the model: episodes between (0: none), sweeps each, step size, states, delay and lag\n";
+}
+
+// reward, failure, initial, trunk_mass and check.
+void writeEpisode(std::ostream& o, const TrainConfig& c) {
+  auto f = [](double v) { return formatDouble(v); };
   o << "reward: {failure: " << f(c.reward.failure) << ", step: " << f(c.reward.step)
     << ", angle_cost: " << f(c.reward.angle_cost) << ", rate_cost: " << f(c.reward.rate_cost)
     << ", torque_cost: " << f(c.reward.torque_cost) << ", torque_rate_cost: " << f(c.reward.torque_rate_cost)
@@ -551,6 +596,28 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
     << ", randomized: " << c.check.randomized << ", amplitude_weight: " << io::formatDouble(c.check.amplitude_weight)
     << ", initial: " << (c.check.initial ? "true" : "false")
     << "}   # score: success - amplitude_weight x residual amplitude (rad)\n";
+}
+
+}  // namespace
+
+std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_comment) {
+  std::ostringstream o;
+  if (!header_comment.empty()) {
+    std::istringstream in(header_comment);
+    std::string line;
+    while (std::getline(in, line)) o << "# " << line << "\n";
+  }
+  auto f = [](double v) { return formatDouble(v); };
+  o << "plant: " << plantName(c.plant) << "              # training plant: analytic (twin) | simbody\n";
+  o << "plant_options: {substep: " << f(c.plant_options.substep)
+    << ", integrator: " << c.plant_options.integrator << ", accuracy: " << f(c.plant_options.accuracy)
+    << ", fixed_step: " << f(c.plant_options.fixed_step) << "}\n";
+  o << "dt: " << f(c.dt) << "                  # s, control period (0: the model's control_dt)\n";
+  o << "episodes: " << c.episodes << "\n";
+  o << "max_steps: " << c.max_steps << "           # control steps per episode\n";
+  writeState(o, c);
+  writeLearning(o, c);
+  writeEpisode(o, c);
   o << "randomize:\n" << randomizeToYaml(c.randomize, "  ");
   o << "estimator: {kind: " << c.estimator.kind << ", sigma_theta: " << f(c.estimator.sigma_theta)
     << ", sigma_omega: " << f(c.estimator.sigma_omega) << ", sigma_torque: " << f(c.estimator.sigma_torque)

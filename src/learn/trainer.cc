@@ -74,7 +74,7 @@ Trainer::Trainer(const TrainConfig& config, const BipedModel& model)
     : config_(adaptToModel(config, model)), model_(model), model_hash_(modelHashHex(model)) {
   config_.validate();
   dt_ = config_.dt > 0 ? config_.dt : model_.control_dt;
-  env_ = std::make_unique<TrainingEnv>(model_, config_.plant, config_.plant_options, dt_);
+  env_ = std::make_unique<TrainingEnv>(model_, plantName(config_.plant), config_.plant_options, dt_);
   if (config_.estimator.active()) {
     estimator_ = std::make_unique<StateEstimator>(model_, dt_, config_.estimator);
     if (config_.random_mass) estimator_->prepare(config_.mass_min, config_.mass_max);
@@ -84,13 +84,13 @@ Trainer::Trainer(const TrainConfig& config, const BipedModel& model)
                   static_cast<float>(config_.q_init));
   if (config_.failure.violated(State4::Zero()))
     throw InputError("training config: the failure bounds exclude the upright state");
-  if (config_.prior == "lqr") applyPrior(table_);
+  if (config_.prior == Prior::kLqr) applyPrior(table_);
   rate_factors_ = rewardRateFactors(config_, model_);
 }
 
 QTable Trainer::initialTable() const {
   QTable t(table_.grid(), table_.actions(), static_cast<float>(config_.q_init));
-  if (config_.prior == "lqr") applyPrior(t);
+  if (config_.prior == Prior::kLqr) applyPrior(t);
   return t;
 }
 
@@ -161,10 +161,10 @@ std::vector<BinDesign> designBins(const TrainConfig& config, const BipedModel& m
   for (size_t b = 0; b < centres.size(); ++b) {
     PriorBinDesign p;
     p.mass = centres[b];
-    p.design_mass = config.prior_gain == "mid_mass" ? mid : centres[b];
+    p.design_mass = config.prior_gain == PriorGain::kMidMass ? mid : centres[b];
     const LinearAt at = linearAt(model, p.design_mass, dt);
     auto gainFor = [&](double g) { return greedyGain(at.d, discountedS(at.d, stateCost(g), R, config.gamma), R); };
-    if (config.prior_gain == "lag_margin" && centres.size() > 1 && w.rate_cost > 0) {
+    if (config.prior_gain == PriorGain::kLagMargin && centres.size() > 1 && w.rate_cost > 0) {
       // At the bin's mass, the lag margin of the mid-mass design; more rate cost (more
       // damping) gives the bin's design more (a larger torque cost gives less: measured).
       const double need = lagMargin(at.lin, K_mid, dt);
@@ -205,7 +205,7 @@ std::vector<double> rewardRateFactors(const TrainConfig& config, const BipedMode
   std::vector<double> f(std::max<size_t>(1, config.mass_axis.centers().size()), 1.0);
   if (!config.reward.rate_cost_lag_margin) return f;
   TrainConfig margin = config;
-  margin.prior_gain = "lag_margin";
+  margin.prior_gain = PriorGain::kLagMargin;
   const std::vector<BinDesign> designs = designBins(margin, model);
   for (size_t b = 0; b < designs.size() && b < f.size(); ++b) f[b] = designs[b].bin.rate_factor;
   return f;
@@ -416,7 +416,7 @@ EvalSpec Trainer::checkSpec(double mass) const {
   spec.dt = dt_;
   spec.initial = config_.initial;
   spec.bounds = config_.failure;
-  spec.plant = config_.plant;
+  spec.plant = plantName(config_.plant);
   spec.plant_options = config_.plant_options;
   spec.trunk_mass = mass;
   spec.threads = 1;

@@ -352,7 +352,7 @@ struct SimbodyPlant::Impl {
                        io::formatDouble(options.accuracy));
     tolerance = options.accuracy;
     if (own && options.fixed_step != 0)
-      throw InputError("simbody plant: --fixed-step applies to Simbody's own integrators "
+      throw InputError("simbody plant: fixed_step applies to Simbody's own integrators "
                        "(rkm, rkf, rk3, rk2), not to " + options.integrator);
     if (own) {
       const long before = systemPool().built();

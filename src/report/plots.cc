@@ -237,32 +237,38 @@ size_t sampleAt(const std::vector<double>& time, double t) {
   return it == time.end() ? time.size() - 1 : static_cast<size_t>(it - time.begin());
 }
 
-}  // namespace
+// The figure's layout: 720 x 310 px, the replay on the left, `snaps` snapshots in
+// cells on the right, one pixel scale for both.
+struct FigureLayout {
+  static constexpr int w = 720, h = 310, ground = 250, snaps = 6;
+  static constexpr double cell = (w - 220.0) / snaps;
+  size_t used = 0;             // the usable rows: finite, up to the first non-finite one
+  std::vector<size_t> shots;   // the snapshots' rows
+  double px = 0, height = 0;   // px per m; an upright biped's height in px
+};
 
-std::string bipedFigureSvg(const TrajectoryData& d, const BipedGeometry& g, const std::string& what) {
+FigureLayout figureLayout(const TrajectoryData& d, const BipedGeometry& g) {
+  FigureLayout f;
   const size_t n = std::min({d.t.size(), d.theta1.size(), d.theta2.size()});
   // The usable rows: finite, up to the first non-finite one (a failed run's end).
-  size_t used = 0;
+  size_t& used = f.used;
   while (used < n && std::isfinite(d.t[used]) && std::isfinite(d.theta1[used]) && std::isfinite(d.theta2[used]))
     ++used;
-  const int w = 720, h = 310, ground = 250;
   const double tall = 175;  // px for an upright biped
-  const int snaps = 6;
-  const double cell = (w - 220.0) / snaps;
-  auto massAt = [&](size_t i) { return i < d.trunk_mass.size() ? d.trunk_mass[i] : NAN; };
-  std::vector<size_t> shots;
+  const int snaps = FigureLayout::snaps;
+  const double cell = FigureLayout::cell;
   if (used > 0) {
     const double t0 = d.t[0], t1 = d.t[used - 1];
     for (int k = 0; k < snaps; ++k) {
       const size_t i = sampleAt(d.t, t0 + (t1 - t0) * k / (snaps - 1));
-      shots.push_back(std::min(i, used - 1));
+      f.shots.push_back(std::min(i, used - 1));
     }
-    shots.back() = used - 1;
+    f.shots.back() = used - 1;
   }
   // One scale for every figure, so the snapshots compare: upright fills `tall` unless the
   // lean would leave a snapshot's cell.
   double reach = 0;
-  for (size_t i : shots) {
+  for (size_t i : f.shots) {
     const BipedPose p = bipedPose(d.theta1[i], d.theta2[i], g);
     reach = std::max({reach, std::fabs(p.knee_x), std::fabs(p.mass_x)});
   }
@@ -274,27 +280,23 @@ std::string bipedFigureSvg(const TrajectoryData& d, const BipedGeometry& g, cons
     reach_all = std::max({reach_all, std::fabs(p.knee_x), std::fabs(p.mass_x)});
   }
   if (reach_all * px > 92) px = 92 / reach_all;
-  const double height = (g.shank + g.trunk) * px;
+  f.px = px;
+  f.height = (g.shank + g.trunk) * px;
+  return f;
+}
 
+double trunkMassAt(const TrajectoryData& d, size_t i) { return i < d.trunk_mass.size() ? d.trunk_mass[i] : NAN; }
+
+// Left: the run replayed in real time (SMIL, no script), repeating; a bar shows the time.
+std::string replaySvg(const TrajectoryData& d, const BipedGeometry& g, const FigureLayout& f) {
   std::ostringstream o;
-  o << svgRootOpen() << " width=\"" << w << "\" height=\"" << h << "\" viewBox=\"0 0 " << w << " " << h
-    << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
-  o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  o << "<text x=\"" << w / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">"
-    << escapeXml(withWhat("The biped through the run", what)) << "</text>\n";
-  o << "<text x=\"" << w / 2 << "\" y=\"40\" text-anchor=\"middle\" font-size=\"11\" fill=\"#555\">"
-    << escapeXml("shank blue, trunk red, dot size: trunk mass; angles true to scale (link lengths " +
-                 general(g.shank, 3) + " m and " + general(g.trunk, 3) + " m)")
-    << "</text>\n";
-  if (used == 0) {
-    o << "<text x=\"" << w / 2 << "\" y=\"" << h / 2 << "\" text-anchor=\"middle\">no samples</text>\n</svg>\n";
-    return o.str();
-  }
-
-  // Left: the run replayed in real time (SMIL, no script), repeating; a bar shows the time.
+  const size_t used = f.used;
+  const double px = f.px;
+  const int ground = FigureLayout::ground;
+  auto massAt = [&](size_t i) { return trunkMassAt(d, i); };
   const double ax = 100, t0 = d.t[0], span = d.t[used - 1] - t0;
   o << "<text x=\"" << ax << "\" y=\"60\" text-anchor=\"middle\" font-size=\"11\">replay, real time</text>\n";
-  o << groundAndUpright(ax, ground, height, 80);
+  o << groundAndUpright(ax, ground, f.height, 80);
   const size_t stride = std::max<size_t>(1, used / 200);
   std::vector<size_t> keys;
   for (size_t i = 0; i < used; i += stride) keys.push_back(i);
@@ -346,8 +348,16 @@ std::string bipedFigureSvg(const TrajectoryData& d, const BipedGeometry& g, cons
     << "<text x=\"20\" y=\"" << ground + 36 << "\" font-size=\"11\">" << fixed(t0, 1) << " s</text>\n"
     << "<text x=\"180\" y=\"" << ground + 36 << "\" font-size=\"11\" text-anchor=\"end\">"
     << fixed(d.t[used - 1], 1) << " s</text>\n";
+  return o.str();
+}
 
-  // Right: snapshots at evenly spaced times, the last at the final sample.
+// Right: snapshots at evenly spaced times, the last at the final sample.
+std::string snapshotsSvg(const TrajectoryData& d, const BipedGeometry& g, const FigureLayout& f) {
+  std::ostringstream o;
+  const int w = FigureLayout::w, ground = FigureLayout::ground;
+  const double cell = FigureLayout::cell, px = f.px, height = f.height;
+  const std::vector<size_t>& shots = f.shots;
+  auto massAt = [&](size_t i) { return trunkMassAt(d, i); };
   o << "<text x=\"" << 220 + (w - 220) / 2 << "\" y=\"60\" text-anchor=\"middle\" font-size=\"11\">"
     << "snapshots through the run</text>\n";
   for (size_t k = 0; k < shots.size(); ++k) {
@@ -361,6 +371,29 @@ std::string bipedFigureSvg(const TrajectoryData& d, const BipedGeometry& g, cons
       o << "<text x=\"" << fixed(cx) << "\" y=\"" << ground + 33 << "\" text-anchor=\"middle\" font-size=\"11\" "
         << "fill=\"#555\">" << fixed(massAt(i), 1) << " kg</text>\n";
   }
+  return o.str();
+}
+
+}  // namespace
+
+std::string bipedFigureSvg(const TrajectoryData& d, const BipedGeometry& g, const std::string& what) {
+  const FigureLayout f = figureLayout(d, g);
+  const int w = FigureLayout::w, h = FigureLayout::h;
+  std::ostringstream o;
+  o << svgRootOpen() << " width=\"" << w << "\" height=\"" << h << "\" viewBox=\"0 0 " << w << " " << h
+    << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  o << "<text x=\"" << w / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">"
+    << escapeXml(withWhat("The biped through the run", what)) << "</text>\n";
+  o << "<text x=\"" << w / 2 << "\" y=\"40\" text-anchor=\"middle\" font-size=\"11\" fill=\"#555\">"
+    << escapeXml("shank blue, trunk red, dot size: trunk mass; angles true to scale (link lengths " +
+                 general(g.shank, 3) + " m and " + general(g.trunk, 3) + " m)")
+    << "</text>\n";
+  if (f.used == 0) {
+    o << "<text x=\"" << w / 2 << "\" y=\"" << h / 2 << "\" text-anchor=\"middle\">no samples</text>\n</svg>\n";
+    return o.str();
+  }
+  o << replaySvg(d, g, f) << snapshotsSvg(d, g, f);
   o << "</svg>\n";
   return o.str();
 }

@@ -44,9 +44,10 @@ std::string robustnessMarkdown(const std::vector<scenario::RobustnessResult>& re
   return o.str();
 }
 
-void writeRobustness(const std::string& dir, const std::vector<scenario::RobustnessResult>& results,
-                     const scenario::RobustnessConfig& c, const std::string& base_scenario) {
-  io::ensureDirectory(dir);
+namespace {
+
+// robustness.csv (scores, long format) and robustness_levels.csv (every trial).
+void writeRobustnessCsv(const std::string& dir, const std::vector<scenario::RobustnessResult>& results) {
   // Scores, long format: one row per category and controller.
   std::ostringstream csv;
   csv << "category,controller,successes,trials,score\n";
@@ -64,7 +65,11 @@ void writeRobustness(const std::string& dir, const std::vector<scenario::Robustn
          << io::formatDouble(t.value) << "," << io::csvText(t.unit) << "," << (t.survived ? 1 : 0) << ","
          << io::formatDouble(t.balance_time) << "\n";
   io::writeFileAtomic(io::joinPath(dir, "robustness_levels.csv"), lv.str());
+}
 
+// robustness.md and robustness.json: the scores per category and controller.
+void writeRobustnessSummary(const std::string& dir, const std::vector<scenario::RobustnessResult>& results,
+                            const scenario::RobustnessConfig& c, const std::string& base_scenario) {
   std::string md = "# Robustness benchmark\n\nBase scenario " + base_scenario + "; " +
                    std::to_string(c.levels) +
                    " levels per category (model: per parameter); score = share of runs that stayed "
@@ -92,7 +97,9 @@ void writeRobustness(const std::string& dir, const std::vector<scenario::Robustn
   }
   j.set("scores", ctls);
   io::writeFileAtomic(io::joinPath(dir, "robustness.json"), j.dump(2) + "\n");
+}
 
+void writeRobustnessPictures(const std::string& dir, const std::vector<scenario::RobustnessResult>& results) {
   // Pictures: score bars, and survival share per level for each category.
   std::vector<std::string> cats;
   for (auto& k : scenario::robustnessCategoryInfo()) cats.push_back(k.name);
@@ -139,6 +146,16 @@ void writeRobustness(const std::string& dir, const std::vector<scenario::Robustn
   }
   writeStack(io::joinPath(dir, "robustness_levels.svg"), panels,
                      "Survival per disturbance level (model: share of parameters)");
+}
+
+}  // namespace
+
+void writeRobustness(const std::string& dir, const std::vector<scenario::RobustnessResult>& results,
+                     const scenario::RobustnessConfig& c, const std::string& base_scenario) {
+  io::ensureDirectory(dir);
+  writeRobustnessCsv(dir, results);
+  writeRobustnessSummary(dir, results, c, base_scenario);
+  writeRobustnessPictures(dir, results);
 }
 
 }  // namespace biped::report

@@ -80,7 +80,20 @@ SvgPlot& SvgPlot::yRange(double lo, double hi) { yr_ = {lo, hi}; return *this; }
 SvgPlot& SvgPlot::subtitle(std::string text) { subtitle_ = std::move(text); return *this; }
 SvgPlot& SvgPlot::legend(LegendPlace where) { legend_ = where; return *this; }
 
-std::string SvgPlot::str() const {
+// The plot area: the data ranges, their ticks, the frame's pixel edges, and the id of
+// its clip path.
+struct SvgPlot::Frame {
+  double x0, x1, y0, y1;
+  std::vector<double> xt, yt;
+  double L, R, T, B;
+  std::string clip;
+  double X(double v) const { return L + (v - x0) / (x1 - x0) * (R - L); }
+  double Y(double v) const { return B - (v - y0) / (y1 - y0) * (B - T); }
+};
+
+// Ranges fitted to the series, marks and reference lines (padded, widened to the
+// ticks) unless fixed.
+SvgPlot::Frame SvgPlot::frame() const {
   double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
   for (auto& s : series_) {
     for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
@@ -115,66 +128,74 @@ std::string SvgPlot::str() const {
   const auto xt = niceTicks(x0, x1), yt = niceTicks(y0, y1);
   if (!xr_) { x0 = std::min(x0, xt.front()); x1 = std::max(x1, xt.back()); }
   if (!yr_) { y0 = std::min(y0, yt.front()); y1 = std::max(y1, yt.back()); }
-  const double L = 80, R = w_ - 20, T = subtitle_.empty() ? 40 : 54, B = h_ - 56;
-  auto X = [&](double v) { return L + (v - x0) / (x1 - x0) * (R - L); };
-  auto Y = [&](double v) { return B - (v - y0) / (y1 - y0) * (B - T); };
-  const std::string clip =
+  Frame f;
+  f.x0 = x0, f.x1 = x1, f.y0 = y0, f.y1 = y1;
+  f.xt = xt, f.yt = yt;
+  f.L = 80, f.R = w_ - 20, f.T = subtitle_.empty() ? 40 : 54, f.B = h_ - 56;
+  f.clip =
       "clip" + std::to_string(fnv(title_ + "|" + xl_ + "|" + yl_ + "|" + subtitle_ + "|" +
                                   std::to_string(w_) + "x" + std::to_string(h_)) % 1000000007ull);
+  return f;
+}
 
-  std::ostringstream o;
+// Title, grid, ticks, zero lines, the frame and the axis labels.
+void SvgPlot::writeAxes(std::ostream& o, const Frame& f) const {
   o << svgRootOpen() << " width=\"" << w_ << "\" height=\"" << h_
     << "\" viewBox=\"0 0 " << w_ << " " << h_ << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
-  o << "<defs><clipPath id=\"" << clip << "\"><rect x=\"" << L << "\" y=\"" << T << "\" width=\""
-    << R - L << "\" height=\"" << B - T << "\"/></clipPath></defs>\n";
+  o << "<defs><clipPath id=\"" << f.clip << "\"><rect x=\"" << f.L << "\" y=\"" << f.T << "\" width=\""
+    << f.R - f.L << "\" height=\"" << f.B - f.T << "\"/></clipPath></defs>\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   o << "<text x=\"" << w_ / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">"
     << escapeXml(title_) << "</text>\n";
   if (!subtitle_.empty())
     o << "<text x=\"" << w_ / 2 << "\" y=\"40\" text-anchor=\"middle\" font-size=\"11\" fill=\"#555\">"
       << escapeXml(subtitle_) << "</text>\n";
-  const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1, ystep = yt.size() > 1 ? yt[1] - yt[0] : 1;
-  for (double v : xt) {
-    if (v < x0 - 1e-12 || v > x1 + 1e-12) continue;
-    o << "<line x1=\"" << num(X(v)) << "\" y1=\"" << T << "\" x2=\"" << num(X(v)) << "\" y2=\"" << B
+  const double xstep = f.xt.size() > 1 ? f.xt[1] - f.xt[0] : 1, ystep = f.yt.size() > 1 ? f.yt[1] - f.yt[0] : 1;
+  for (double v : f.xt) {
+    if (v < f.x0 - 1e-12 || v > f.x1 + 1e-12) continue;
+    o << "<line x1=\"" << num(f.X(v)) << "\" y1=\"" << f.T << "\" x2=\"" << num(f.X(v)) << "\" y2=\"" << f.B
       << "\" stroke=\"#eee\"/>\n";
-    o << "<text x=\"" << num(X(v)) << "\" y=\"" << B + 16 << "\" text-anchor=\"middle\">"
+    o << "<text x=\"" << num(f.X(v)) << "\" y=\"" << f.B + 16 << "\" text-anchor=\"middle\">"
       << tickLabel(v, xstep) << "</text>\n";
   }
-  for (double v : yt) {
-    if (v < y0 - 1e-12 || v > y1 + 1e-12) continue;
-    o << "<line x1=\"" << L << "\" y1=\"" << num(Y(v)) << "\" x2=\"" << R << "\" y2=\"" << num(Y(v))
+  for (double v : f.yt) {
+    if (v < f.y0 - 1e-12 || v > f.y1 + 1e-12) continue;
+    o << "<line x1=\"" << f.L << "\" y1=\"" << num(f.Y(v)) << "\" x2=\"" << f.R << "\" y2=\"" << num(f.Y(v))
       << "\" stroke=\"#eee\"/>\n";
-    o << "<text x=\"" << L - 6 << "\" y=\"" << num(Y(v) + 4) << "\" text-anchor=\"end\">"
+    o << "<text x=\"" << f.L - 6 << "\" y=\"" << num(f.Y(v) + 4) << "\" text-anchor=\"end\">"
       << tickLabel(v, ystep) << "</text>\n";
   }
   // Zero lines, slightly darker, when zero is inside the range.
-  if (x0 < 0 && x1 > 0)
-    o << "<line x1=\"" << num(X(0)) << "\" y1=\"" << T << "\" x2=\"" << num(X(0)) << "\" y2=\"" << B
+  if (f.x0 < 0 && f.x1 > 0)
+    o << "<line x1=\"" << num(f.X(0)) << "\" y1=\"" << f.T << "\" x2=\"" << num(f.X(0)) << "\" y2=\"" << f.B
       << "\" stroke=\"#ccc\"/>\n";
-  if (y0 < 0 && y1 > 0)
-    o << "<line x1=\"" << L << "\" y1=\"" << num(Y(0)) << "\" x2=\"" << R << "\" y2=\"" << num(Y(0))
+  if (f.y0 < 0 && f.y1 > 0)
+    o << "<line x1=\"" << f.L << "\" y1=\"" << num(f.Y(0)) << "\" x2=\"" << f.R << "\" y2=\"" << num(f.Y(0))
       << "\" stroke=\"#ccc\"/>\n";
-  o << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << R - L << "\" height=\"" << B - T
+  o << "<rect x=\"" << f.L << "\" y=\"" << f.T << "\" width=\"" << f.R - f.L << "\" height=\"" << f.B - f.T
     << "\" fill=\"none\" stroke=\"black\"/>\n";
-  o << "<text x=\"" << (L + R) / 2 << "\" y=\"" << h_ - 18 << "\" text-anchor=\"middle\">"
+  o << "<text x=\"" << (f.L + f.R) / 2 << "\" y=\"" << h_ - 18 << "\" text-anchor=\"middle\">"
     << escapeXml(xl_) << "</text>\n";
-  o << "<text transform=\"translate(18," << (T + B) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
+  o << "<text transform=\"translate(18," << (f.T + f.B) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
     << escapeXml(yl_) << "</text>\n";
-  o << "<g clip-path=\"url(#" << clip << ")\">\n";
+}
+
+// Reference lines, series (clipped to the frame) and marks.
+void SvgPlot::writeData(std::ostream& o, const Frame& f) const {
+  o << "<g clip-path=\"url(#" << f.clip << ")\">\n";
   for (auto& r : refs_) {
     if (r.horizontal)
-      o << "<line x1=\"" << L << "\" y1=\"" << num(Y(r.v)) << "\" x2=\"" << R << "\" y2=\"" << num(Y(r.v))
+      o << "<line x1=\"" << f.L << "\" y1=\"" << num(f.Y(r.v)) << "\" x2=\"" << f.R << "\" y2=\"" << num(f.Y(r.v))
         << "\" stroke=\"#888\" stroke-dasharray=\"5,4\"/>\n";
     else
-      o << "<line x1=\"" << num(X(r.v)) << "\" y1=\"" << T << "\" x2=\"" << num(X(r.v)) << "\" y2=\"" << B
+      o << "<line x1=\"" << num(f.X(r.v)) << "\" y1=\"" << f.T << "\" x2=\"" << num(f.X(r.v)) << "\" y2=\"" << f.B
         << "\" stroke=\"#888\" stroke-dasharray=\"5,4\"/>\n";
     if (!r.label.empty()) {
       // Keep the label inside the frame: below a line at the top, left of one at the right.
-      const bool below = r.horizontal && Y(r.v) - 16 < T;
-      const bool left = !r.horizontal && X(r.v) + 8 + textWidth(r.label, 11) > R;
-      o << "<text x=\"" << num(r.horizontal ? L + 6 : X(r.v) + (left ? -4 : 4)) << "\" y=\""
-        << num(r.horizontal ? (below ? Y(r.v) + 13 : Y(r.v) - 4) : B - 6) << "\" fill=\"#666\" font-size=\"11\""
+      const bool below = r.horizontal && f.Y(r.v) - 16 < f.T;
+      const bool left = !r.horizontal && f.X(r.v) + 8 + textWidth(r.label, 11) > f.R;
+      o << "<text x=\"" << num(r.horizontal ? f.L + 6 : f.X(r.v) + (left ? -4 : 4)) << "\" y=\""
+        << num(r.horizontal ? (below ? f.Y(r.v) + 13 : f.Y(r.v) - 4) : f.B - 6) << "\" fill=\"#666\" font-size=\"11\""
         << (left ? " text-anchor=\"end\"" : "") << ">" << escapeXml(r.label) << "</text>\n";
     }
   }
@@ -185,7 +206,7 @@ std::string SvgPlot::str() const {
     if (s.markers) {
       for (size_t i = 0; i < n; i += stride)
         if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]))
-          o << "<circle cx=\"" << num(X(s.x[i])) << "\" cy=\"" << num(Y(s.y[i])) << "\" r=\""
+          o << "<circle cx=\"" << num(f.X(s.x[i])) << "\" cy=\"" << num(f.Y(s.y[i])) << "\" r=\""
             << num(s.width * 1.33) << "\" fill=\"" << s.color << "\"/>\n";
     } else {
       // A non-finite sample breaks the line instead of joining across it. A held series
@@ -200,10 +221,10 @@ std::string SvgPlot::str() const {
           open = true;
         }
         if (ok) {
-          o << num(X(s.x[i])) << "," << num(Y(s.y[i])) << " ";
+          o << num(f.X(s.x[i])) << "," << num(f.Y(s.y[i])) << " ";
           const size_t next = i + stride;
           if (s.held && next < n && std::isfinite(s.x[next]) && std::isfinite(s.y[next]))
-            o << num(X(s.x[next])) << "," << num(Y(s.y[i])) << " ";
+            o << num(f.X(s.x[next])) << "," << num(f.Y(s.y[i])) << " ";
         }
         if (!ok && open) { o << "\"/>\n"; open = false; }
       }
@@ -213,19 +234,21 @@ std::string SvgPlot::str() const {
   o << "</g>\n";
   for (auto& m : markers_) {
     if (!std::isfinite(m.x) || !std::isfinite(m.y)) continue;
-    o << "<circle cx=\"" << num(X(m.x)) << "\" cy=\"" << num(Y(m.y)) << "\" r=\"4.5\" "
+    o << "<circle cx=\"" << num(f.X(m.x)) << "\" cy=\"" << num(f.Y(m.y)) << "\" r=\"4.5\" "
       << (m.hollow ? "fill=\"white\" stroke=\"" + m.color + "\" stroke-width=\"2\""
                    : "fill=\"" + m.color + "\"")
       << "/>\n";
     if (!m.label.empty()) {
-      const bool left = X(m.x) > R - textWidth(m.label, 11) - 12;
-      o << "<text x=\"" << num(X(m.x) + (left ? -8 : 8)) << "\" y=\"" << num(Y(m.y) - 6)
+      const bool left = f.X(m.x) > f.R - textWidth(m.label, 11) - 12;
+      o << "<text x=\"" << num(f.X(m.x) + (left ? -8 : 8)) << "\" y=\"" << num(f.Y(m.y) - 6)
         << "\" font-size=\"11\"" << (left ? " text-anchor=\"end\"" : "") << ">" << escapeXml(m.label)
         << "</text>\n";
     }
   }
+}
 
-  // Legend: a boxed key in the corner with the fewest data points under it.
+// Legend: a boxed key in the corner with the fewest data points under it.
+void SvgPlot::writeLegend(std::ostream& o, const Frame& f) const {
   std::vector<const Series*> keyed;
   double lw = 0;
   for (auto& s : series_)
@@ -238,7 +261,7 @@ std::string SvgPlot::str() const {
     auto corner = [&](LegendPlace p) {
       const bool right = p == LegendPlace::kTopRight || p == LegendPlace::kBottomRight;
       const bool top = p == LegendPlace::kTopRight || p == LegendPlace::kTopLeft;
-      return std::make_pair(right ? R - bw - 6 : L + 6, top ? T + 6 : B - bh - 6);
+      return std::make_pair(right ? f.R - bw - 6 : f.L + 6, top ? f.T + 6 : f.B - bh - 6);
     };
     LegendPlace place = legend_;
     if (place == LegendPlace::kAuto) {
@@ -249,7 +272,7 @@ std::string SvgPlot::str() const {
         size_t count = 0;
         for (auto& s : series_)
           for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
-            const double px = X(s.x[i]), py = Y(s.y[i]);
+            const double px = f.X(s.x[i]), py = f.Y(s.y[i]);
             if (px >= bx - 4 && px <= bx + bw + 4 && py >= by - 4 && py <= by + bh + 4) ++count;
           }
         if (count < best) { best = count; place = p; }
@@ -272,6 +295,14 @@ std::string SvgPlot::str() const {
       ly += 16;
     }
   }
+}
+
+std::string SvgPlot::str() const {
+  const Frame f = frame();
+  std::ostringstream o;
+  writeAxes(o, f);
+  writeData(o, f);
+  writeLegend(o, f);
   o << "</svg>\n";
   return o.str();
 }

@@ -97,6 +97,96 @@ std::string stripXmlDeclaration(const std::string& svg) {
   return svg.substr(b);
 }
 
+namespace {
+
+// Text from s[i] to the next '<': only whitespace outside <text>/<tspan>; entities must
+// be known ones. Advances i; returns the refusal ("" when fine).
+std::string scanText(const std::string& s, size_t& i, const std::vector<std::string>& open, bool root_done) {
+  const bool in_text = !open.empty() && (open.back() == "text" || open.back() == "tspan");
+  for (; i < s.size() && s[i] != '<'; ++i) {
+    if (s[i] == '&') {
+      const size_t n = entityLength(s, i);
+      if (n == 0) return "unknown entity";
+      i += n - 1;
+    } else if (s[i] == '>') {
+      return "stray '>'";
+    }
+    if (!isSpace(s[i]) && (!in_text || root_done)) return "text outside <text>";
+  }
+  return "";
+}
+
+// The closing tag at s[i] ("</"): it must close the innermost open element.
+std::string scanClosingTag(const std::string& s, size_t& i, std::vector<std::string>& open, bool& root_done) {
+  size_t j = i + 2, b = j;
+  while (j < s.size() && nameChar(s[j])) ++j;
+  const std::string name = s.substr(b, j - b);
+  while (j < s.size() && isSpace(s[j])) ++j;
+  if (j >= s.size() || s[j] != '>') return "malformed closing tag";
+  if (open.empty() || open.back() != name) return "unbalanced </" + name + ">";
+  open.pop_back();
+  if (open.empty()) root_done = true;
+  i = j + 1;
+  return "";
+}
+
+// The attributes of a tag from s[j] to its '>' or "/>": allowed names, once each,
+// double-quoted plain values. Sets the animation's attributeName and self_closing.
+std::string scanAttributes(const std::string& s, size_t& j, std::string& attr_name_value, bool& self_closing) {
+  std::set<std::string> seen;
+  for (;;) {
+    const size_t before = j;
+    while (j < s.size() && isSpace(s[j])) ++j;
+    if (j >= s.size()) return "unterminated tag";
+    if (s[j] == '>') { ++j; break; }
+    if (s[j] == '/' && j + 1 < s.size() && s[j + 1] == '>') { j += 2; self_closing = true; break; }
+    if (j == before) return "no space before an attribute";
+    const size_t ab = j;
+    while (j < s.size() && nameChar(s[j])) ++j;
+    const std::string an = s.substr(ab, j - ab);
+    if (!attributes().count(an)) return "attribute '" + an + "' not allowed";
+    if (!seen.insert(an).second) return "attribute '" + an + "' twice";
+    if (j + 1 >= s.size() || s[j] != '=' || s[j + 1] != '"') return "attribute '" + an + "' not double-quoted";
+    const size_t vb = j + 2, ve = s.find('"', vb);
+    if (ve == std::string::npos) return "unterminated attribute";
+    const std::string v = s.substr(vb, ve - vb);
+    if (an == "xmlns") {
+      if (v != kSvgNs) return "foreign namespace";
+    } else if (an == "data-biped") {
+      if (v != "plot") return "bad marker";
+    } else if (!plainValue(v)) {
+      return "attribute '" + an + "' has a disallowed value";
+    }
+    if (an == "attributeName") attr_name_value = v;
+    j = ve + 1;
+  }
+  return "";
+}
+
+// The opening tag at s[i]: an allowed element in an allowed place, with its attributes.
+std::string scanOpeningTag(const std::string& s, size_t& i, std::vector<std::string>& open, bool& root_done) {
+  size_t j = i + 1, b = j;
+  while (j < s.size() && nameChar(s[j])) ++j;
+  const std::string name = s.substr(b, j - b);
+  if (!elements().count(name)) return "element <" + name + "> not allowed";
+  if (open.empty() && name != "svg") return "root is not <svg>";
+  if (!open.empty() && (open.back() == "text" || open.back() == "tspan") && name != "tspan")
+    return "<" + name + "> inside text";
+  if (open.size() > 64) return "nested too deep";
+  std::string attr_name_value;  // attributeName of an animation
+  bool self_closing = false;
+  const std::string why = scanAttributes(s, j, attr_name_value, self_closing);
+  if (!why.empty()) return why;
+  if ((name == "animate" || name == "animateTransform") && !animatable().count(attr_name_value))
+    return "animation of '" + attr_name_value + "' not allowed";
+  if (!self_closing) open.push_back(name);
+  else if (open.empty()) root_done = true;
+  i = j;
+  return "";
+}
+
+}  // namespace
+
 std::string whyNotInline(const std::string& input) {
   const std::string s = stripXmlDeclaration(input);
   if (s.rfind(svgRootOpen(), 0) != 0) return "no biped marker";
@@ -105,77 +195,16 @@ std::string whyNotInline(const std::string& input) {
   bool root_done = false;
   size_t i = 0;
   while (i < s.size()) {
+    std::string why;
     if (s[i] != '<') {
-      // Text: only whitespace outside <text>/<tspan>; entities must be known ones.
-      const bool in_text = !open.empty() && (open.back() == "text" || open.back() == "tspan");
-      for (; i < s.size() && s[i] != '<'; ++i) {
-        if (s[i] == '&') {
-          const size_t n = entityLength(s, i);
-          if (n == 0) return "unknown entity";
-          i += n - 1;
-        } else if (s[i] == '>') {
-          return "stray '>'";
-        }
-        if (!isSpace(s[i]) && (!in_text || root_done)) return "text outside <text>";
-      }
-      continue;
+      why = scanText(s, i, open, root_done);
+    } else {
+      if (root_done) return "content after the root element";
+      if (i + 1 < s.size() && (s[i + 1] == '!' || s[i + 1] == '?')) return "comment, CDATA or declaration";
+      const bool closing = i + 1 < s.size() && s[i + 1] == '/';
+      why = closing ? scanClosingTag(s, i, open, root_done) : scanOpeningTag(s, i, open, root_done);
     }
-    if (root_done) return "content after the root element";
-    if (i + 1 < s.size() && (s[i + 1] == '!' || s[i + 1] == '?')) return "comment, CDATA or declaration";
-    if (i + 1 < s.size() && s[i + 1] == '/') {  // closing tag
-      size_t j = i + 2, b = j;
-      while (j < s.size() && nameChar(s[j])) ++j;
-      const std::string name = s.substr(b, j - b);
-      while (j < s.size() && isSpace(s[j])) ++j;
-      if (j >= s.size() || s[j] != '>') return "malformed closing tag";
-      if (open.empty() || open.back() != name) return "unbalanced </" + name + ">";
-      open.pop_back();
-      if (open.empty()) root_done = true;
-      i = j + 1;
-      continue;
-    }
-    size_t j = i + 1, b = j;
-    while (j < s.size() && nameChar(s[j])) ++j;
-    const std::string name = s.substr(b, j - b);
-    if (!elements().count(name)) return "element <" + name + "> not allowed";
-    if (open.empty() && name != "svg") return "root is not <svg>";
-    if (!open.empty() && (open.back() == "text" || open.back() == "tspan") && name != "tspan")
-      return "<" + name + "> inside text";
-    if (open.size() > 64) return "nested too deep";
-    std::set<std::string> seen;
-    std::string attr_name_value;  // attributeName of an animation
-    bool self_closing = false;
-    for (;;) {
-      const size_t before = j;
-      while (j < s.size() && isSpace(s[j])) ++j;
-      if (j >= s.size()) return "unterminated tag";
-      if (s[j] == '>') { ++j; break; }
-      if (s[j] == '/' && j + 1 < s.size() && s[j + 1] == '>') { j += 2; self_closing = true; break; }
-      if (j == before) return "no space before an attribute";
-      const size_t ab = j;
-      while (j < s.size() && nameChar(s[j])) ++j;
-      const std::string an = s.substr(ab, j - ab);
-      if (!attributes().count(an)) return "attribute '" + an + "' not allowed";
-      if (!seen.insert(an).second) return "attribute '" + an + "' twice";
-      if (j + 1 >= s.size() || s[j] != '=' || s[j + 1] != '"') return "attribute '" + an + "' not double-quoted";
-      const size_t vb = j + 2, ve = s.find('"', vb);
-      if (ve == std::string::npos) return "unterminated attribute";
-      const std::string v = s.substr(vb, ve - vb);
-      if (an == "xmlns") {
-        if (v != kSvgNs) return "foreign namespace";
-      } else if (an == "data-biped") {
-        if (v != "plot") return "bad marker";
-      } else if (!plainValue(v)) {
-        return "attribute '" + an + "' has a disallowed value";
-      }
-      if (an == "attributeName") attr_name_value = v;
-      j = ve + 1;
-    }
-    if ((name == "animate" || name == "animateTransform") && !animatable().count(attr_name_value))
-      return "animation of '" + attr_name_value + "' not allowed";
-    if (!self_closing) open.push_back(name);
-    else if (open.empty()) root_done = true;
-    i = j;
+    if (!why.empty()) return why;
   }
   if (!open.empty()) return "unclosed <" + open.back() + ">";
   if (!root_done) return "no root element";

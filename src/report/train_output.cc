@@ -103,7 +103,7 @@ io::Json trainSummaryJson(const std::vector<std::unique_ptr<learn::Trainer>>& tr
   s.set("wall_time_s", info.wall_time_s);
   s.set("threads", info.threads);
   s.set("steps_per_second", info.wall_time_s > 0 ? total_steps / info.wall_time_s : 0.0);
-  s.set("plant", c.plant);
+  s.set("plant", learn::plantName(c.plant));
   s.set("dt", t.dt());
   s.set("grid", t.table().grid().shape());
   s.set("cells", static_cast<long>(t.table().cells()));
@@ -111,7 +111,7 @@ io::Json trainSummaryJson(const std::vector<std::unique_ptr<learn::Trainer>>& tr
   s.set("cells_visited", visitedCells(policy.table, t.initialTable()));
   s.set("longest_episode_steps", t.longestEpisode());
   s.set("estimator", c.estimator.kind);
-  s.set("prior", c.prior);
+  s.set("prior", learn::priorName(c.prior));
   {
     // Sweeps happen before every episode e with e % every == 0.
     const long sweeps = c.planning.active()
@@ -184,7 +184,7 @@ std::string trainSummaryText(const std::vector<std::unique_ptr<learn::Trainer>>&
   char b[512];
   std::string s;
   std::snprintf(b, sizeof b, "trained %ld episodes (%ld environment steps, %s plant, %s grid, %zu actions) in %.1f s",
-                c.episodes, total_steps, c.plant.c_str(), t.table().grid().shape().c_str(),
+                c.episodes, total_steps, learn::plantName(c.plant), t.table().grid().shape().c_str(),
                 t.table().actionCount(), info.wall_time_s);
   s += b;
   if (trainers.size() > 1) {
@@ -204,7 +204,7 @@ std::string trainSummaryText(const std::vector<std::unique_ptr<learn::Trainer>>&
     s += "\n";
   }
   if (const learn::CheckRow* chosen = chosenCheck(t)) {
-    std::snprintf(b, sizeof b, "greedy check on the %s plant (best at episode %ld):", c.plant.c_str(), t.bestEpisode());
+    std::snprintf(b, sizeof b, "greedy check on the %s plant (best at episode %ld):", learn::plantName(c.plant), t.bestEpisode());
     s += b;
     const auto names = checkNames(c);
     for (size_t m = 0; m < chosen->success.size() && m < names.size(); ++m) {
@@ -214,7 +214,7 @@ std::string trainSummaryText(const std::vector<std::unique_ptr<learn::Trainer>>&
     s += "\n";
     if (const learn::CheckRow* start = t.startCheck()) {
       std::snprintf(b, sizeof b, "learning's share: check score %.4f of the starting table (%s) -> %.4f of the written one (episode %ld)",
-                    start->score, c.prior == "lqr" ? "the LQR prior" : "no prior", chosen->score, chosen->episode);
+                    start->score, c.prior == learn::Prior::kLqr ? "the LQR prior" : "no prior", chosen->score, chosen->episode);
       s += b;
       s += chosen->episode == 0 ? "; training did not improve on the starting table\n" : "\n";
     }

@@ -173,12 +173,13 @@ std::string robustnessConfigYaml(const RobustnessConfig& c) {
   return o.str();
 }
 
-RobustnessResult runRobustness(const ScenarioSpec& base, const BipedModel& model,
-                               const Controller& prototype, const std::string& controller_name,
-                               const RobustnessConfig& c, int threads, const RunOptions& options) {
-  c.validate();
-  RobustnessResult res;
-  res.controller = controller_name;
+namespace {
+
+// Every trial of the benchmark, in a fixed order: each model parameter's levels, then
+// velocity noise, torque noise, torque response, time delay and perturbations. The
+// parameters that are 0 in the model (nothing to scale) go to `skipped`.
+std::vector<Job> robustnessJobs(const ScenarioSpec& base, const BipedModel& model, const RobustnessConfig& c,
+                                std::vector<std::string>& skipped) {
   std::vector<Job> jobs;
   const int L = c.levels;
   auto add = [&](const std::string& cat, const std::string& param, int i, double value,
@@ -190,7 +191,7 @@ RobustnessResult runRobustness(const ScenarioSpec& base, const BipedModel& model
   for (const auto& p : c.model_parameters) {
     BipedModel probe;
     if (!scaledModel(model, p, 1.0, probe)) {
-      res.skipped_parameters.push_back(p);
+      skipped.push_back(p);
       continue;
     }
     for (int i = 0; i < L; ++i) {
@@ -235,6 +236,18 @@ RobustnessResult runRobustness(const ScenarioSpec& base, const BipedModel& model
     add("perturbation", "body push", i, J, "N s", s, model);
   }
 
+  return jobs;
+}
+
+}  // namespace
+
+RobustnessResult runRobustness(const ScenarioSpec& base, const BipedModel& model,
+                               const Controller& prototype, const std::string& controller_name,
+                               const RobustnessConfig& c, int threads, const RunOptions& options) {
+  c.validate();
+  RobustnessResult res;
+  res.controller = controller_name;
+  std::vector<Job> jobs = robustnessJobs(base, model, c, res.skipped_parameters);
   std::atomic<long> finished{0};
   parallelRuns(static_cast<int>(jobs.size()), threads, prototype, [&](int k, Controller& ctl) {
     Job& j = jobs[k];

@@ -118,22 +118,30 @@ struct Stat {
 std::string fmt(double v, int digits = 3) { return io::formatFixed(v, digits); }
 }  // namespace
 
-std::string collect(const std::string& dir) {
+std::string missingCells(const std::string& dir) {
   const SweepSpec spec = SweepSpec::load(io::joinPath(dir, "sweep.yaml"));
-  std::vector<io::Json> cells;
   std::string missing;
   for (size_t i = 0; i < spec.cellCount(); ++i) {
-    const std::string path = cellPath(dir, i);
-    FILE* f = std::fopen(path.c_str(), "r");
+    FILE* f = std::fopen(cellPath(dir, i).c_str(), "r");
     if (!f) {
       missing += (missing.empty() ? "" : ", ") + std::to_string(i);
       continue;
     }
     std::fclose(f);
+  }
+  return missing;
+}
+
+std::string collect(const std::string& dir) {
+  const std::string missing = missingCells(dir);
+  if (!missing.empty())
+    throw InputError(dir + ": cells not done yet: " + missing + " (run them by their index: runCell)");
+  const SweepSpec spec = SweepSpec::load(io::joinPath(dir, "sweep.yaml"));
+  std::vector<io::Json> cells;
+  for (size_t i = 0; i < spec.cellCount(); ++i) {
+    const std::string path = cellPath(dir, i);
     cells.push_back(io::Json::parse(io::readFile(path), path));
   }
-  if (!missing.empty())
-    throw InputError(dir + ": cells not done yet: " + missing + " (run them with --index)");
   const size_t n_seeds = spec.seeds.size();
   const size_t n_evals = spec.eval_masses.empty() ? 1 : spec.eval_masses.size();
   // Header row first (no comment line); an empty cell is a missing value: trunk_mass

@@ -94,7 +94,7 @@ BENCHMARK(BM_TrainDefaultConfig)->Iterations(1)->Unit(benchmark::kSecond)->UseRe
 void BM_PlanningSweep(benchmark::State& st) {
   learn::TrainConfig cfg = learn::TrainConfig::defaults();
   cfg.seed = 1;
-  cfg.prior = "none";
+  cfg.prior = learn::Prior::kNone;
   cfg.check.every = 0;
   cfg.check.keep_best = false;
   cfg.episodes = 1000000;

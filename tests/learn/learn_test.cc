@@ -36,7 +36,7 @@ StateGrid paperGrid() {
 TrainConfig tinyConfig() {
   TrainConfig c = TrainConfig::defaults();
   c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
-  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.alpha = {0.2, 0.05, ScheduleShape::kExponential, 1.0};  // the episodes learning
   c.check.every = 10000;
   c.progress_every = 1000;
   c.check.randomized = 0;
@@ -118,8 +118,8 @@ TEST(QLearning, OneEpisodeOfThePaperIsExactlyTheUpdateRule) {
   // so only the failing step changes the table: Q[s,a] = 0 + α (−1 − 0) = −α.
   TrainConfig c = TrainConfig::paper();
   c.episodes = 1;
-  c.epsilon = {0.0, 0.0, "constant", 1.0};
-  c.alpha = {0.4, 0.4, "constant", 1.0};
+  c.epsilon = {0.0, 0.0, ScheduleShape::kConstant, 1.0};
+  c.alpha = {0.4, 0.4, ScheduleShape::kConstant, 1.0};
   Trainer t(c, paperModel());
   const EpisodeStats st = t.step();
   EXPECT_TRUE(st.failed);

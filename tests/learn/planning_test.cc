@@ -23,7 +23,7 @@ BipedModel paperModel(std::vector<std::string> sets = {}) {
 TrainConfig smallConfig() {
   TrainConfig c = TrainConfig::defaults();
   c.adapt_to_model = false;
-  c.prior = "none";
+  c.prior = Prior::kNone;
   c.episodes = 200;
   c.max_steps = 250;
   c.axes[0] = {16, 0.1, 1.2, {}};
@@ -33,9 +33,9 @@ TrainConfig smallConfig() {
   c.ankle_levels = {-10, -4, -1.5, -0.5, -0.1, 0, 0.1, 0.5, 1.5, 4, 10};
   c.estimator = EstimatorSpec{};
   c.randomize = RandomizeSpec{};
-  c.alpha = {1e-9, 1e-9, "constant", 1.0};  // the episodes' own updates off: planning alone
+  c.alpha = {1e-9, 1e-9, ScheduleShape::kConstant, 1.0};  // the episodes' own updates off: planning alone
   c.planning.every = 1;
-  c.planning.alpha = {0.5, 0.5, "constant", 1.0};
+  c.planning.alpha = {0.5, 0.5, ScheduleShape::kConstant, 1.0};
   c.check = {50, 20, {8.5}, true};
   c.check.initial = true;
   c.seed = 1;
@@ -54,7 +54,7 @@ TEST(Planning, FromNoPriorASmallTableLearnsToBalanceWhereEpisodesAloneDoNot) {
   EXPECT_GE(best, 0.9);
   EXPECT_GT(planned.bestEpisode(), 0);
   c.planning.every = 0;
-  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning on their own, same episodes
+  c.alpha = {0.2, 0.05, ScheduleShape::kExponential, 1.0};  // the episodes learning on their own, same episodes
   Trainer episodes_only(c, m);
   episodes_only.run(c.episodes);
   for (const CheckRow& r : episodes_only.checks()) EXPECT_LT(r.success[0], 0.5) << "episode " << r.episode;
@@ -71,7 +71,7 @@ TEST(Planning, NodeUpdateIsTheRewardOfTheModelsOwnStep) {
   c.axes[3] = {3, 0.02, 1.0, {}};
   c.gamma = 0.0;
   c.planning.states = PlanningStates::kNodes;
-  c.planning.alpha = {1.0, 1.0, "constant", 1.0};
+  c.planning.alpha = {1.0, 1.0, ScheduleShape::kConstant, 1.0};
   c.episodes = 1;
   c.check.every = 0;
   c.check.keep_best = false;

@@ -225,7 +225,7 @@ TEST(Randomize, ResolvedYamlReadsBackToTheSameSpec) {
   writeText(path, kIdentifyCov);
   TrainConfig c = TrainConfig::defaults();
   c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
-  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.alpha = {0.2, 0.05, ScheduleShape::kExponential, 1.0};  // the episodes learning
   c.check.every = 10000;
   c.progress_every = 1000;
   c.check.randomized = 0;
@@ -345,7 +345,7 @@ TEST(Features, MultilinearWeightsInterpolateBetweenNodes) {
 TEST(Policy, InterpolatedTableWithPreviousCommandRoundTrips) {
   TrainConfig c = TrainConfig::defaults();
   c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
-  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.alpha = {0.2, 0.05, ScheduleShape::kExponential, 1.0};  // the episodes learning
   c.check.every = 10000;
   c.progress_every = 1000;
   c.check.randomized = 0;
@@ -507,14 +507,14 @@ TEST(Estimator, GateOpensOnAPushAndRarelyOtherwise) {
 TEST(Trainer, KeepBestKeepsTheStartingTableWhenTrainingSpoilsIt) {
   TrainConfig c = TrainConfig::defaults();
   c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
-  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.alpha = {0.2, 0.05, ScheduleShape::kExponential, 1.0};  // the episodes learning
   c.check.every = 10000;
   c.progress_every = 1000;
   c.check.randomized = 0;
   c.episodes = 300;
   c.max_steps = 200;
-  c.alpha = {1.0, 1.0, "constant", 1.0};
-  c.epsilon = {0.5, 0.5, "constant", 1.0};
+  c.alpha = {1.0, 1.0, ScheduleShape::kConstant, 1.0};
+  c.epsilon = {0.5, 0.5, ScheduleShape::kConstant, 1.0};
   c.reward.failure = 0.0;
   c.reward.step = -0.05;
   c.estimator = EstimatorSpec{};
@@ -544,7 +544,7 @@ TEST(Trainer, KeepBestKeepsTheStartingTableWhenTrainingSpoilsIt) {
 TEST(Trainer, RandomizedTrainingIsDeterministic) {
   TrainConfig c = TrainConfig::defaults();
   c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
-  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.alpha = {0.2, 0.05, ScheduleShape::kExponential, 1.0};  // the episodes learning
   c.check.every = 10000;
   c.progress_every = 1000;
   c.check.randomized = 0;
@@ -576,12 +576,12 @@ TEST(Trainer, RandomizedTrainingIsDeterministic) {
 TEST(Trainer, LqrPriorMakesTheUntrainedTableBalance) {
   TrainConfig c = TrainConfig::defaults();
   c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
-  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.alpha = {0.2, 0.05, ScheduleShape::kExponential, 1.0};  // the episodes learning
   c.check.every = 10000;
   c.progress_every = 1000;
   c.check.randomized = 0;
   c.episodes = 1;
-  c.prior = "lqr";
+  c.prior = Prior::kLqr;
   c.interpolate = true;
   c.check.every = 0;
   c.check.keep_best = false;
@@ -592,7 +592,7 @@ TEST(Trainer, LqrPriorMakesTheUntrainedTableBalance) {
   const long steps = t.greedyEpisode(d, 8.5, State4(0.03, -0.02, 0, 0), Rng(1));
   EXPECT_EQ(steps, c.max_steps);
   TrainConfig none = c;
-  none.prior = "none";
+  none.prior = Prior::kNone;
   Trainer t0(none, paperModel());
   EXPECT_LT(t0.greedyEpisode(d, 8.5, State4(0.03, -0.02, 0, 0), Rng(1)), 20);
 }
@@ -610,7 +610,7 @@ TEST(Trainer, LagMarginFallsBackToTheMidMassDesignWhereNoRateCostReachesIt) {
   const BipedModel dfki = loadModel(std::string(BIPED_SOURCE_DIR) + "/models/dfki_c1.yaml");
   TrainConfig c = TrainConfig::defaults();
   c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
-  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.alpha = {0.2, 0.05, ScheduleShape::kExponential, 1.0};  // the episodes learning
   c.check.every = 10000;
   c.progress_every = 1000;
   c.check.randomized = 0;
@@ -640,18 +640,18 @@ TEST(Trainer, LagMarginPriorKeepsTheMidMassGainsLagMarginInEveryBin) {
   auto linAt = [&](double mass) { return designLinearization(model, mass); };
   TrainConfig c = TrainConfig::defaults();
   c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
-  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.alpha = {0.2, 0.05, ScheduleShape::kExponential, 1.0};  // the episodes learning
   c.check.every = 10000;
   c.progress_every = 1000;
   c.check.randomized = 0;
   c.episodes = 1;
-  EXPECT_EQ(c.prior_gain, "lag_margin");  // the default
+  EXPECT_EQ(c.prior_gain, PriorGain::kLagMargin);  // the default
   const double dt = model.control_dt;
-  c.prior_gain = "per_bin";
+  c.prior_gain = PriorGain::kPerBin;
   const std::vector<PriorBinDesign> per_bin = priorDesign(c, model);
-  c.prior_gain = "lag_margin";
+  c.prior_gain = PriorGain::kLagMargin;
   const std::vector<PriorBinDesign> margin = priorDesign(c, model);
-  c.prior_gain = "mid_mass";
+  c.prior_gain = PriorGain::kMidMass;
   const std::vector<PriorBinDesign> mid = priorDesign(c, model);
   ASSERT_EQ(per_bin.size(), 3u);
   ASSERT_EQ(margin.size(), 3u);
@@ -688,12 +688,12 @@ TEST(Trainer, GreedyCheckAmplitudeIsTheEvaluatorsLimitCycle) {
   // and plant; with amplitude_weight the score pays for it.
   TrainConfig c = TrainConfig::defaults();
   c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
-  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.alpha = {0.2, 0.05, ScheduleShape::kExponential, 1.0};  // the episodes learning
   c.check.every = 10000;
   c.progress_every = 1000;
   c.check.randomized = 0;
   c.episodes = 1;
-  c.prior = "lqr";
+  c.prior = Prior::kLqr;
   c.interpolate = true;
   c.estimator = EstimatorSpec{};  // the evaluator below runs the bare table
   c.check.every = 0;
@@ -722,7 +722,7 @@ TEST(Trainer, GreedyCheckAmplitudeIsTheEvaluatorsLimitCycle) {
 TEST(Trainer, AnUnreadableCheckpointIsAnErrorNotARestart) {
   TrainConfig c = TrainConfig::defaults();
   c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
-  c.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  c.alpha = {0.2, 0.05, ScheduleShape::kExponential, 1.0};  // the episodes learning
   c.check.every = 10000;
   c.progress_every = 1000;
   c.check.randomized = 0;

@@ -49,18 +49,37 @@ TEST(TrainConfigValidate, NamesTheFieldAtFault) {
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.estimator.sigma_push = -1; }),
             "training config: estimator.sigma_push: must be >= 0 N");
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.estimator.gate = -1; }), "training config: estimator.gate: must be >= 0");
-  EXPECT_EQ(errorOf([](TrainConfig& c) { c.prior_gain = "lqg"; }),
-            "training config: learning.prior_gain: 'lqg' (expected per_bin, lag_margin or mid_mass)");
   EXPECT_THROW(parseTrainConfig("learning: {prior_gain: lqg}\n", "c.yaml"), InputError);
   for (const char* v : {"per_bin", "lag_margin", "mid_mass"}) {
     const TrainConfig c = parseTrainConfig(std::string("learning: {prior_gain: ") + v + "}\n", "c.yaml");
-    EXPECT_EQ(c.prior_gain, v);
-    EXPECT_EQ(parseTrainConfig(trainConfigToYaml(c), "c.yaml").prior_gain, v);
+    EXPECT_STREQ(priorGainName(c.prior_gain), v);
+    EXPECT_EQ(parseTrainConfig(trainConfigToYaml(c), "c.yaml").prior_gain, c.prior_gain);
   }
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.check.amplitude_weight = -0.5; }),
             "training config: check.amplitude_weight: must be >= 0");
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.plant_options.substep = 0; }).rfind("training config: plant_options", 0), 0u);
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.axes[2].bins = 0; }).rfind("training config: state.mode3:", 0), 0u);
+}
+
+// The config file's words map to the enums and back; a word outside the set is refused
+// naming the key and the accepted words.
+TEST(TrainConfigValidate, ChoicesReadAsEnumsAndWriteBack) {
+  const TrainConfig c = parseTrainConfig(
+      "plant: simbody\nlearning: {prior: none, prior_gain: mid_mass, alpha: {shape: linear}}\n", "c.yaml");
+  EXPECT_EQ(c.plant, TrainPlant::kSimbody);
+  EXPECT_EQ(c.prior, Prior::kNone);
+  EXPECT_EQ(c.prior_gain, PriorGain::kMidMass);
+  EXPECT_EQ(c.alpha.shape, ScheduleShape::kLinear);
+  EXPECT_EQ(trainConfigToYaml(parseTrainConfig(trainConfigToYaml(c), "c.yaml")), trainConfigToYaml(c));
+  for (const char* bad : {"plant: twin\n", "learning: {prior: lqg}\n", "learning: {epsilon: {shape: cubic}}\n"}) {
+    SCOPED_TRACE(bad);
+    try {
+      parseTrainConfig(bad, "c.yaml");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("c.yaml:1:"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(TrainConfigValidate, TheTrainerRefusesABadConfigBuiltInCode) {

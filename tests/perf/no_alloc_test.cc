@@ -65,7 +65,7 @@ TEST(NoAllocation, TrainingEpisodesAfterWarmUp) {
   const BipedModel m = paper();
   learn::TrainConfig cfg = learn::TrainConfig::defaults();
   cfg.planning = learn::PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
-  cfg.alpha = {0.2, 0.05, "exponential", 1.0};  // the episodes learning
+  cfg.alpha = {0.2, 0.05, learn::ScheduleShape::kExponential, 1.0};  // the episodes learning
   cfg.check.every = 10000;
   cfg.progress_every = 1000;
   cfg.check.randomized = 0;

@@ -49,6 +49,7 @@ std::unique_ptr<Controller> makePolicyController(const Policy& policy, const std
 // named fields; torque levels beyond the model's limits get clamped).
 struct PolicyFit {
   std::string refusal;
+  bool dt_mismatch = false;  // the refusal is the control period's
   std::vector<std::string> warnings;
   std::vector<std::string> differing_fields;
 };

@@ -17,12 +17,23 @@
 
 namespace biped::learn {
 
+// The closed choices of a training config, as enums; the YAML reader and writer map
+// them to and from the config file's words (the names below).
+enum class ScheduleShape { kLinear, kExponential, kConstant };
+enum class TrainPlant { kAnalytic, kSimbody };  // the makePlant backends a learner trains on
+enum class Prior { kNone, kLqr };
+enum class PriorGain { kPerBin, kLagMargin, kMidMass };
+const char* shapeName(ScheduleShape s);  // linear | exponential | constant
+const char* plantName(TrainPlant p);     // analytic | simbody
+const char* priorName(Prior p);          // none | lqr
+const char* priorGainName(PriorGain g);  // per_bin | lag_margin | mid_mass
+
 // A value that moves from `start` to `end` over the first `over` fraction of the
 // training episodes, then stays at `end`.
 struct Schedule {
   double start = 0.0;
   double end = 0.0;
-  std::string shape = "exponential";  // linear | exponential (geometric) | constant
+  ScheduleShape shape = ScheduleShape::kExponential;  // exponential: geometric
   double over = 1.0;                  // fraction of the episodes, (0, 1]
   double at(double progress) const;   // progress = episode / episodes in [0, 1]
 };
@@ -79,7 +90,7 @@ struct PlanningSpec {
   PlanningStates states = PlanningStates::kSampled;
   long every = 0;       // episodes between sweeps, the first before episode 0; 0: none
   long sweeps = 1;      // sweeps each time
-  Schedule alpha{0.5, 0.5, "constant", 1.0};  // step size of the planning updates over the episodes
+  Schedule alpha{0.5, 0.5, ScheduleShape::kConstant, 1.0};  // step size of the planning updates over the episodes
   // Each row's transitions under a delay and a lag drawn from randomize.delay and
   // randomize.lag, the actuator holding what the table commands at that state before
   // the step (a loop already running), so the values learn that a command acts late.
@@ -89,7 +100,7 @@ struct PlanningSpec {
 
 struct TrainConfig {
   // Plant the learner trains against (any makePlant backend).
-  std::string plant = "analytic";
+  TrainPlant plant = TrainPlant::kAnalytic;
   PlantOptions plant_options;
   double dt = 0.0;       // s, control period; 0: the model's control_dt
   long episodes = 0;
@@ -114,20 +125,20 @@ struct TrainConfig {
   double gamma = 0.95;
   double lambda = 0.0;  // Watkins Q(λ) trace decay; 0: the paper's one-step update
   double q_init = 0.0;  // initial value of every Q entry
-  // "lqr": initial values from the discounted LQR of the reward's own quadratic costs on
+  // kLqr: initial values from the discounted LQR of the reward's own quadratic costs on
   // the controller's model, Q0(x, a) = r(x, a) + γ V(x'), added to q_init (a prior the
-  // learning then corrects); "none": q_init everywhere.
-  std::string prior = "none";
+  // learning then corrects); kNone: q_init everywhere.
+  Prior prior = Prior::kNone;
   // Which gain each trunk-mass bin's LQR prior is designed for (learning.prior_gain):
-  // "per_bin": the LQR of the bin's own mass with the reward's torque cost;
-  // "lag_margin": the same with the rate cost of its design raised (by bisection, a
+  // kPerBin: the LQR of the bin's own mass with the reward's torque cost;
+  // kLagMargin: the same with the rate cost of its design raised (by bisection, a
   // factor up to 10⁴: more damping) until the gain's linear lag margin at the bin's mass
   // (actuation_margin.h, the twin linearized at upright) is at least that of the
   // mid-mass design there (a larger torque cost gives less margin on this plant), or the
   // mid-mass design itself where no factor reaches it (`biped train` warns);
-  // "mid_mass": every bin's prior is the mid-mass design (what LQR uses). Without a mass
+  // kMidMass: every bin's prior is the mid-mass design (what LQR uses). Without a mass
   // axis all three are the same.
-  std::string prior_gain = "per_bin";
+  PriorGain prior_gain = PriorGain::kPerBin;
   PlanningSpec planning;  // learning.planning
 
   RewardSpec reward;

@@ -2,6 +2,7 @@
 // Line and scatter plots as standalone SVG files: axes with ticks, axis labels with
 // units, a title and a legend. No external libraries, no network. Every root <svg> carries
 // the project's marker, by which the HTML report knows its own plots (report/svg_safety.h).
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <utility>
@@ -52,6 +53,11 @@ class SvgPlot {
 
  private:
   struct Ref { bool horizontal; double v; std::string label; };
+  struct Frame;  // the plot area (svg_plot.cc)
+  Frame frame() const;
+  void writeAxes(std::ostream& o, const Frame& f) const;
+  void writeData(std::ostream& o, const Frame& f) const;
+  void writeLegend(std::ostream& o, const Frame& f) const;
   std::string title_, xl_, yl_, subtitle_;
   std::vector<Series> series_;
   std::vector<Ref> refs_;

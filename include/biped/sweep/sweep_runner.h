@@ -25,6 +25,9 @@ using CellDone = std::function<void(size_t done, size_t todo, size_t index, cons
 // Returns the number of cells run.
 size_t runAll(const SweepSpec& spec, const std::string& dir, int threads, const CellDone& on_cell = {});
 
+// The indices of DIR's cells without a result yet, comma-separated ("": none).
+std::string missingCells(const std::string& dir);
+
 // Merges DIR/cells/*.json into DIR/results.csv and DIR/results.md (mean ± spread
 // over seeds per config and evaluation mass). Throws InputError listing missing cells.
 // Returns the markdown table.
