@@ -288,29 +288,73 @@ double unbalanceableActuationShare(const RandomizeSpec& s, const BipedModel& mod
   return static_cast<double>(bad) / (kGrid * kGrid);
 }
 
+namespace {
+
+// randomize.model: field: {scale: [lo, hi]} or {value: [lo, hi]} per model field.
+std::vector<FieldRange> readModelRanges(io::FieldReader& r) {
+  std::vector<FieldRange> fields;
+  BipedModel probe;
+  YAML::Node m = r.raw("model");
+  if (!m.IsMap()) r.fail("model", "expected a map: field: {scale: [lo, hi]} or {value: [lo, hi]}");
+  io::FieldReader mr(m, r.source(), r.path("model"));
+  for (auto it = m.begin(); it != m.end(); ++it) {
+    const std::string field = it->first.as<std::string>();
+    if (!findField(probe, field)) mr.fail(field, "not a model field (expected e.g. ankle.damping)");
+    io::FieldReader fr = mr.child(field);
+    FieldRange f;
+    f.field = field;
+    const bool has_scale = fr.has("scale"), has_value = fr.has("value");
+    if (has_scale == has_value) fr.fail("scale", "give exactly one of scale: [lo, hi] or value: [lo, hi]");
+    f.scale = has_scale;
+    f.range = readInterval(fr, has_scale ? "scale" : "value", has_scale ? 0.0 : physicalLowerBound(field));
+    if (f.scale && !(f.range.lo > 0)) fr.fail("scale", "scales must be > 0");
+    fr.finish();
+    fields.push_back(f);
+  }
+  return fields;
+}
+
+// randomize.uncertainty as config.yaml records it: source, scale, parameters, mean,
+// covariance (factorized here), held.
+Uncertainty readUncertaintyYaml(io::FieldReader& u) {
+  BipedModel probe;
+  Uncertainty x;
+  x.source = u.string("source", std::string());
+  x.scale = u.number("scale", 1.0, 0.0);
+  YAML::Node names = u.raw("parameters");
+  if (!names.IsSequence()) u.fail("parameters", "expected a list of model fields");
+  for (const auto& nm : names) {
+    const std::string f = nm.as<std::string>();
+    if (!findField(probe, f)) u.fail("parameters", "'" + f + "' is not a model field");
+    x.parameters.push_back(f);
+  }
+  x.mean = u.numbers("mean");
+  if (x.mean.size() != x.parameters.size()) u.fail("mean", "one value per parameter");
+  YAML::Node cov = u.raw("covariance");
+  const size_t n = x.parameters.size();
+  if (!cov.IsSequence() || cov.size() != n) u.fail("covariance", "expected one row per parameter");
+  x.covariance.assign(n, std::vector<double>(n));
+  try {
+    for (size_t i = 0; i < n; ++i) {
+      if (!cov[i].IsSequence() || cov[i].size() != n) u.fail("covariance", "expected square rows");
+      for (size_t k = 0; k < n; ++k) x.covariance[i][k] = cov[i][k].as<double>();
+    }
+  } catch (const YAML::Exception&) {
+    u.fail("covariance", "expected numbers");
+  }
+  if (u.has("held")) {
+    for (const auto& h : u.raw("held")) x.held.push_back(h.as<std::string>());
+  }
+  if (n > 64) u.fail("parameters", "more than 64 parameters");
+  if (!x.factorize()) u.fail("covariance", "not positive semi-definite");
+  return x;
+}
+
+}  // namespace
+
 RandomizeSpec readRandomize(io::FieldReader r, const RandomizeSpec& base) {
   RandomizeSpec s = base;
-  BipedModel probe;
-  if (r.has("model")) {
-    s.fields.clear();
-    YAML::Node m = r.raw("model");
-    if (!m.IsMap()) r.fail("model", "expected a map: field: {scale: [lo, hi]} or {value: [lo, hi]}");
-    io::FieldReader mr(m, r.source(), r.path("model"));
-    for (auto it = m.begin(); it != m.end(); ++it) {
-      const std::string field = it->first.as<std::string>();
-      if (!findField(probe, field)) mr.fail(field, "not a model field (expected e.g. ankle.damping)");
-      io::FieldReader fr = mr.child(field);
-      FieldRange f;
-      f.field = field;
-      const bool has_scale = fr.has("scale"), has_value = fr.has("value");
-      if (has_scale == has_value) fr.fail("scale", "give exactly one of scale: [lo, hi] or value: [lo, hi]");
-      f.scale = has_scale;
-      f.range = readInterval(fr, has_scale ? "scale" : "value", has_scale ? 0.0 : physicalLowerBound(field));
-      if (f.scale && !(f.range.lo > 0)) fr.fail("scale", "scales must be > 0");
-      fr.finish();
-      s.fields.push_back(f);
-    }
-  }
+  if (r.has("model")) s.fields = readModelRanges(r);
   {
     io::FieldReader n = r.child("sensor_noise", true);
     s.sensor_theta = readInterval(n, "theta", 0.0, base.sensor_theta);
@@ -336,38 +380,7 @@ RandomizeSpec readRandomize(io::FieldReader r, const RandomizeSpec& base) {
   }
   {
     io::FieldReader u = r.child("uncertainty", true);
-    if (u.has("parameters")) {
-      s.uncertainty = Uncertainty{};
-      Uncertainty& x = s.uncertainty;
-      x.source = u.string("source", std::string());
-      x.scale = u.number("scale", 1.0, 0.0);
-      YAML::Node names = u.raw("parameters");
-      if (!names.IsSequence()) u.fail("parameters", "expected a list of model fields");
-      for (const auto& nm : names) {
-        const std::string f = nm.as<std::string>();
-        if (!findField(probe, f)) u.fail("parameters", "'" + f + "' is not a model field");
-        x.parameters.push_back(f);
-      }
-      x.mean = u.numbers("mean");
-      if (x.mean.size() != x.parameters.size()) u.fail("mean", "one value per parameter");
-      YAML::Node cov = u.raw("covariance");
-      const size_t n = x.parameters.size();
-      if (!cov.IsSequence() || cov.size() != n) u.fail("covariance", "expected one row per parameter");
-      x.covariance.assign(n, std::vector<double>(n));
-      try {
-        for (size_t i = 0; i < n; ++i) {
-          if (!cov[i].IsSequence() || cov[i].size() != n) u.fail("covariance", "expected square rows");
-          for (size_t k = 0; k < n; ++k) x.covariance[i][k] = cov[i][k].as<double>();
-        }
-      } catch (const YAML::Exception&) {
-        u.fail("covariance", "expected numbers");
-      }
-      if (u.has("held")) {
-        for (const auto& h : u.raw("held")) x.held.push_back(h.as<std::string>());
-      }
-      if (n > 64) u.fail("parameters", "more than 64 parameters");
-      if (!x.factorize()) u.fail("covariance", "not positive semi-definite");
-    }
+    if (u.has("parameters")) s.uncertainty = readUncertaintyYaml(u);
     u.finish();
   }
   r.finish();

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "biped/io/error.h"
+#include "biped/learn/train_checks.h"
 #include "biped/learn/train_config.h"
 #include "biped/learn/trainer.h"
 #include "biped/model/model_yaml.h"
@@ -87,6 +88,20 @@ TEST(TrainConfigValidate, TheTrainerRefusesABadConfigBuiltInCode) {
   TrainConfig c = TrainConfig::defaults();
   c.max_steps = 0;
   EXPECT_THROW(Trainer(c, m), InputError);
+}
+
+// The training warnings come from the library: none for the default on the paper's
+// model; delay x lag ranges no LQR survives are named by their config keys.
+TEST(TrainChecks, WarnsOfDelayAndLagRangesTheModelsLqrCannotBalance) {
+  const BipedModel m = loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml");
+  TrainConfig c = adaptToModel(TrainConfig::defaults(), m);
+  EXPECT_TRUE(trainingWarnings(c, m).empty());
+  c.randomize.delay = {0.0, 0.2};
+  c.randomize.lag = {0.0, 0.5};
+  const std::vector<std::string> w = trainingWarnings(c, m);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].rfind("randomize: ", 0), 0u) << w[0];
+  EXPECT_NE(w[0].find("delay [0, 0.2] s, lag [0, 0.5] s"), std::string::npos) << w[0];
 }
 
 }  // namespace
