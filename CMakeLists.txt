@@ -46,6 +46,17 @@ include(CMakePackageConfigHelpers)
 # Exported as biped::<area>; biped::biped is all of them.
 function(biped_library area)
   cmake_parse_arguments(BL "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  if(NOT BL_SOURCES)  # headers only
+    add_library(biped_${area} INTERFACE)
+    add_library(biped::${area} ALIAS biped_${area})
+    target_include_directories(biped_${area}
+      INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    target_link_libraries(biped_${area} INTERFACE ${BL_DEPS})
+    set_target_properties(biped_${area} PROPERTIES EXPORT_NAME ${area})
+    install(TARGETS biped_${area} EXPORT bipedTargets)
+    return()
+  endif()
   add_library(biped_${area} STATIC ${BL_SOURCES})
   add_library(biped::${area} ALIAS biped_${area})
   target_include_directories(biped_${area}
@@ -61,7 +72,7 @@ endfunction()
 
 add_subdirectory(src)
 
-# A diagnostic of docs/identify.md (round 5), built only when asked for:
+# A diagnostic of docs/identify.md (noise on uneven steps), built only when asked for:
 # cmake --build build --target uneven_noise_check.
 add_executable(uneven_noise_check EXCLUDE_FROM_ALL calibration/uneven_noise_check.cc)
 target_link_libraries(uneven_noise_check PRIVATE biped_all)

@@ -1,4 +1,4 @@
-// Diagnostic of docs/identify.md "Round 5" (built only on request:
+// Diagnostic of docs/identify.md (noise on uneven steps; built only on request:
 // `cmake --build build --target uneven_noise_check`, then build/uneven_noise_check): on one log of
 // calibration/uneven_study.sh (convention a, ankle 10 ms late), the output-error cost at
 // the truth, profiles of ankle.damping and ankle.delay, covariance variants, and fits of
@@ -22,7 +22,7 @@
 #include "biped/identify/motion_log.h"
 #include "biped/model/model_yaml.h"
 #include "biped/identify/recorder.h"
-#include "biped/io/random.h"
+#include "biped/core/random.h"
 using namespace biped;
 using namespace biped::identify;
 

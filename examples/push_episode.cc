@@ -1,5 +1,5 @@
 // Drive the episode engine step by step: the paper's biped on Simbody in single
-// support under LQR, measured through noisy sensors, with a 10 ms actuation delay,
+// support under LQR, measured through noisy sensors, with a 5 ms actuation delay,
 // torque noise on the ankle motor and a 0.6 N s push on the trunk at t = 1 s.
 // Prints the largest lean after the push and "recovered: yes" when it stayed upright.
 #include <algorithm>
@@ -23,7 +23,7 @@ phase: {trunk_mass_double_support: 4.0, trunk_mass_single_support: 8.5}
   biped::EpisodeSpec spec = biped::EpisodeSpec::of(model, "simbody");
   spec.disturbances.sensor_sigma = {0.002, 0.002, 0.05, 0.05};  // rad, rad, rad/s, rad/s
   spec.disturbances.torque_noise_Nm = 0.2;
-  spec.disturbances.actuation.delay = {0.01, 0.01};            // s
+  spec.disturbances.actuation.delay = {0.005, 0.005};          // s (LQR falls at 10 ms)
   spec.disturbances.pushes.push_back({1.0, 1.1, 6.0, biped::Torque2::Zero()});  // 6 N for 0.1 s
 
   biped::LqrController lqr = biped::LqrController::design(model, 8.5, spec.dt_s);

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <optional>
 
-#include "biped/io/error.h"
-#include "biped/io/random.h"
+#include "biped/core/error.h"
+#include "biped/core/random.h"
 #include "biped/learn/randomize.h"
 #include "biped/learn/train_config.h"
 #include "biped/model/mass_schedule.h"
@@ -122,18 +122,18 @@ class EnvCore {
     return array(obs_.data(), 5);
   }
 
-  struct StepResult {
+  struct EnvStep {
     double reward;
     bool terminated, truncated;
   };
 
   // The step itself, without Python objects (what time_steps measures).
-  StepResult advanceStep(double ankle, double knee) {
+  EnvStep advanceStep(double ankle, double knee) {
     if (!started_) throw InputError("BalanceEnv: step() before reset()");
     if (done_) throw InputError("BalanceEnv: step() after the episode ended; call reset()");
     if (!std::isfinite(ankle) || !std::isfinite(knee)) throw InputError("BalanceEnv: action is not finite");
     const Torque2 command = ep_->clampTorque(Torque2(ankle, knee));
-    const StepResult res = ep_->step(command);
+    const biped::StepResult res = ep_->step(command);
     const bool failed = res.failed();
     applied_ = res.applied;
     ++steps_;
@@ -156,7 +156,7 @@ class EnvCore {
   }
 
   py::tuple step(double ankle, double knee) {
-    const StepResult s = advanceStep(ankle, knee);
+    const EnvStep s = advanceStep(ankle, knee);
     const State4 x = ep_->state();
     py::dict info;
     info["time"] = ep_->time();
@@ -179,7 +179,7 @@ class EnvCore {
       long j = i;
       for (; j < n; ++j) {
         const double u = -(k[0] * obs_[0] + k[1] * obs_[1] + k[2] * obs_[2] + k[3] * obs_[3]);
-        const StepResult s = advanceStep(u, 0.0);
+        const EnvStep s = advanceStep(u, 0.0);
         if (s.terminated || s.truncated) {
           ++j;
           break;

@@ -10,7 +10,7 @@
 #include "biped/identify/motion_log.h"
 #include "biped/identify/prepared_log.h"
 #include "biped/identify/recorder.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/io/csv.h"
 #include "biped/learn/evaluator.h"
 #include "biped/learn/q_policy.h"

@@ -2,7 +2,7 @@
 // linearize), on the library's loadModel/forEachField/makePlant/linearize.
 #include <Eigen/Core>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/model/model_yaml.h"
 #include "biped/plant/linearize.h"
 #include "biped/plant/plant.h"

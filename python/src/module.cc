@@ -8,8 +8,8 @@
 #include <thread>
 
 #include "biped/control/lqr.h"
-#include "biped/io/error.h"
-#include "biped/io/random.h"
+#include "biped/core/error.h"
+#include "biped/core/random.h"
 #include "biped/learn/q_policy.h"
 #include "common.h"
 

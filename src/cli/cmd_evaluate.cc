@@ -10,7 +10,7 @@
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
 #include "biped/io/format.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/io/json.h"
 #include "biped/learn/evaluator.h"
 #include "biped/learn/q_policy.h"

@@ -6,7 +6,7 @@
 #include "biped/identify/identify.h"
 #include "biped/identify/score.h"
 #include "biped/identify/settings.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/model/model_yaml.h"
 #include "cli/command.h"
 #include "biped/io/atomic_file.h"

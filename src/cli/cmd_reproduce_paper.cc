@@ -9,7 +9,7 @@
 
 #include "cli/command.h"
 #include "biped/io/atomic_file.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/io/format.h"
 #include "biped/learn/reproduce.h"
 #include "biped/report/paper_output.h"

@@ -6,7 +6,7 @@
 #include "cli/command.h"
 #include "cli/progress.h"
 #include "biped/io/atomic_file.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/report/robustness_output.h"
 #include "biped/scenario/robustness.h"
 #include "biped/scenario/scenario_spec.h"

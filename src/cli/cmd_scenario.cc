@@ -8,7 +8,7 @@
 #include "cli/progress.h"
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/model/model_yaml.h"
 #include "biped/scenario/runner.h"
 #include "biped/report/scenario_output.h"

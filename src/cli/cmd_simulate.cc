@@ -7,7 +7,7 @@
 #include "biped/control/trajectory.h"
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/io/json.h"
 #include "biped/model/model_yaml.h"
 #include "biped/report/plots.h"

@@ -14,7 +14,7 @@
 #include "biped/identify/identify.h"
 #include "biped/identify/recorder.h"
 #include "biped/identify/settings.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 
 namespace biped::cli {
 
@@ -131,7 +131,19 @@ inline std::string flagMessage(std::string msg) {
       {"RecordOptions::lqr_mass", "--lqr-mass"},
       {"ExcitationOptions::f_min, f_max: need 0 < f_min < f_max", "--fmin, --fmax: need 0 < --fmin < --fmax"},
       {"ExcitationOptions::amplitude", "--amplitude"},
+      {"IdentifyOptions::method", "--method"},
   };
+  // Phrases of the library's override messages (io/yaml_fields.h) as the --set flag.
+  static const std::pair<const char*, const char*> kPhrases[] = {
+      {"(from an override)", "(from --set)"},
+      {"override '", "--set '"},
+      {": override ", ": --set "},
+  };
+  for (const auto& [phrase, flag] : kPhrases) {
+    const std::string p = phrase;
+    for (size_t at = msg.find(p); at != std::string::npos; at = msg.find(p, at + 1)) msg.replace(at, p.size(), flag);
+  }
+  if (msg.rfind("override ", 0) == 0) msg.replace(0, 9, "--set ");
   for (const auto& [field, flag] : kFlags) {
     const std::string f = field;
     for (size_t at = msg.find(f); at != std::string::npos; at = msg.find(f, at + 1)) {

@@ -3,7 +3,8 @@
 #include <iostream>
 
 #include "cli/command.h"
-#include "biped/io/error.h"
+#include "cli/identify_options.h"
+#include "biped/core/error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -19,10 +20,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const biped::InputError& e) {
-    std::cerr << "biped: error: " << e.what() << "\n";
+    std::cerr << "biped: error: " << biped::cli::flagMessage(e.what()) << "\n";
     return 2;
   } catch (const biped::SimulationError& e) {
-    std::cerr << "biped: simulation failed: " << e.what() << "\n";
+    std::cerr << "biped: simulation failed: " << biped::cli::flagMessage(e.what()) << "\n";
     return 3;
   } catch (const std::exception& e) {
     std::cerr << "biped: error: " << e.what() << "\n";

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/io/format.h"
 
 namespace biped {

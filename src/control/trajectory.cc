@@ -4,7 +4,7 @@
 
 #include "biped/control/controller.h"
 #include "biped/control/episode.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/io/csv.h"
 
 namespace biped {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 
 namespace biped::identify {
 
@@ -51,7 +51,7 @@ LocalWeights localPolynomialWeights(const std::vector<double>& t, size_t i, doub
                      io::formatDouble(H) + " s of t = " + io::formatDouble(t[i]) +
                      " s; a degree-" + std::to_string(degree) +
                      " fit needs at least " + std::to_string(m + 1) +
-                     " (widen --window or lower --degree)");
+                     " (widen DifferentiatorOptions::half_window_s or lower DifferentiatorOptions::degree)");
   const Eigen::MatrixXd AtW = A.transpose() * wt.asDiagonal();
   const Eigen::MatrixXd G = AtW * A;
   const Eigen::MatrixXd P = G.ldlt().solve(AtW);  // m × len: coefficients from samples

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <memory>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 
 namespace biped::identify {
 namespace {

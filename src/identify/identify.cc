@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 
 namespace biped::identify {
 namespace {

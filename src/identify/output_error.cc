@@ -10,7 +10,7 @@
 #include <cmath>
 #include <memory>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 
 namespace biped::identify {
 namespace {
@@ -403,7 +403,7 @@ FitResult fitOutputError(const BipedModel& model, const ParameterSet& ps,
   for (const auto& L : logs)
     if (!L.log.tau1_known || !L.log.tau2_known)
       throw InputError(L.log.source + ": output error needs both torques (a joint's torque is "
-                       "'unknown' in the column map); use --method equation");
+                       "'unknown' in the column map); fit by equation error only (IdentifyOptions::method)");
 
   Shooting sh;
   sh.link = o.continuity_angle > 0 && o.continuity_rate > 0;

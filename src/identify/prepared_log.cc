@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/model/mass_schedule.h"
 
 namespace biped::identify {

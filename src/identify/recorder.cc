@@ -7,8 +7,8 @@
 #include "biped/control/episode.h"
 #include "biped/control/lqr.h"
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
-#include "biped/io/random.h"
+#include "biped/core/error.h"
+#include "biped/core/random.h"
 
 namespace biped::identify {
 namespace {
@@ -81,6 +81,60 @@ void RecordOptions::validate() const {
   if (!(lqr_mass > 0)) throw InputError("RecordOptions::lqr_mass must be > 0 kg");
 }
 
+namespace {
+
+// The logger's rows and the controller's instants (s): one grid at the control rate, or
+// the logger's own clock (its rate and jitter) beside the controller's.
+void schedule(const RecordOptions& o, Rng& clock, std::vector<double>* rows, std::vector<double>* ticks) {
+  const double dt = 1.0 / o.rate_hz;
+  const double end = o.duration_s + 1e-9;
+  const bool own_clock = o.log_rate_hz > 0 || o.log_jitter_s > 0;
+  const long steps = std::lround(o.duration_s * o.rate_hz);
+  if (!own_clock) {
+    for (long k = 0; k <= steps; ++k) rows->push_back(k * dt);
+  } else {
+    const double step = 1.0 / (o.log_rate_hz > 0 ? o.log_rate_hz : o.rate_hz);
+    for (double t = 0.0; t <= end; t += step + o.log_jitter_s * (2.0 * clock.uniform() - 1.0))
+      rows->push_back(t);
+  }
+  if (o.control_at_rows || !own_clock) {
+    *ticks = *rows;
+  } else {
+    for (long k = 0; k <= steps; ++k) ticks->push_back(k * dt);
+  }
+}
+
+// Tracks the largest angles and throws when one passes the fall angle.
+void checkFall(const State4& x, double t, const RecordOptions& o, RecordResult* out) {
+  for (int j = 0; j < 2; ++j) {
+    out->max_theta[j] = std::max(out->max_theta[j], std::fabs(x[j]));
+    if (std::fabs(x[j]) > o.fall_angle)
+      throw SimulationError("the robot fell at t = " + io::formatDouble(t) + " s (|theta" +
+                            std::to_string(j + 1) + "| = " + io::formatDouble(std::fabs(x[j])) +
+                            " rad > " + io::formatDouble(o.fall_angle) +
+                            " rad): lower ExcitationOptions::amplitude or narrow the band");
+  }
+}
+
+// Logging glitches on a fixed number of rows (the controller saw the clean values).
+void addGlitches(const RecordOptions& o, Rng& glitch, RecordResult* out) {
+  const size_t n = out->measured.samples.size();
+  const size_t count = static_cast<size_t>(std::lround(o.outlier_fraction * n));
+  if (count == 0) return;
+  std::vector<size_t> idx(n);
+  std::iota(idx.begin(), idx.end(), 0);
+  for (size_t i = 0; i < count; ++i) std::swap(idx[i], idx[i + glitch.below(static_cast<uint32_t>(n - i))]);
+  const double rate_scale = o.noise > 0 ? out->velocity_noise / o.noise : 10.0;
+  for (size_t i = 0; i < count; ++i) {
+    State4& x = out->measured.samples[idx[i]].x;
+    for (int j = 0; j < 2; ++j) x[j] += o.outlier_size * glitch.normal();
+    for (int j = 2; j < 4; ++j) x[j] += rate_scale * o.outlier_size * glitch.normal();
+  }
+  out->outliers = count;
+}
+
+}  // namespace
+
 RecordResult record(const BipedModel& model, const RecordOptions& o) {
   o.validate();
   RecordResult out;
@@ -91,7 +145,7 @@ RecordResult record(const BipedModel& model, const RecordOptions& o) {
   // sensors: noise on angles and rates, then the encoder's resolution.
   EpisodeSpec spec = EpisodeSpec::of(model, o.plant, o.plant_options);
   spec.dt_s = dt;
-  spec.bounds = {INFINITY, INFINITY};  // the recorder's own fall check below
+  spec.bounds = {INFINITY, INFINITY};  // the recorder's own fall check
   spec.disturbances.sensor_sigma = {o.noise, o.noise, out.velocity_noise, out.velocity_noise};
   spec.disturbances.quantization_rad = o.quantization;
   Episode ep(spec);
@@ -101,25 +155,8 @@ RecordResult record(const BipedModel& model, const RecordOptions& o) {
                             Excitation(o.excitation, o.duration_s, actuated[0] ? 1 : 0)};
   Rng clock = Rng::stream(o.seed, kLoggerClock, 0);
   Rng glitch = Rng::stream(o.seed, kGlitches, 0);
-
-  // The logger's rows and the controller's instants.
   std::vector<double> rows, ticks;
-  const double end = o.duration_s + 1e-9;
-  const bool own_clock = o.log_rate_hz > 0 || o.log_jitter_s > 0;
-  if (!own_clock) {
-    const long steps = std::lround(o.duration_s * o.rate_hz);
-    for (long k = 0; k <= steps; ++k) rows.push_back(k * dt);
-  } else {
-    const double step = 1.0 / (o.log_rate_hz > 0 ? o.log_rate_hz : o.rate_hz);
-    for (double t = 0.0; t <= end; t += step + o.log_jitter_s * (2.0 * clock.uniform() - 1.0))
-      rows.push_back(t);
-  }
-  if (o.control_at_rows || !own_clock) {
-    ticks = rows;
-  } else {
-    const long steps = std::lround(o.duration_s * o.rate_hz);
-    for (long k = 0; k <= steps; ++k) ticks.push_back(k * dt);
-  }
+  schedule(o, clock, &rows, &ticks);
   out.commands = ticks.size();
 
   ep.reset(o.initial, NoiseStreams::one(Rng::stream(o.seed, kSensorStream, 0)));  // measures at t = 0
@@ -130,14 +167,7 @@ RecordResult record(const BipedModel& model, const RecordOptions& o) {
   while (next_row < rows.size()) {
     const double t = ep.time();
     const State4 x = ep.state();
-    for (int j = 0; j < 2; ++j) {
-      out.max_theta[j] = std::max(out.max_theta[j], std::fabs(x[j]));
-      if (std::fabs(x[j]) > o.fall_angle)
-        throw SimulationError("the robot fell at t = " + io::formatDouble(t) + " s (|theta" +
-                              std::to_string(j + 1) + "| = " + io::formatDouble(std::fabs(x[j])) +
-                              " rad > " + io::formatDouble(o.fall_angle) +
-                              " rad): lower --amplitude or narrow the band");
-    }
+    checkFall(x, t, o, &out);
     const double mass = ep.carriedMass();
     const bool is_tick = next_tick < ticks.size() && ticks[next_tick] <= t + 1e-12;
     const bool is_row = rows[next_row] <= t + 1e-12;
@@ -154,9 +184,8 @@ RecordResult record(const BipedModel& model, const RecordOptions& o) {
     if (is_row) {
       // Where logger and controller share the instant they share the reading; at a
       // row of its own the logger reads the sensors anew.
-      const Sample truth{t, x, held, mass}, meas{t, seen.x, held, mass};
-      out.truth.samples.push_back(truth);
-      out.measured.samples.push_back(meas);
+      out.truth.samples.push_back(Sample{t, x, held, mass});
+      out.measured.samples.push_back(Sample{t, seen.x, held, mass});
       bool sat = false;
       for (int j = 0; j < 2; ++j) {
         out.max_tau[j] = std::max(out.max_tau[j], std::fabs(held[j]));
@@ -173,23 +202,7 @@ RecordResult record(const BipedModel& model, const RecordOptions& o) {
     if (t_next > t) ep.hold(held, t_next - t);
   }
   out.saturated = static_cast<double>(saturated) / static_cast<double>(out.measured.samples.size());
-
-  // Logging glitches on a fixed number of rows (the controller saw the clean values).
-  const size_t n = out.measured.samples.size();
-  const size_t count = static_cast<size_t>(std::lround(o.outlier_fraction * n));
-  if (count > 0) {
-    std::vector<size_t> idx(n);
-    std::iota(idx.begin(), idx.end(), 0);
-    for (size_t i = 0; i < count; ++i)
-      std::swap(idx[i], idx[i + glitch.below(static_cast<uint32_t>(n - i))]);
-    const double rate_scale = o.noise > 0 ? out.velocity_noise / o.noise : 10.0;
-    for (size_t i = 0; i < count; ++i) {
-      State4& x = out.measured.samples[idx[i]].x;
-      for (int j = 0; j < 2; ++j) x[j] += o.outlier_size * glitch.normal();
-      for (int j = 2; j < 4; ++j) x[j] += rate_scale * o.outlier_size * glitch.normal();
-    }
-    out.outliers = count;
-  }
+  addGlitches(o, glitch, &out);
   return out;
 }
 

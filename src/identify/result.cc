@@ -5,7 +5,7 @@
 #include <algorithm>
 
 #include "biped/io/atomic_file.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 
 namespace biped::identify {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 
 namespace biped::identify {
 

@@ -12,7 +12,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 
 namespace biped::io {
 

@@ -6,13 +6,13 @@
 
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 
 namespace biped::io {
 
 namespace {
 // Nodes set by --set carry marks of their own one-line document; messages about them
-// say "(from --set)" instead of a line of the file.
+// say "(from an override)" instead of a line of the file.
 thread_local std::vector<YAML::Node> t_override_nodes;
 bool fromOverride(const YAML::Node& n) {
   for (const auto& o : t_override_nodes)
@@ -54,28 +54,28 @@ YAML::Node loadYaml(const std::string& path, const std::vector<std::string>& ove
 void applyOverride(YAML::Node& root, const std::string& assignment, const std::string& source) {
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError("--set '" + assignment + "': expected PATH=VALUE");
+    throw InputError("override '" + assignment + "': expected PATH=VALUE");
   const std::string path = assignment.substr(0, eq);
   const std::string value = assignment.substr(eq + 1);
   std::vector<std::string> keys;
   std::stringstream ss(path);
   std::string k;
   while (std::getline(ss, k, '.')) {
-    if (k.empty()) throw InputError("--set '" + assignment + "': empty key in path");
+    if (k.empty()) throw InputError("override '" + assignment + "': empty key in path");
     keys.push_back(k);
   }
   YAML::Node parsed;
   try {
     parsed = YAML::Load(value);
   } catch (const YAML::Exception& e) {
-    throw InputError("--set " + path + ": value '" + value + "' is not valid YAML");
+    throw InputError("override " + path + ": value '" + value + "' is not valid YAML");
   }
   // yaml-cpp nodes are handles: walk with fresh handles, never by reassigning one.
   std::vector<YAML::Node> chain{root};
   for (size_t i = 0; i + 1 < keys.size(); ++i) {
     YAML::Node next = chain.back()[keys[i]];
     if (next.IsDefined() && !next.IsNull() && !next.IsMap())
-      throw InputError(source + ": --set " + path + ": '" + keys[i] + "' is not a mapping");
+      throw InputError(source + ": override " + path + ": '" + keys[i] + "' is not a mapping");
     if (!next.IsDefined() || next.IsNull()) {
       chain.back()[keys[i]] = YAML::Node(YAML::NodeType::Map);
       next = chain.back()[keys[i]];
@@ -108,7 +108,7 @@ bool FieldReader::has(const std::string& key) const {
 
 std::string FieldReader::where(const std::string& key) const {
   YAML::Node n = node(key);
-  if (n.IsDefined() && fromOverride(n)) return source_ + ": key '" + path(key) + "' (from --set)";
+  if (n.IsDefined() && fromOverride(n)) return source_ + ": key '" + path(key) + "' (from an override)";
   std::string line = n.IsDefined() ? lineOf(n.Mark()) : lineOf(node_.Mark());
   return source_ + line + ": key '" + path(key) + "'";
 }

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <sstream>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/io/csv.h"
 #include "biped/io/format.h"
 #include "biped/learn/trainer.h"
@@ -81,10 +81,10 @@ void Trainer::restore(const std::string& s, const std::string& source) {
   YAML::Node root = io::parseYaml(s.substr(16, hlen), source);
   if (root["model_hash"].as<std::string>() != model_hash_)
     fail("checkpoint of another model (hash " + root["model_hash"].as<std::string>() + ", this model " +
-         model_hash_ + "); resume with the same model or start over without --resume");
+         model_hash_ + "); resume with the same model, or start over without the checkpoint");
   if (root["config"].as<std::string>() != trainConfigToYaml(config_))
     fail("checkpoint of another training config (see its config: section); resume with the same "
-         "config, seed and --set options, or start over without --resume");
+         "config, seed and overrides, or start over without the checkpoint");
   YAML::Node st = YAML::Load(root["state"].as<std::string>());
   size_t at = 16 + hlen;
   auto floats = [&](std::vector<float>& v) {

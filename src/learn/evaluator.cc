@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "biped/control/episode.h"
-#include "biped/io/error.h"
-#include "io/parallel.h"
+#include "biped/core/error.h"
+#include "core/parallel.h"
 #include "biped/learn/rng.h"
 #include "biped/model/mass_schedule.h"
 
@@ -79,7 +79,7 @@ EvalResult evaluateController(const BipedModel& model, const Controller& prototy
   };
   const EpisodeSpec episode = episodeSpecOf(model, spec);
   std::atomic<long> finished{0};
-  io::parallelFor(
+  core::parallelFor(
       spec.episodes, spec.threads, [&] { return Worker{std::make_unique<Episode>(episode), prototype.clone()}; },
       [&](long i, Worker& w) {
         r.outcomes[static_cast<size_t>(i)] = evaluate(*w.ep, *w.ctl, spec, i, nullptr);

@@ -56,10 +56,10 @@ std::vector<BinDesign> designBins(const TrainConfig& config, const BipedModel& m
   for (size_t b = 0; b < centres.size(); ++b) {
     PriorBinDesign p;
     p.mass = centres[b];
-    p.design_mass = config.prior_gain == "mid_mass" ? mid : centres[b];
+    p.design_mass = config.prior_gain == PriorGain::kMidMass ? mid : centres[b];
     const LinearAt at = linearAt(model, p.design_mass, dt);
     auto gainFor = [&](double g) { return solveDiscountedLqr(at.d, stateCost(g), R, config.gamma).K; };
-    if (config.prior_gain == "lag_margin" && centres.size() > 1 && w.rate_cost > 0) {
+    if (config.prior_gain == PriorGain::kLagMargin && centres.size() > 1 && w.rate_cost > 0) {
       // At the bin's mass, the lag margin of the mid-mass design; more rate cost (more
       // damping) gives the bin's design more (a larger torque cost gives less: measured).
       const double need = lagMargin(at.lin, K_mid, dt);
@@ -102,7 +102,7 @@ std::vector<double> rewardRateFactors(const TrainConfig& config, const BipedMode
   std::vector<double> f(std::max<size_t>(1, config.mass_axis.centers().size()), 1.0);
   if (!config.reward.rate_cost_lag_margin) return f;
   TrainConfig margin = config;
-  margin.prior_gain = "lag_margin";
+  margin.prior_gain = PriorGain::kLagMargin;
   const std::vector<BinDesign> designs = designBins(margin, model);
   for (size_t b = 0; b < designs.size() && b < f.size(); ++b) f[b] = designs[b].bin.rate_factor;
   return f;

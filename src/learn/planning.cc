@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <array>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/learn/training_episode.h"
 #include "learn/reward.h"
 

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "io/yaml_fields.h"
 #include "biped/learn/estimator.h"
 #include "biped/learn/train_config.h"
@@ -18,8 +18,9 @@ PolicyFit checkPolicyFit(const Policy& policy, const std::string& source, const 
   if (std::fabs(policy.info.dt - dt) > 1e-9 * std::max(1.0, dt)) {
     fit.refusal = source + ": the policy was trained at control period dt = " +
                   formatDouble(policy.info.dt) + " s and cannot run at dt = " + formatDouble(dt) +
-                  " s (its actions are held for its own dt); run with --dt " +
-                  formatDouble(policy.info.dt) + " or retrain";
+                  " s (its actions are held for its own dt); run it at dt = " +
+                  formatDouble(policy.info.dt) + " s or retrain";
+    fit.dt_mismatch = true;
     return fit;
   }
   double max1 = 0, max2 = 0;

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/model/mass_schedule.h"
 #include "biped/plant/analytic_plant.h"
 #include "biped/plant/linearize.h"

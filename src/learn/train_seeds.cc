@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "biped/io/atomic_file.h"
-#include "io/parallel.h"
+#include "core/parallel.h"
 
 namespace biped::learn {
 
@@ -19,7 +19,7 @@ std::vector<std::unique_ptr<Trainer>> trainSeeds(const TrainConfig& config, cons
     c.seed = seeds[i];
     trainers[i] = std::make_unique<Trainer>(c, model);
   }
-  io::parallelFor(
+  core::parallelFor(
       static_cast<long>(trainers.size()), std::max(1, options.threads), [] { return 0; },
       [&](long index, int&) {
         const size_t i = static_cast<size_t>(index);

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/learn/q_policy.h"
 #include "biped/learn/training_episode.h"
 #include "biped/model/mass_schedule.h"
@@ -51,7 +51,7 @@ Trainer::Trainer(const TrainConfig& config, const BipedModel& model)
     : config_(adaptToModel(config, model)), model_(model), model_hash_(modelHashHex(model)) {
   config_.validate();
   dt_ = config_.dt > 0 ? config_.dt : model_.control_dt;
-  nominal_spec_ = nominalTrainingEpisode(model_, config_.plant, config_.plant_options, dt_, config_.failure);
+  nominal_spec_ = nominalTrainingEpisode(model_, plantName(config_.plant), config_.plant_options, dt_, config_.failure);
   episode_spec_ = nominal_spec_;
   ep_ = std::make_unique<Episode>(nominal_spec_);
   if (config_.estimator.active()) {
@@ -63,13 +63,13 @@ Trainer::Trainer(const TrainConfig& config, const BipedModel& model)
                   static_cast<float>(config_.q_init));
   if (config_.failure.violated(State4::Zero()))
     throw InputError("training config: the failure bounds exclude the upright state");
-  if (config_.prior == "lqr") applyLqrPrior(table_, config_, model_);
+  if (config_.prior == Prior::kLqr) applyLqrPrior(table_, config_, model_);
   rate_factors_ = rewardRateFactors(config_, model_);
 }
 
 QTable Trainer::initialTable() const {
   QTable t(table_.grid(), table_.actions(), static_cast<float>(config_.q_init));
-  if (config_.prior == "lqr") applyLqrPrior(t, config_, model_);
+  if (config_.prior == Prior::kLqr) applyLqrPrior(t, config_, model_);
   return t;
 }
 

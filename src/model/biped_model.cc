@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/model/model_yaml.h"
 
 namespace biped {

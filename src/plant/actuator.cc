@@ -5,7 +5,7 @@
 #include <string>
 
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 
 namespace biped {
 

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "plant/fast_trig.h"
 #include "plant/dormand_prince.h"
 #include "plant/verner7.h"

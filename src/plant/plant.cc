@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/plant/actuator.h"
 #include "biped/plant/analytic_plant.h"
 #include "biped/plant/simbody_plant.h"

@@ -27,7 +27,7 @@
 #include <string>
 
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "plant/dormand_prince.h"
 #include "plant/verner7.h"
 
@@ -351,7 +351,7 @@ struct SimbodyPlant::Impl {
                        io::formatDouble(options.accuracy));
     tolerance = options.accuracy;
     if (own && options.fixed_step != 0)
-      throw InputError("simbody plant: --fixed-step applies to Simbody's own integrators "
+      throw InputError("simbody plant: fixed_step applies to Simbody's own integrators "
                        "(rkm, rkf, rk3, rk2), not to " + options.integrator);
     if (own) {
       const long before = systemPool().built();

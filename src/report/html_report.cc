@@ -15,12 +15,14 @@
 
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/io/json.h"
 #include "biped/model/model_yaml.h"
 #include "biped/report/plots.h"
 #include "biped/report/svg_plot.h"
 #include "report/format.h"
+#include "report/html_text.h"
+#include "report/report_scan.h"
 #include "report/svg_safety.h"
 
 namespace biped::report {
@@ -28,6 +30,8 @@ namespace biped::report {
 namespace fs = std::filesystem;
 
 namespace {
+
+using namespace html;
 
 const char* kStyle = R"(body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
 h1{border-bottom:2px solid #444;padding-bottom:.2em}h2{border-bottom:1px solid #bbb;margin-top:2em}
@@ -45,285 +49,11 @@ const char* kCsp =
 // Files larger than this are linked, not read into the page.
 constexpr uintmax_t kMaxInlineBytes = 8u << 20;
 
-std::string esc(const std::string& s) { return escapeXml(s); }
-
-bool looksNumeric(const std::string& s) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size();
-}
-
-// A JSON value as one table cell; null and non-finite numbers are kMissing.
-std::string jsonText(const io::Json& j) {
-  switch (j.type()) {
-    case io::Json::Type::kNull: return kMissing;
-    case io::Json::Type::kBool: return j.boolean() ? "true" : "false";
-    case io::Json::Type::kNumber: return std::isfinite(j.number()) ? general(j.number(), 6) : kMissing;
-    case io::Json::Type::kString: return j.string();
-    case io::Json::Type::kArray: {
-      bool scalars = true;
-      for (size_t i = 0; i < j.size(); ++i)
-        if (j[i].isArray() || j[i].isObject()) scalars = false;
-      if (!scalars) return "(" + std::to_string(j.size()) + " entries)";
-      std::string s = "[";
-      for (size_t i = 0; i < j.size(); ++i) s += (i ? ", " : "") + jsonText(j[i]);
-      return s + "]";
-    }
-    case io::Json::Type::kObject: return "{...}";
-  }
-  return "";
-}
-
-void flatten(const io::Json& j, const std::string& prefix,
-             std::vector<std::pair<std::string, std::string>>& out) {
-  if (j.isObject()) {
-    for (const auto& [k, v] : j.items()) flatten(v, prefix.empty() ? k : prefix + "." + k, out);
-  } else {
-    out.emplace_back(prefix, jsonText(j));
-  }
-}
-
-// `code` spans of an already escaped line.
-std::string inlineCode(const std::string& escaped) {
-  std::string o;
-  bool open = false;
-  for (char c : escaped) {
-    if (c == '`') {
-      o += open ? "</code>" : "<code>";
-      open = !open;
-    } else {
-      o += c;
-    }
-  }
-  if (open) o += "</code>";
-  return o;
-}
-
-// Markdown subset: '#' headings, '|' tables, '- ' lists, `code`, paragraphs of
-// consecutive lines. Every piece of text is escaped; links and HTML stay text.
-std::string markdownHtml(const std::string& text) {
-  std::ostringstream o;
-  std::istringstream in(text);
-  std::string line, para;
-  bool in_table = false, header = true, in_list = false;
-  auto cellsOf = [](const std::string& l) {
-    std::vector<std::string> cells;
-    std::string t = l;
-    if (!t.empty() && t.front() == '|') t.erase(0, 1);
-    if (!t.empty() && t.back() == '|') t.pop_back();
-    std::stringstream ss(t);
-    std::string c;
-    while (std::getline(ss, c, '|')) {
-      const size_t a = c.find_first_not_of(' '), b = c.find_last_not_of(' ');
-      cells.push_back(a == std::string::npos ? "" : c.substr(a, b - a + 1));
-    }
-    return cells;
-  };
-  auto flushPara = [&] {
-    if (!para.empty()) o << "<p>" << inlineCode(esc(para)) << "</p>\n";
-    para.clear();
-  };
-  auto closeBlocks = [&] {
-    flushPara();
-    if (in_table) { o << "</table>\n"; in_table = false; }
-    if (in_list) { o << "</ul>\n"; in_list = false; }
-  };
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const size_t first = line.find_first_not_of(' ');
-    const std::string body = first == std::string::npos ? "" : line.substr(first);
-    if (!body.empty() && body[0] == '|') {
-      const auto cells = cellsOf(body);
-      if (!in_table) { closeBlocks(); o << "<table>\n"; in_table = true; header = true; }
-      if (std::all_of(cells.begin(), cells.end(), [](const std::string& c) {
-            return !c.empty() && c.find_first_not_of("-: ") == std::string::npos;
-          }))
-        continue;
-      o << "<tr>";
-      for (auto& c : cells) {
-        std::string cell = c;
-        const bool bold = cell.size() > 4 && cell.rfind("**", 0) == 0 && cell.substr(cell.size() - 2) == "**";
-        if (bold) cell = cell.substr(2, cell.size() - 4);
-        o << (header ? "<th>" : looksNumeric(cell) || (!cell.empty() && std::isdigit(static_cast<unsigned char>(cell[0])))
-                                    ? "<td class=\"n\">" : "<td>")
-          << (bold ? "<b>" : "") << inlineCode(esc(cell)) << (bold ? "</b>" : "")
-          << (header ? "</th>" : "</td>");
-      }
-      o << "</tr>\n";
-      header = false;
-      continue;
-    }
-    if (body.rfind("- ", 0) == 0) {
-      if (!in_list) { closeBlocks(); o << "<ul>\n"; in_list = true; }
-      o << "<li>" << inlineCode(esc(body.substr(2))) << "</li>\n";
-      continue;
-    }
-    if (body.empty()) { closeBlocks(); continue; }
-    size_t h = 0;
-    while (h < body.size() && body[h] == '#') ++h;
-    if (h > 0) {
-      closeBlocks();
-      o << "<h4>" << esc(body.substr(std::min(body.size(), h + 1))) << "</h4>\n";
-      continue;
-    }
-    if (in_table || in_list) closeBlocks();
-    para += (para.empty() ? "" : " ") + body;
-  }
-  closeBlocks();
-  return o.str();
-}
-
 int svgOrder(const std::string& name) {
   static const std::vector<std::string> first = {"phase_theta1.svg", "phase_theta2.svg",
                                                  "time_series.svg", "learning_curve.svg"};
   auto it = std::find(first.begin(), first.end(), name);
   return it == first.end() ? 100 : static_cast<int>(it - first.begin());
-}
-
-// A CSV in the trajectory columns (docs/formats.md, motion logs) (a trajectory or a recorded log): its header has
-// time, theta1, theta2, omega1, omega2. Reads only up to the header.
-bool isTrajectoryCsv(const fs::path& p) {
-  if (p.extension() != ".csv") return false;
-  std::ifstream in(p);
-  std::string line;
-  while (std::getline(in, line))
-    if (!line.empty() && line[0] != '#') break;
-  std::vector<std::string> names;
-  std::stringstream ss(line);
-  std::string c;
-  while (std::getline(ss, c, ',')) {
-    while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
-    names.push_back(c);
-  }
-  for (const char* need : {"time", "theta1", "theta2", "omega1", "omega2"})
-    if (std::find(names.begin(), names.end(), need) == names.end()) return false;
-  return true;
-}
-
-// Files whose own page could run scripts when opened: listed by name, never linked.
-bool activeType(const fs::path& p) {
-  std::string e = p.extension().string();
-  for (auto& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  for (const char* a : {".html", ".htm", ".xhtml", ".xht", ".shtml", ".svg", ".svgz", ".xml", ".xsl",
-                        ".xslt", ".mht", ".mhtml", ".pdf"})
-    if (e == a) return true;
-  return false;
-}
-
-// A relative path as an href: every byte outside [A-Za-z0-9._~/-] percent-encoded, so no
-// file name can become a URL scheme (javascript:) or break out of the attribute.
-std::string hrefOf(const std::string& rel) {
-  static const char* hex = "0123456789ABCDEF";
-  std::string o;
-  for (unsigned char c : rel) {
-    if (std::isalnum(c) || c == '.' || c == '_' || c == '~' || c == '/' || c == '-') {
-      o += static_cast<char>(c);
-    } else {
-      o += '%';
-      o += hex[c >> 4];
-      o += hex[c & 15];
-    }
-  }
-  return o;
-}
-
-// ---- Scanning the directory -------------------------------------------------------
-
-// `p` lies inside `root` (both canonical).
-bool inside(const fs::path& p, const fs::path& root) {
-  auto [a, b] = std::mismatch(root.begin(), root.end(), p.begin(), p.end());
-  return a == root.end();
-}
-
-// One directory's files, what kind of output it holds (which sets the section order:
-// logs, identification, training, scenarios, robustness, then the rest), and the
-// symbolic links in it that were not followed.
-struct Section {
-  fs::path dir;
-  std::vector<fs::path> files;         // regular files (or links to files inside the root)
-  std::vector<std::string> skipped;    // names of links not followed, with the reason
-  int priority = 9;
-  std::string kind = "outputs";
-};
-
-struct Scan {
-  std::vector<Section> sections;  // the root first, then sorted by kind and path
-  std::vector<SkippedLink> skipped;
-};
-
-bool hasFile(const Section& s, const char* name) {
-  for (auto& f : s.files)
-    if (f.filename() == name) return true;
-  return false;
-}
-
-void classify(Section& s) {
-  auto set = [&](int p, const char* k) { s.priority = p; s.kind = k; };
-  if (hasFile(s, "identify.json")) set(1, "identification");
-  else if (hasFile(s, "progress.csv") || hasFile(s, "policy.qtable")) set(2, "training");
-  else if (hasFile(s, "metrics.json")) set(3, "scenario");
-  else if (hasFile(s, "robustness.csv")) set(4, "robustness");
-  else if (hasFile(s, "results.csv")) set(5, "paper reproduction");
-  else if (std::any_of(s.files.begin(), s.files.end(), isTrajectoryCsv)) set(0, "recorded log / trajectory");
-}
-
-// Walks `dir` (below canonical `root`) without following a symbolic link to a directory,
-// or to a file outside `root`; hidden names and the report itself are left out.
-void walk(const fs::path& dir, const fs::path& root, const fs::path& out_canon, Scan& scan) {
-  Section sec;
-  sec.dir = dir;
-  std::vector<fs::path> subdirs;
-  std::error_code ec;
-  std::vector<fs::directory_entry> entries;
-  for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec))
-    entries.push_back(*it);
-  std::sort(entries.begin(), entries.end(),
-            [](const fs::directory_entry& a, const fs::directory_entry& b) { return a.path() < b.path(); });
-  for (const auto& e : entries) {
-    const std::string name = e.path().filename().string();
-    if (name.empty() || name[0] == '.') continue;
-    const fs::file_status st = e.symlink_status(ec);
-    if (fs::is_symlink(st)) {
-      const fs::path target = fs::canonical(e.path(), ec);
-      std::string why;
-      if (ec) why = "dangling";
-      else if (!inside(target, root)) why = "points outside the directory";
-      else if (fs::is_directory(target)) why = "link to a directory (not followed; its files are reported where they are)";
-      else if (!fs::is_regular_file(target)) why = "not a regular file";
-      if (!why.empty()) {
-        scan.skipped.push_back({e.path().string(), ec ? std::string() : target.string(), why});
-        sec.skipped.push_back(name + " (symbolic link: " + why + ")");
-        continue;
-      }
-      if (target != out_canon) sec.files.push_back(e.path());
-    } else if (fs::is_directory(st)) {
-      subdirs.push_back(e.path());
-    } else if (fs::is_regular_file(st)) {
-      if (fs::weakly_canonical(e.path(), ec) != out_canon) sec.files.push_back(e.path());
-    }
-  }
-  classify(sec);
-  scan.sections.push_back(std::move(sec));
-  for (auto& d : subdirs) walk(d, root, out_canon, scan);
-}
-
-Scan scanDirectory(const fs::path& dir, const fs::path& out) {
-  Scan scan;
-  std::error_code ec;
-  const fs::path root = fs::canonical(dir, ec);
-  walk(root, root, fs::weakly_canonical(out, ec), scan);
-  // Section paths as the user named them.
-  for (auto& s : scan.sections) {
-    const fs::path rel = s.dir.lexically_relative(root);
-    s.dir = rel == "." ? dir : dir / rel;
-    for (auto& f : s.files) f = s.dir / f.filename();
-  }
-  for (auto& l : scan.skipped) l.path = (dir / fs::path(l.path).lexically_relative(root)).string();
-  std::stable_sort(scan.sections.begin() + 1, scan.sections.end(), [](const Section& a, const Section& b) {
-    return a.priority != b.priority ? a.priority < b.priority : a.dir < b.dir;
-  });
-  return scan;
 }
 
 // ---- One section of the page ------------------------------------------------------

@@ -9,9 +9,9 @@
 
 #include "biped/control/metrics.h"
 #include "biped/control/episode.h"
-#include "biped/io/error.h"
-#include "biped/io/random.h"
-#include "io/parallel.h"
+#include "biped/core/error.h"
+#include "biped/core/random.h"
+#include "core/parallel.h"
 
 namespace biped::scenario {
 
@@ -129,7 +129,7 @@ RunResult runScenario(const ScenarioSpec& spec, const BipedModel& controller_mod
 
 void parallelRuns(int n, int threads, const Controller& prototype,
                   const std::function<void(int, Controller&)>& job) {
-  io::parallelFor(n, threads, [&] { return prototype.clone(); },
+  core::parallelFor(n, threads, [&] { return prototype.clone(); },
                   [&](long i, std::unique_ptr<Controller>& ctl) {
     job(static_cast<int>(i), *ctl);
   });

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "io/yaml_fields.h"
 #include "biped/model/model_yaml.h"
 #include "model/phase_yaml.h"

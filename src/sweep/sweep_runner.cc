@@ -7,8 +7,8 @@
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
 #include "biped/io/format.h"
-#include "biped/io/error.h"
-#include "io/parallel.h"
+#include "biped/core/error.h"
+#include "core/parallel.h"
 #include "biped/learn/evaluator.h"
 #include "biped/learn/q_policy.h"
 #include "biped/learn/trainer.h"
@@ -78,7 +78,7 @@ size_t runAll(const SweepSpec& spec, const std::string& dir, int threads, const 
   }
   std::mutex mu;
   size_t done = 0;
-  io::parallelFor(
+  core::parallelFor(
       static_cast<long>(todo.size()), threads, [] { return 0; },
       [&](long k, int&) {
         const size_t index = todo[static_cast<size_t>(k)];
@@ -118,22 +118,30 @@ struct Stat {
 std::string fmt(double v, int digits = 3) { return io::formatFixed(v, digits); }
 }  // namespace
 
-std::string collect(const std::string& dir) {
+std::string missingCells(const std::string& dir) {
   const SweepSpec spec = SweepSpec::load(io::joinPath(dir, "sweep.yaml"));
-  std::vector<io::Json> cells;
   std::string missing;
   for (size_t i = 0; i < spec.cellCount(); ++i) {
-    const std::string path = cellPath(dir, i);
-    FILE* f = std::fopen(path.c_str(), "r");
+    FILE* f = std::fopen(cellPath(dir, i).c_str(), "r");
     if (!f) {
       missing += (missing.empty() ? "" : ", ") + std::to_string(i);
       continue;
     }
     std::fclose(f);
+  }
+  return missing;
+}
+
+std::string collect(const std::string& dir) {
+  const std::string missing = missingCells(dir);
+  if (!missing.empty())
+    throw InputError(dir + ": cells not done yet: " + missing + " (run them by their index: runCell)");
+  const SweepSpec spec = SweepSpec::load(io::joinPath(dir, "sweep.yaml"));
+  std::vector<io::Json> cells;
+  for (size_t i = 0; i < spec.cellCount(); ++i) {
+    const std::string path = cellPath(dir, i);
     cells.push_back(io::Json::parse(io::readFile(path), path));
   }
-  if (!missing.empty())
-    throw InputError(dir + ": cells not done yet: " + missing + " (run them with --index)");
   const size_t n_seeds = spec.seeds.size();
   const size_t n_evals = spec.eval_masses.empty() ? 1 : spec.eval_masses.size();
   // Header row first (no comment line); an empty cell is a missing value: trunk_mass

@@ -6,7 +6,7 @@
 
 #include "biped/io/atomic_file.h"
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "io/yaml_fields.h"
 #include "biped/model/model_yaml.h"
 

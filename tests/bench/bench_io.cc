@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/io/json.h"
 
 namespace {

@@ -1,4 +1,4 @@
-// biped reproduce-paper on a tiny budget: the SPEC outputs exist and read as plain
+// biped reproduce-paper on a tiny budget: the outputs of docs/formats.md exist and read as plain
 // CSV, and the paper's configuration never survives more than two control steps
 // (one ±10 N m step leaves θ2 next to its bound and still moving away).
 #include <gtest/gtest.h>

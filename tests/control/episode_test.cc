@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/model/model_yaml.h"
 
 namespace biped {

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

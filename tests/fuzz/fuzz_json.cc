@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/io/json.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

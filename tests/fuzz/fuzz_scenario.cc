@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/scenario/scenario_spec.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,4 +1,4 @@
-// `biped record` and `biped identify` end to end: the files SPEC.md promises, with its
+// `biped record` and `biped identify` end to end: the files docs/formats.md describes, with its
 // keys, the same bytes for the same seed, and one-line errors for bad input.
 #include <gtest/gtest.h>
 

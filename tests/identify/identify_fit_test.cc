@@ -10,7 +10,7 @@
 
 #include "biped/identify/identify.h"
 #include "biped/identify/recorder.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/model/model_yaml.h"
 #include "identify_test_util.h"
 
@@ -139,7 +139,7 @@ TEST_F(MustShow, OutlierRowsAreFoundByTheDifferentiator) {
 
 TEST(IdentifyFlags, PaperStiffnessIsWeaklyDeterminedAndKeepsItsInterval) {
   // The paper's k = 0.01 N m/rad beside 17.7 N m/rad of gravity stiffness: the fit
-  // must flag it, and still give its standard error and interval (SPEC).
+  // must flag it, and still give its standard error and interval (docs/formats.md).
   const BipedModel m = paper();
   RecordOptions o = mustShowRecording(2);
   o.duration_s = 15;

@@ -8,13 +8,13 @@
 
 #include "biped/identify/motion_log.h"
 #include "biped/identify/prepared_log.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/model/model_yaml.h"
 
 namespace biped::identify {
 namespace {
 
-// A small valid SPEC log: a slow sine, rows at 100 Hz (line 1 is a comment, line 2 the
+// A small valid motion log (docs/formats.md): a slow sine, rows at 100 Hz (line 1 is a comment, line 2 the
 // header, data from line 3).
 std::string specLog(int rows = 30) {
   std::string s = "# test log\ntime,theta1,theta2,omega1,omega2,tau1,tau2,trunk_mass\n";

@@ -10,8 +10,8 @@
 #include "biped/identify/identify.h"
 #include "biped/identify/recorder.h"
 #include "identify/covariance.h"
-#include "biped/io/error.h"
-#include "biped/io/random.h"
+#include "biped/core/error.h"
+#include "biped/core/random.h"
 #include "identify_test_util.h"
 
 namespace biped::identify {

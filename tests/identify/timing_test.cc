@@ -12,8 +12,8 @@
 #include "biped/identify/differentiator.h"
 #include "biped/identify/recorder.h"
 #include "biped/identify/torque_signal.h"
-#include "biped/io/error.h"
-#include "biped/io/random.h"
+#include "biped/core/error.h"
+#include "biped/core/random.h"
 #include "biped/model/model_yaml.h"
 #include "identify_test_util.h"
 

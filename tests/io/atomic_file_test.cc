@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "biped/io/atomic_file.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 
 namespace biped::io {
 namespace {

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 
 namespace biped::io {
 namespace {

@@ -7,7 +7,7 @@
 #include <random>
 #include <string>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/io/json.h"
 
 namespace biped::io {

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "biped/control/lqr.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/learn/evaluator.h"
 #include "biped/model/model_yaml.h"
 

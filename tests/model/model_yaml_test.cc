@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/model/mass_schedule.h"
 
 namespace biped {

@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/model/model_yaml.h"
 #include "biped/plant/actuator.h"
 #include "biped/plant/analytic_plant.h"

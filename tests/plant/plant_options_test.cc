@@ -2,7 +2,7 @@
 // twin would divide by it) or an accuracy Simbody asserts on is a one-line error.
 #include <gtest/gtest.h>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/model/model_yaml.h"
 #include "biped/plant/plant.h"
 

@@ -7,7 +7,7 @@
 #include <thread>
 #include <vector>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/model/model_yaml.h"
 #include "biped/plant/analytic_plant.h"
 #include "biped/plant/simbody_plant.h"

@@ -1,4 +1,4 @@
-// identify.json and the printed table from an IdentifyResult: SPEC's keys, intervals
+// identify.json and the printed table from an IdentifyResult: the keys of docs/formats.md, intervals
 // for weakly determined parameters (flagged, not withheld), the covariance block others
 // train on, the residual tests under "validation"; and the report folder's files.
 #include <gtest/gtest.h>
@@ -23,7 +23,7 @@ using identify::testing::paper;
 
 TEST(IdentifyJson, WeakParameterKeepsItsIntervalAndTheCovarianceBlockIsComplete) {
   // The paper's k = 0.01 N m/rad beside 17.7 N m/rad of gravity stiffness: weakly
-  // determined, so flagged, but with its standard error and interval (SPEC).
+  // determined, so flagged, but with its standard error and interval (docs/formats.md).
   const BipedModel m = paper();
   RecordOptions o;
   o.duration_s = 15;

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/report/html_report.h"
 #include "biped/report/plots.h"
 #include "biped/report/svg_plot.h"

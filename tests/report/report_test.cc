@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "biped/io/csv.h"
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/report/html_report.h"
 #include "biped/report/plots.h"
 #include "biped/report/svg_plot.h"
@@ -149,7 +149,7 @@ TEST(HtmlReport, RefusesAMissingOrEmptyDirectory) {
   EXPECT_THROW(buildReport(tmp("empty")), InputError);
 }
 
-// Torque is a held command (SPEC: a row's torque acts until the next row): drawn as a
+// Torque is a held command (docs/formats.md: a row's torque acts until the next row): drawn as a
 // staircase, so between two samples the line is flat at the earlier value.
 TEST(Plots, TorqueIsDrawnAsHeldSteps) {
   SvgPlot p("t", "x", "y");
@@ -172,7 +172,7 @@ TEST(Plots, TorqueIsDrawnAsHeldSteps) {
   EXPECT_NE(ts.find("stroke-linejoin=\"miter\"", torque), std::string::npos);
 }
 
-// SPEC geometry: x1 = l1 sin theta1, z1 = l1 cos theta1, the body mass l2 further along theta2.
+// The model geometry (docs/formats.md): x1 = l1 sin theta1, z1 = l1 cos theta1, the body mass l2 further along theta2.
 TEST(Plots, BipedPoseFollowsTheSpecAngles) {
   BipedGeometry g;
   g.shank = 0.3;

@@ -54,7 +54,7 @@ inline TrajectoryData dampedTrajectory() {
   return d;
 }
 
-// The same trajectory as a SPEC trajectory CSV.
+// The same trajectory as a trajectory CSV (docs/formats.md).
 inline std::string trajectoryCsv(const TrajectoryData& d) {
   std::string s = "time,theta1,theta2,omega1,omega2,tau1,tau2,trunk_mass\n";
   for (size_t i = 0; i < d.t.size(); ++i)

@@ -1,4 +1,4 @@
-// biped scenario and biped robustness as a user runs them: SPEC outputs, same seed ⇒
+// biped scenario and biped robustness as a user runs them: the outputs of docs/formats.md, same seed ⇒
 // same bytes (on any thread count), one-line errors that leave nothing behind.
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/model/model_yaml.h"
 #include "biped/scenario/scenario_spec.h"
 

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "biped/io/error.h"
+#include "biped/core/error.h"
 #include "biped/sweep/sweep_spec.h"
 
 namespace biped::sweep {

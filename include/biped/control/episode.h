@@ -24,7 +24,7 @@
 
 #include "biped/control/controller.h"
 #include "biped/control/metrics.h"
-#include "biped/io/random.h"
+#include "biped/core/random.h"
 #include "biped/model/mass_schedule.h"
 #include "biped/plant/actuator.h"
 #include "biped/plant/plant.h"

@@ -1,7 +1,7 @@
 #pragma once
 // The random streams of training and evaluation: the project's deterministic Rng
 // (io/random.h) and the purposes learn/ draws for.
-#include "biped/io/random.h"
+#include "biped/core/random.h"
 
 namespace biped::learn {
 

@@ -3,7 +3,7 @@
 # 4 kg in double support and 8.5 kg in single support, ankle k = 0.01 N m/rad and
 # c = 0.001 N m s/rad, ankle torque ±10 N m, passive knee, control period 0.02 s.
 # The paper's eq. (14) puts k on the rate and c on the acceleration; here the spring
-# acts on the angle and the damper on the rate (SPEC.md).
+# acts on the angle and the damper on the rate (docs/formats.md).
 gravity: 9.81                # m/s^2
 control_dt: 0.02             # s
 shank:                       # link 1, ankle (foot fixed at O) to knee

@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-namespace biped::io {
+namespace biped::core {
 
 // Calls job(i, state) for every i in [0, n), each once, on up to `threads` threads;
 // `make_state()` builds one per-thread state (a plant, a controller) before its first
@@ -40,4 +40,4 @@ void parallelFor(long n, int threads, MakeState&& make_state, Job&& job) {
   if (error) std::rethrow_exception(error);
 }
 
-}  // namespace biped::io
+}  // namespace biped::core

@@ -1,4 +1,4 @@
-// io::parallelFor: every index exactly once, per-thread state, the first error
+// core::parallelFor: every index exactly once, per-thread state, the first error
 // rethrown, and results that do not depend on the thread count.
 #include <gtest/gtest.h>
 
@@ -9,9 +9,9 @@
 #include <thread>
 #include <vector>
 
-#include "io/parallel.h"
+#include "core/parallel.h"
 
-namespace biped::io {
+namespace biped::core {
 namespace {
 
 TEST(ParallelFor, EveryIndexOnceOnAnyNumberOfThreads) {
@@ -76,4 +76,4 @@ TEST(ParallelFor, ResultsDoNotDependOnTheThreadCount) {
 }
 
 }  // namespace
-}  // namespace biped::io
+}  // namespace biped::core
