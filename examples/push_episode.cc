@@ -20,7 +20,7 @@ phase: {trunk_mass_double_support: 4.0, trunk_mass_single_support: 8.5}
 )", "push_episode model");
 
   // What the robot is and what happens to it (immutable while the episode runs).
-  biped::EpisodeSpec spec = biped::EpisodeSpec::of(model, "simbody");
+  biped::EpisodeSpec spec = biped::EpisodeSpec::of(model, biped::PlantKind::kSimbody);
   spec.disturbances.sensor_sigma = {0.002, 0.002, 0.05, 0.05};  // rad, rad, rad/s, rad/s
   spec.disturbances.torque_noise_Nm = 0.2;
   spec.disturbances.actuation.delay = {0.005, 0.005};          // s (LQR falls at 10 ms)

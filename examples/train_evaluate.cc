@@ -28,7 +28,7 @@ knee: {}
   biped::learn::EvalSpec spec;
   spec.episodes = 50;
   spec.seed = 1000;       // apart from the training seed's streams
-  spec.plant = "analytic";
+  spec.plant = biped::PlantKind::kAnalytic;
   const biped::learn::QPolicyController controller(
       std::make_shared<const biped::learn::QTable>(policy.table));
   const biped::learn::EvalResult r = biped::learn::evaluateController(model, controller, spec);

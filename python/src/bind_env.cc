@@ -37,7 +37,7 @@ class EnvCore {
  public:
   EnvCore(const Model& model, const learn::TrainConfig& cfg, std::optional<scenario::ScenarioSpec> scen,
           std::string plant_kind, PlantOptions options, long max_steps)
-      : model_(model), cfg_(cfg), scen_(std::move(scen)), kind_(std::move(plant_kind)), options_(std::move(options)) {
+      : model_(model), cfg_(cfg), scen_(std::move(scen)), kind_(plantKindFrom(plant_kind, "plant")), options_(std::move(options)) {
     cfg_.validate("training config");
     if (scen_) scen_->validate();
     dt_ = scen_ && scen_->dt ? *scen_->dt : cfg_.dt > 0 ? cfg_.dt : model_.m.control_dt;
@@ -237,7 +237,7 @@ class EnvCore {
   Model model_;
   learn::TrainConfig cfg_;
   std::optional<scenario::ScenarioSpec> scen_;
-  std::string kind_;
+  PlantKind kind_;
   PlantOptions options_;
   double dt_ = 0.02;
   long max_steps_ = 0;

@@ -116,7 +116,7 @@ py::object evaluate(py::handle model_h, py::handle policy, long episodes, long s
   else if (PyFloat_Check(initial_h.ptr()) || PyLong_Check(initial_h.ptr())) spec.initial = State4::Constant(initial_h.cast<double>());
   else spec.initial = toState(initial_h, "initial");
   if ((spec.initial.array() < 0).any()) throw InputError("initial: ranges must be >= 0");
-  spec.plant = plant;
+  spec.plant = plantKindFrom(plant, "plant");
   spec.plant_options = plantOptions(integrator, accuracy, 0.0);
   spec.threads = threadsFor(is_python, threads);
   spec.on_episode = [](long, long) { interruptionPoint(); };
@@ -145,7 +145,7 @@ py::object scenarioRun(py::handle model_h, const std::string& scenario_path, py:
   const double dt = spec.dt ? *spec.dt : model.m.control_dt;
   if (runs < 0) throw InputError("runs must be >= 0");
   scenario::RunOptions opt;
-  opt.plant_kind = plant;
+  opt.plant_kind = plantKindFrom(plant, "plant");
   opt.plant_options = plantOptions(integrator, accuracy, 0.0);
   opt.on_run = [](long, long) { interruptionPoint(); };
   std::string label;
@@ -198,7 +198,7 @@ py::object robustness(py::handle model_h, py::handle policy, py::object scenario
   cfg.validate("robustness config");
   const double dt = base.dt ? *base.dt : model.m.control_dt;
   scenario::RunOptions opt;
-  opt.plant_kind = plant;
+  opt.plant_kind = plantKindFrom(plant, "plant");
   opt.plant_options = plantOptions(integrator, accuracy, 0.0);
   opt.on_run = [](long, long) { interruptionPoint(); };
   std::string label;
@@ -307,7 +307,7 @@ py::dict simulate(py::handle model_h, py::handle policy, py::handle x0_h, double
   const double dt = dt_h.is_none() ? model.m.control_dt : dt_h.cast<double>();
   if (!(duration > 0)) throw InputError("duration must be > 0 s");
   const State4 x0 = toState(x0_h, "x0");
-  auto p = makePlant(plant, model.m, plantOptions(integrator, accuracy, substep));
+  auto p = makePlant(plantKindFrom(plant, "plant"), model.m, plantOptions(integrator, accuracy, substep));
   std::string label;
   bool is_python = false;
   Interruptible ctl(controllerFor(policy, model.m, dt, &label, &is_python));
@@ -338,7 +338,7 @@ py::dict record(py::handle model_h, double duration, double rate, long seed, dou
   o.excitation.f_max = f_max;
   o.lqr_mass = lqr_mass_h.is_none() ? defaultLqrMass(model.m) : lqr_mass_h.cast<double>();
   if (!x0_h.is_none()) o.initial = toState(x0_h, "x0");
-  o.plant = plant;
+  o.plant = plantKindFrom(plant, "plant");
   o.validate();
   identify::RecordResult r;
   {

@@ -106,7 +106,7 @@ void bindModel(py::module_& m) {
       .def(py::init([](const Model& model, const std::string& kind, const std::string& integrator, double accuracy,
                        double substep) {
              auto p = std::make_unique<PyPlant>();
-             p->plant = makePlant(kind, model.m, plantOptions(integrator, accuracy, substep));
+             p->plant = makePlant(plantKindFrom(kind, "Plant kind"), model.m, plantOptions(integrator, accuracy, substep));
              p->model = model;
              p->kind = kind;
              return p;

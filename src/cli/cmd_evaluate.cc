@@ -59,7 +59,7 @@ void run(const Args& a) {
   spec.duration = a.duration;
   spec.dt = dt;
   spec.initial = parseRange(a.initial);
-  spec.plant = a.plant.kind;
+  spec.plant = a.plant.plantKind();
   spec.plant_options = a.plant.options;
   spec.threads = a.threads;
   ProgressBar bar("evaluate", spec.episodes);
@@ -77,7 +77,7 @@ void run(const Args& a) {
 
   auto amp = [](double v) { return io::formatGeneral(v, 4); };
   std::printf("%s on the %s plant, trunk mass %s kg, %ld episodes of %s s from |x| <= %s (seed %ld):\n",
-              ctl_name.c_str(), spec.plant.c_str(), io::formatDouble(model.initialTrunkMass()).c_str(),
+              ctl_name.c_str(), plantKindName(spec.plant), io::formatDouble(model.initialTrunkMass()).c_str(),
               r.episodes, io::formatDouble(spec.duration).c_str(), a.initial.c_str(), a.seed);
   std::printf("  success %.3f (%ld/%ld), mean balance time %.2f s, amplitude theta1 %s rad, theta2 %s rad\n",
               r.success_rate, r.successes, r.episodes, r.mean_balance_time, amp(r.amplitude_theta1).c_str(),

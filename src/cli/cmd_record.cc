@@ -26,7 +26,7 @@ struct Args {
 void run(Args& a) {
   const BipedModel model = a.model.load();
   a.rec.initial = parseState(a.initial, "--initial");
-  a.rec.plant = a.plant.kind;
+  a.rec.plant = a.plant.plantKind();
   a.rec.plant_options = a.plant.options;
   a.rec.lqr_mass = a.controller.lqr_mass > 0 ? a.controller.lqr_mass : defaultLqrMass(model);
   const identify::RecordResult r = identify::record(model, a.rec);
@@ -39,7 +39,7 @@ void run(Args& a) {
   io::Json sets = io::Json::array();
   for (const auto& s : a.model.sets) sets.push(s);
   meta.set("set", sets);
-  meta.set("plant", a.rec.plant);
+  meta.set("plant", plantKindName(a.rec.plant));
   meta.set("lqr_mass", a.rec.lqr_mass);
   meta.set("controller_rate_hz", a.rec.rate_hz);
   meta.set("control_at_rows", a.rec.control_at_rows);

@@ -41,7 +41,7 @@ void run(const Args& a) {
   if (a.levels > 0) cfg.levels = a.levels;
   const double dt = base.dt ? *base.dt : model.control_dt;
   scenario::RunOptions opt;
-  opt.plant_kind = a.plant.kind;
+  opt.plant_kind = a.plant.plantKind();
   opt.plant_options = a.plant.options;
 
   std::vector<ControllerArgs> ctls;

@@ -48,7 +48,7 @@ void run(const Args& a) {
   const BipedModel plant_model = spec.plantModel(robot);  // validates the mismatch early
   const double dt = spec.dt ? *spec.dt : model.control_dt;
   scenario::RunOptions opt;
-  opt.plant_kind = a.plant.kind;
+  opt.plant_kind = a.plant.plantKind();
   opt.plant_options = a.plant.options;
   const ControllerArgs cargs = a.controller;
   const auto proto = makeController(cargs, model, dt);

@@ -60,7 +60,7 @@ void run(const Args& a) {
   const double dt = a.dt > 0 ? a.dt : model.control_dt;
   if (!(a.duration > 0)) throw InputError("--duration must be > 0 s");
   const State4 x0 = parseState(a.initial, "--initial");
-  auto plant = makePlant(a.plant.kind, model, a.plant.options);
+  auto plant = makePlant(a.plant.plantKind(), model, a.plant.options);
   std::unique_ptr<Controller> ctl;
   if (!a.torque_csv.empty()) ctl = std::make_unique<TorqueSequence>(a.torque_csv);
   else ctl = makeController(a.controller, model, dt);

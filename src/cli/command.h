@@ -37,6 +37,7 @@ void addModelOptions(CLI::App* cmd, ModelArgs& args, bool required = true);
 // --plant simbody|analytic, --integrator, --accuracy, --substep.
 struct PlantArgs {
   std::string kind = "simbody";
+  PlantKind plantKind() const { return plantKindFrom(kind, "--plant"); }
   PlantOptions options;
 };
 void addPlantOptions(CLI::App* cmd, PlantArgs& args, const std::string& default_kind);

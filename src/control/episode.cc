@@ -61,7 +61,7 @@ Failure boundsFailure(const FailureBounds& b, const State4& x) {
   return std::fabs(x[0]) > b.theta1 || !std::isfinite(x[0]) ? Failure::kTheta1 : Failure::kTheta2;
 }
 
-EpisodeSpec EpisodeSpec::of(const BipedModel& model, const std::string& kind, const PlantOptions& options) {
+EpisodeSpec EpisodeSpec::of(const BipedModel& model, PlantKind kind, const PlantOptions& options) {
   EpisodeSpec s;
   s.model = model;
   s.plant_kind = kind;

@@ -55,7 +55,7 @@ DiscountedLqr solveDiscountedLqr(const DiscreteModel& d, const Eigen::Matrix4d& 
 }
 
 LinearModel designLinearization(const BipedModel& model, double design_mass,
-                                const std::string& plant_kind) {
+                                PlantKind plant_kind) {
   BipedModel m = model;
   m.trunk.mass = design_mass;
   m.phase.schedule = ScheduleKind::kConstant;
@@ -67,7 +67,7 @@ LinearModel designLinearization(const BipedModel& model, double design_mass,
 }
 
 LqrController LqrController::design(const BipedModel& model, double design_mass, double dt,
-                                    const LqrWeights& w, const std::string& plant_kind) {
+                                    const LqrWeights& w, PlantKind plant_kind) {
   const DiscreteModel d = discretizeZoh(designLinearization(model, design_mass, plant_kind), dt);
   const bool actuated[2] = {model.ankle.torque_limit > 0, model.knee.torque_limit > 0};
   return LqrController(solveDlqr(d, w, actuated));

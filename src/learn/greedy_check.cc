@@ -19,7 +19,7 @@ EvalSpec Trainer::checkSpec(double mass) const {
   spec.dt = dt_;
   spec.initial = config_.initial;
   spec.bounds = config_.failure;
-  spec.plant = plantName(config_.plant);
+  spec.plant = config_.plant;
   spec.plant_options = config_.plant_options;
   spec.trunk_mass = mass;
   spec.threads = 1;

@@ -42,7 +42,7 @@ long deepest(Plant& p, const State4& x, double t, double dt, const std::vector<d
 
 PaperAnalysis analysePaperSetting(const BipedModel& model, double trunk_mass, double dt,
                                   const std::vector<double>& levels, const FailureBounds& bounds,
-                                  const std::string& plant_kind, int max_depth, long random_starts,
+                                  PlantKind plant_kind, int max_depth, long random_starts,
                                   double start_range, uint64_t seed) {
   PaperAnalysis a;
   a.trunk_mass = trunk_mass;
@@ -77,7 +77,7 @@ PaperAnalysis analysePaperSetting(const BipedModel& model, double trunk_mass, do
       a.two_step_best_level = u;
     }
   }
-  auto twin = makePlant("analytic", model);
+  auto twin = makePlant(PlantKind::kAnalytic, model);
   twin->setSchedule(MassSchedule::constant(trunk_mass));
   a.longest_from_upright =
       deepest(*twin, State4::Zero(), 0.0, dt, levels, bounds, 0, max_depth, a.sequences, a.depth_limited);

@@ -176,7 +176,7 @@ void workingRows(Reproduction& x) {
   MultiTrainOptions mt;
   mt.threads = o.threads;
   x.log("working config: training " + std::to_string(o.working_seeds) + " seed(s) x " +
-        std::to_string(o.working.episodes) + " episodes on the " + plantName(o.working.plant) + " plant ...");
+        std::to_string(o.working.episodes) + " episodes on the " + plantKindName(o.working.plant) + " plant ...");
   auto trainers = trainSeeds(o.working, o.model, x.seedsOf(o.working_seeds), mt);
   const double wall = since(t0);
   long steps = 0, longest = 0;
@@ -265,7 +265,7 @@ PaperReproduction reproducePaper(const ReproduceOptions& o) {
   for (double mass : o.masses) {
     out.analyses.push_back(analysePaperSetting(atMass(o.model, mass), mass, dt, levels, bounds, o.eval_plant));
     out.quick_analyses.push_back(
-        analysePaperSetting(atMass(o.model, mass), mass, dt, levels, bounds, "analytic", 12, 20));
+        analysePaperSetting(atMass(o.model, mass), mass, dt, levels, bounds, PlantKind::kAnalytic, 12, 20));
   }
   out.wall_s = since(t_all);
   return out;

@@ -33,7 +33,6 @@ E readEnum(FieldReader& r, const std::string& key, const std::vector<std::string
 }  // namespace
 
 const char* shapeName(ScheduleShape s) { return kShapeNames[static_cast<size_t>(s)].c_str(); }
-const char* plantName(TrainPlant p) { return kPlantNames[static_cast<size_t>(p)].c_str(); }
 const char* priorName(Prior p) { return kPriorNames[static_cast<size_t>(p)].c_str(); }
 const char* priorGainName(PriorGain g) { return kPriorGainNames[static_cast<size_t>(g)].c_str(); }
 
@@ -116,7 +115,7 @@ void TrainConfig::validate(const std::string& source) const {
 
 TrainConfig TrainConfig::defaults() {
   TrainConfig c;
-  c.plant = TrainPlant::kAnalytic;
+  c.plant = PlantKind::kAnalytic;
   c.plant_options.substep = 0.02;  // vern7: one substep per 20 ms step where that meets its tolerance
   c.episodes = 400;  // each after one planning sweep
   c.max_steps = 500;

@@ -105,7 +105,7 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
     while (std::getline(in, line)) o << "# " << line << "\n";
   }
   auto f = [](double v) { return formatDouble(v); };
-  o << "plant: " << plantName(c.plant) << "              # training plant: analytic (twin) | simbody\n";
+  o << "plant: " << plantKindName(c.plant) << "              # training plant: analytic (twin) | simbody\n";
   o << "plant_options: {substep: " << f(c.plant_options.substep)
     << ", integrator: " << c.plant_options.integrator << ", accuracy: " << f(c.plant_options.accuracy)
     << ", fixed_step: " << f(c.plant_options.fixed_step) << "}\n";

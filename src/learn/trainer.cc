@@ -51,7 +51,7 @@ Trainer::Trainer(const TrainConfig& config, const BipedModel& model)
     : config_(adaptToModel(config, model)), model_(model), model_hash_(modelHashHex(model)) {
   config_.validate();
   dt_ = config_.dt > 0 ? config_.dt : model_.control_dt;
-  nominal_spec_ = nominalTrainingEpisode(model_, plantName(config_.plant), config_.plant_options, dt_, config_.failure);
+  nominal_spec_ = nominalTrainingEpisode(model_, config_.plant, config_.plant_options, dt_, config_.failure);
   episode_spec_ = nominal_spec_;
   ep_ = std::make_unique<Episode>(nominal_spec_);
   if (config_.estimator.active()) {

@@ -3,7 +3,7 @@
 
 namespace biped::learn {
 
-EpisodeSpec nominalTrainingEpisode(const BipedModel& model, const std::string& plant_kind,
+EpisodeSpec nominalTrainingEpisode(const BipedModel& model, PlantKind plant_kind,
                                    const PlantOptions& options, double dt_s, const FailureBounds& bounds) {
   EpisodeSpec s = EpisodeSpec::of(model, plant_kind, options);
   s.dt_s = dt_s;

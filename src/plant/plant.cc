@@ -38,16 +38,22 @@ const std::vector<std::string>& PlantOptions::integrators() {
   return names;
 }
 
-std::unique_ptr<Plant> makePlant(const std::string& kind, const BipedModel& model,
-                                 const PlantOptions& options) {
+const char* plantKindName(PlantKind kind) { return kind == PlantKind::kSimbody ? "simbody" : "analytic"; }
+
+PlantKind plantKindFrom(const std::string& word, const std::string& where) {
+  if (word == "simbody") return PlantKind::kSimbody;
+  if (word == "analytic") return PlantKind::kAnalytic;
+  throw InputError(where + ": unknown plant '" + word + "' (expected simbody or analytic)");
+}
+
+std::unique_ptr<Plant> makePlant(PlantKind kind, const BipedModel& model, const PlantOptions& options) {
   options.validate();
   model.validate();
   const ActuationParams act = modelActuation(model);
   act.validate("model");
   std::unique_ptr<Plant> p;
-  if (kind == "simbody") p = std::make_unique<SimbodyPlant>(model, options);
-  else if (kind == "analytic") p = std::make_unique<AnalyticPlant>(model, options);
-  else throw InputError("unknown plant '" + kind + "' (expected simbody or analytic)");
+  if (kind == PlantKind::kSimbody) p = std::make_unique<SimbodyPlant>(model, options);
+  else p = std::make_unique<AnalyticPlant>(model, options);
   if (act.any()) return std::make_unique<ActuatedPlant>(std::move(p), act);
   return p;
 }

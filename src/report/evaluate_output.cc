@@ -18,7 +18,7 @@ io::Json evaluationJson(const learn::EvalResult& r, const learn::EvalSpec& spec,
   j.set("dt", spec.dt);
   j.set("seed", static_cast<long>(spec.seed));
   j.set("initial_range", io::Json::arrayOf(std::vector<double>(spec.initial.data(), spec.initial.data() + 4)));
-  j.set("plant", spec.plant);
+  j.set("plant", plantKindName(spec.plant));
   j.set("controller", info.controller);
   j.set("trunk_mass", info.trunk_mass);
   j.set("model", info.model);

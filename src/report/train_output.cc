@@ -103,7 +103,7 @@ io::Json trainSummaryJson(const std::vector<std::unique_ptr<learn::Trainer>>& tr
   s.set("wall_time_s", info.wall_time_s);
   s.set("threads", info.threads);
   s.set("steps_per_second", info.wall_time_s > 0 ? total_steps / info.wall_time_s : 0.0);
-  s.set("plant", learn::plantName(c.plant));
+  s.set("plant", plantKindName(c.plant));
   s.set("dt", t.dt());
   s.set("grid", t.table().grid().shape());
   s.set("cells", static_cast<long>(t.table().cells()));
@@ -184,7 +184,7 @@ std::string trainSummaryText(const std::vector<std::unique_ptr<learn::Trainer>>&
   char b[512];
   std::string s;
   std::snprintf(b, sizeof b, "trained %ld episodes (%ld environment steps, %s plant, %s grid, %zu actions) in %.1f s",
-                c.episodes, total_steps, learn::plantName(c.plant), t.table().grid().shape().c_str(),
+                c.episodes, total_steps, plantKindName(c.plant), t.table().grid().shape().c_str(),
                 t.table().actionCount(), info.wall_time_s);
   s += b;
   if (trainers.size() > 1) {
@@ -204,7 +204,7 @@ std::string trainSummaryText(const std::vector<std::unique_ptr<learn::Trainer>>&
     s += "\n";
   }
   if (const learn::CheckRow* chosen = chosenCheck(t)) {
-    std::snprintf(b, sizeof b, "greedy check on the %s plant (best at episode %ld):", learn::plantName(c.plant), t.bestEpisode());
+    std::snprintf(b, sizeof b, "greedy check on the %s plant (best at episode %ld):", plantKindName(c.plant), t.bestEpisode());
     s += b;
     const auto names = checkNames(c);
     for (size_t m = 0; m < chosen->success.size() && m < names.size(); ++m) {

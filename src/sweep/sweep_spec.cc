@@ -64,7 +64,7 @@ SweepSpec SweepSpec::parse(const std::string& text, const std::string& source) {
   io::FieldReader e = r.child("evaluate", true);
   s.eval_episodes = e.integer("episodes", 200, 1, 1000000);
   s.eval_seed = e.integer("seed", 1000, 0);
-  s.eval_plant = e.choice("plant", {"simbody", "analytic"}, "simbody");
+  s.eval_plant = plantKindFrom(e.choice("plant", {"simbody", "analytic"}, "simbody"));
   s.eval_duration = e.positive("duration", 10.0);
   s.eval_masses = e.numbers("trunk_masses", std::vector<double>{});
   for (double m : s.eval_masses)
@@ -110,7 +110,7 @@ std::string SweepSpec::toYaml() const {
   o << "seeds: [";
   for (size_t i = 0; i < seeds.size(); ++i) o << (i ? ", " : "") << seeds[i];
   o << "]\nevaluate:\n  episodes: " << eval_episodes << "\n  seed: " << eval_seed
-    << "\n  plant: " << eval_plant << "\n  duration: " << io::formatDouble(eval_duration)
+    << "\n  plant: " << plantKindName(eval_plant) << "\n  duration: " << io::formatDouble(eval_duration)
     << "\n  trunk_masses: [";
   for (size_t i = 0; i < eval_masses.size(); ++i) o << (i ? ", " : "") << io::formatDouble(eval_masses[i]);
   o << "]\nthreads: " << threads << "\n";

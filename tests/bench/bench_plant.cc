@@ -143,7 +143,7 @@ BENCHMARK_CAPTURE(BM_SimbodyStep, dp5_3e-5, std::string("dp5"), 3e-5, 0.0)->Unit
 // evaluation's random starts): the step `evaluate` pays.
 void BM_PolicyStep(benchmark::State& st, std::string kind, std::string integrator, double accuracy,
                    double substep) {
-  auto p = makePlant(kind, paper(), options(integrator, accuracy, substep));
+  auto p = makePlant(plantKindFrom(kind), paper(), options(integrator, accuracy, substep));
   p->setSchedule(MassSchedule::constant(8.5));
   auto ctl = defaultPolicy().clone();
   learn::EvalSpec spec;

@@ -25,7 +25,7 @@ void BM_ScenarioRun(benchmark::State& st, std::string plant, std::vector<std::st
   const auto s = spec(sets);
   LqrController lqr = LqrController::design(model(), 6.25, 0.02);
   scenario::RunOptions opt;
-  opt.plant_kind = plant;
+  opt.plant_kind = plantKindFrom(plant);
   long survived = 0, runs = 0;
   for (auto _ : st) {
     auto r = scenario::runScenario(s, model(), model(), lqr, static_cast<uint64_t>(runs), false, opt);

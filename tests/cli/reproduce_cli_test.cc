@@ -11,7 +11,7 @@
 namespace biped::testing {
 namespace {
 
-TEST(ReproduceCli, WritesTheSpecOutputsAndThePaperRowsFailWithinTwoSteps) {
+TEST(ReproduceCli, WritesItsOutputsAndThePaperRowsFailWithinTwoSteps) {
   const std::string d = tempDir("reproduce");
   const auto r = runBiped("reproduce-paper --out " + d +
                           " --episodes 300 --seeds 2 --working-episodes 20 --eval-episodes 4 --quick");

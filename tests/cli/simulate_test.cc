@@ -11,7 +11,7 @@ namespace {
 
 using testing::runBiped;
 
-TEST(SimulateCli, WritesTheSpecColumnsOneRowPerControlStep) {
+TEST(SimulateCli, WritesTheTrajectoryColumnsOneRowPerControlStep) {
   const std::string dir = testing::tempDir("sim");
   auto r = runBiped("simulate --model models/paper_biped.yaml --controller lqr --duration 1 --out " +
                     dir + "/t.csv");

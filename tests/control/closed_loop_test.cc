@@ -50,7 +50,7 @@ TEST(PlantReset, AnEpisodeDoesNotDependOnTheEpisodesBeforeIt) {
   // episodes ran on it before (else results would depend on the thread count).
   BipedModel m = paperModel({"ankle.coulomb=0.02"});
   LqrController lqr = LqrController::design(m, 6.25, 0.02);
-  for (const std::string kind : {"simbody", "analytic"}) {
+  for (PlantKind kind : {PlantKind::kSimbody, PlantKind::kAnalytic}) {
     auto used = makePlant(kind, m);
     used->setSchedule(MassSchedule::constant(4.0));
     rollout(*used, lqr, State4(0.01, 0.02, 0, 0), 1.0, 0.02);        // another mass
@@ -62,7 +62,7 @@ TEST(PlantReset, AnEpisodeDoesNotDependOnTheEpisodesBeforeIt) {
     const Trajectory b = rollout(*fresh, lqr, x0, 2.0, 0.02);
     ASSERT_EQ(a.samples.size(), b.samples.size());
     for (size_t i = 0; i < a.samples.size(); ++i)
-      ASSERT_EQ(a.samples[i].x, b.samples[i].x) << kind << " sample " << i;
+      ASSERT_EQ(a.samples[i].x, b.samples[i].x) << plantKindName(kind) << " sample " << i;
   }
 }
 

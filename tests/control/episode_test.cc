@@ -15,7 +15,7 @@ namespace {
 BipedModel paper() { return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml"); }
 
 EpisodeSpec twin(const BipedModel& m) {
-  EpisodeSpec s = EpisodeSpec::of(m, "analytic");
+  EpisodeSpec s = EpisodeSpec::of(m, PlantKind::kAnalytic);
   s.carried = s.told = MassSchedule::constant(6.0);
   s.bounds = {INFINITY, INFINITY};  // open-loop motions here fall; the bounds test sets them
   return s;
@@ -24,7 +24,7 @@ EpisodeSpec twin(const BipedModel& m) {
 TEST(Episode, WithoutDisturbancesItIsThePlantStepByStep) {
   const BipedModel m = paper();
   Episode ep(twin(m));
-  auto ref = makePlant("analytic", m);
+  auto ref = makePlant(PlantKind::kAnalytic, m);
   ref->setSchedule(MassSchedule::constant(6.0));
   const State4 x0(0.03, -0.02, 0.1, 0.0);
   ep.reset(x0);
@@ -91,7 +91,7 @@ TEST(Episode, DelayAndLagAreTheSharedActuators) {
   s.disturbances.actuation.delay = {0.013, 0.013};
   s.disturbances.actuation.lag = 0.007;
   Episode ep(s);
-  ActuatedPlant ref(makePlant("analytic", m), s.disturbances.actuation);
+  ActuatedPlant ref(makePlant(PlantKind::kAnalytic, m), s.disturbances.actuation);
   ref.setSchedule(MassSchedule::constant(6.0));
   ep.reset(State4(0.02, -0.01, 0, 0));
   ref.reset(0.0, State4(0.02, -0.01, 0, 0));
@@ -111,7 +111,7 @@ TEST(Episode, APushIsAForceOverExactlyItsInterval) {
   ep.reset(State4::Zero());
   for (int k = 0; k < 4; ++k) ep.step(Torque2::Zero());
   // The hand-cut reference: the force on [0.013, 0.063) s.
-  auto p = makePlant("analytic", m);
+  auto p = makePlant(PlantKind::kAnalytic, m);
   p->setSchedule(MassSchedule::constant(6.0));
   p->reset(0.0, State4::Zero());
   p->step(Torque2::Zero(), 0.013);

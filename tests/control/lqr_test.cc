@@ -25,7 +25,7 @@ bool balanced(const Trajectory& t) {
 
 TEST(Lqr, ClosedLoopIsStableOnTheLinearModel) {
   BipedModel m = paperModel();
-  auto p = makePlant("analytic", m);
+  auto p = makePlant(PlantKind::kAnalytic, m);
   p->reset(0, State4::Zero());
   const DiscreteModel d = discretizeZoh(linearize(*p), 0.02);
   const bool act[2] = {true, false};
@@ -42,15 +42,15 @@ TEST(Lqr, BalancesFromRandomStartsAt4And8p5kg) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-0.05, 0.05);
   for (double mass : {4.0, 8.5}) {
-    for (const std::string kind : {"analytic", "simbody"}) {
+    for (PlantKind kind : {PlantKind::kAnalytic, PlantKind::kSimbody}) {
       auto p = makePlant(kind, paperModel({"trunk.mass=" + std::to_string(mass)}));
-      const int runs = kind == "analytic" ? 50 : 8;
+      const int runs = kind == PlantKind::kAnalytic ? 50 : 8;
       int ok = 0;
       for (int r = 0; r < runs; ++r) {
         const State4 x0(u(rng), u(rng), u(rng), u(rng));
         ok += balanced(rollout(*p, lqr, x0, 10.0, 0.02));
       }
-      EXPECT_EQ(ok, runs) << kind << " at " << mass << " kg";
+      EXPECT_EQ(ok, runs) << plantKindName(kind) << " at " << mass << " kg";
     }
   }
 }
@@ -58,7 +58,7 @@ TEST(Lqr, BalancesFromRandomStartsAt4And8p5kg) {
 TEST(Lqr, SingleDesignSurvivesTheWholeRamp) {
   BipedModel m = loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped_ramp.yaml");
   LqrController lqr = LqrController::design(m, 6.25, 0.02);
-  auto p = makePlant("simbody", m);
+  auto p = makePlant(PlantKind::kSimbody, m);
   Trajectory t = rollout(*p, lqr, State4(0.03, -0.02, 0, 0), 8.0, 0.02);
   EXPECT_TRUE(balanced(t));
   EXPECT_DOUBLE_EQ(t.samples[100].trunk_mass, 8.5);

@@ -40,7 +40,7 @@ Result run(const std::string& args) {
 const std::string kModel = std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml";
 const std::string kSets = " --set ankle.stiffness=2.5 --set ankle.damping=0.15 --set knee.damping=0.03";
 
-TEST(IdentifyCli, RecordThenIdentifyWritesSpecOutputs) {
+TEST(IdentifyCli, RecordThenIdentifyWritesTheirOutputs) {
   const std::string log = tmpDir() + "/log.csv";
   Result r = run("record --model " + kModel + kSets +
               " --duration 10 --rate 200 --excitation multisine --noise 0.002 --seed 4 --out " + log);

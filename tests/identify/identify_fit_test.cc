@@ -57,7 +57,7 @@ TEST(IdentifyExact, NoiseFreeLogRecoversEveryJointTerm) {
   o.duration_s = 6;
   o.noise = 0.0;
   o.velocity_noise = 0.0;
-  o.plant = "analytic";
+  o.plant = PlantKind::kAnalytic;
   o.plant_options.substep = 2.5e-4;
   const RecordResult rec = record(truth, o);
   const BipedModel prior = paper();

@@ -42,7 +42,7 @@ std::string errorOf(F&& f) {
 
 bool oneLine(const std::string& s) { return !s.empty() && s.find('\n') == std::string::npos; }
 
-TEST(MotionLog, ReadsSpecColumns) {
+TEST(MotionLog, ReadsTheLogColumns) {
   const MotionLog log = parseMotionLog(specLog(), "a.csv");
   ASSERT_EQ(log.size(), 30u);
   EXPECT_TRUE(log.hasVelocities());

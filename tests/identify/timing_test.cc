@@ -213,7 +213,7 @@ RecordOptions uneven(uint64_t seed) {
   o.noise = 0.002;
   o.seed = seed;
   o.lqr_mass = 6.25;
-  o.plant = "analytic";
+  o.plant = PlantKind::kAnalytic;
   return o;
 }
 

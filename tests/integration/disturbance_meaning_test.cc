@@ -56,9 +56,9 @@ double difference(EpisodeSpec a, const NoiseStreams& na, EpisodeSpec b, const No
 class Meaning : public ::testing::Test {
  protected:
   BipedModel m = paper();
-  EpisodeSpec nominal = learn::nominalTrainingEpisode(m, "analytic", {}, m.control_dt, FailureBounds{});
+  EpisodeSpec nominal = learn::nominalTrainingEpisode(m, PlantKind::kAnalytic, {}, m.control_dt, FailureBounds{});
   scenario::RunOptions options;
-  void SetUp() override { options.plant_kind = "analytic"; }
+  void SetUp() override { options.plant_kind = PlantKind::kAnalytic; }
   EpisodeSpec scenarioEpisode(const scenario::ScenarioSpec& s) {
     State4 x0;
     return scenario::episodeSpec(s, m, m, 1, false, options, &x0);
@@ -133,7 +133,7 @@ TEST_F(Meaning, EvaluationIsTheUndisturbedEpisode) {
   learn::EvalSpec spec;
   spec.episodes = 1;
   spec.duration = 1.0;
-  spec.plant = "analytic";
+  spec.plant = PlantKind::kAnalytic;
   spec.trunk_mass = 6.0;
   spec.initial = Eigen::Vector4d::Zero();
   ZeroController zero;

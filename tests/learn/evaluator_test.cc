@@ -23,7 +23,7 @@ TEST(EvaluationEpisode, EveryRowCarriesTheScheduleMassTheLastIncluded) {
   EvalSpec s;
   s.episodes = 1;
   s.duration = 0.5;  // ends inside the ramp
-  s.plant = "analytic";
+  s.plant = PlantKind::kAnalytic;
   LqrController lqr = LqrController::design(m, 6.25, 0.02);
   const Trajectory t = evaluationEpisode(m, lqr, s, 0);
   const MassSchedule sched = MassSchedule::fromModel(m);
@@ -49,7 +49,7 @@ TEST(EvaluationEpisode, ASimulationFailureLeavesNoNonFiniteRow) {
   EvalSpec s;
   s.episodes = 1;
   s.duration = 1.0;
-  s.plant = "analytic";
+  s.plant = PlantKind::kAnalytic;
   Broken ctl;
   const Trajectory t = evaluationEpisode(m, ctl, s, 0);
   ASSERT_EQ(t.samples.size(), 3u);

@@ -281,7 +281,7 @@ TEST(Evaluator, LqrBalancesZeroTorqueFallsAndThreadsAgree) {
   EvalSpec s;
   s.episodes = 8;
   s.duration = 2.0;
-  s.plant = "analytic";
+  s.plant = PlantKind::kAnalytic;
   const LqrController lqr = LqrController::design(m, 6.25, 0.02);
   const EvalResult r = evaluateController(m, lqr, s);
   EXPECT_EQ(r.success_rate, 1.0);
@@ -300,7 +300,7 @@ TEST(Evaluator, LqrBalancesZeroTorqueFallsAndThreadsAgree) {
 TEST(PaperAnalysis, NoPlusMinus10SequenceSurvivesAndTheKneeTakesTheTorque) {
   const BipedModel m = paperModel();
   const PaperAnalysis a =
-      analysePaperSetting(m, 8.5, 0.02, {-10, 10}, FailureBounds{}, "analytic", 12, 20);
+      analysePaperSetting(m, 8.5, 0.02, {-10, 10}, FailureBounds{}, PlantKind::kAnalytic, 12, 20);
   ASSERT_EQ(a.unstable_poles.size(), 2u);
   EXPECT_NEAR(a.unstable_poles[0], 41.7, 0.1);
   EXPECT_NEAR(a.accel_per_torque[0], 50.0, 0.5);   // 1/(m1 l1²)

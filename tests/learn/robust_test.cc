@@ -39,7 +39,7 @@ namespace {
 struct TrainingEnv {
   EpisodeSpec nominal, spec;
   Episode ep;
-  TrainingEnv(const BipedModel& m, const std::string& kind, const PlantOptions& o, double dt)
+  TrainingEnv(const BipedModel& m, PlantKind kind, const PlantOptions& o, double dt)
       : nominal(nominalTrainingEpisode(m, kind, o, dt, {INFINITY, INFINITY})), spec(nominal), ep(nominal) {}
   void begin(const EpisodeDraw& d, double told, const State4& x0, const Rng& noise) {
     drawnTrainingEpisode(nominal, d, told, spec);
@@ -273,10 +273,10 @@ TEST(TrainingEnv, DelayLagAndPushAreThoseOfTheSharedActuator) {
   ActuationParams ap;
   ap.delay = {0.013, 0.013};
   ap.lag = 0.007;
-  ActuatedPlant ref(makePlant("analytic", m), ap);
+  ActuatedPlant ref(makePlant(PlantKind::kAnalytic, m), ap);
   ref.setSchedule(MassSchedule::constant(m.initialTrunkMass()));
   ref.reset(0.0, State4(0.02, -0.01, 0, 0));
-  TrainingEnv env(m, "analytic", {}, m.control_dt);
+  TrainingEnv env(m, PlantKind::kAnalytic, {}, m.control_dt);
   EpisodeDraw d;
   d.plant_model = m;
   d.delay = 0.013;
@@ -295,7 +295,7 @@ TEST(TrainingEnv, DelayLagAndPushAreThoseOfTheSharedActuator) {
   p.push_time = 0.013;
   p.push_duration = 0.05;
   p.push_force = 4.0;  // 0.2 N s
-  TrainingEnv a(m, "analytic", {}, 0.02), b(m, "analytic", {}, 0.02);
+  TrainingEnv a(m, PlantKind::kAnalytic, {}, 0.02), b(m, PlantKind::kAnalytic, {}, 0.02);
   a.begin(p, 8.5, State4::Zero(), Rng(1));
   EpisodeDraw none = p;
   none.push = false;
@@ -306,7 +306,7 @@ TEST(TrainingEnv, DelayLagAndPushAreThoseOfTheSharedActuator) {
   }
   EXPECT_GT((a.state() - b.state()).norm(), 1e-2);  // the push moved it
   // The hand-cut reference: force on [0.013, 0.063) s exactly.
-  auto plant = makePlant("analytic", m);
+  auto plant = makePlant(PlantKind::kAnalytic, m);
   plant->setSchedule(MassSchedule::constant(8.5));
   plant->reset(0.0, State4::Zero());
   plant->step(Torque2::Zero(), 0.013);
@@ -399,7 +399,7 @@ TEST(Estimator, RecoversRatesFromCleanAnglesUnderRateNoise) {
   spec.sigma_omega = 0.3;
   auto lqr = std::make_unique<LqrController>(LqrController::design(m, 8.5, 0.02));
   EstimatingController ctl(lqr->clone(), m, 0.02, spec);
-  TrainingEnv env(m, "analytic", {}, 0.02);
+  TrainingEnv env(m, PlantKind::kAnalytic, {}, 0.02);
   EpisodeDraw d;
   d.plant_model = m;
   d.sensor_sigma = {0.0, 0.0, 0.3, 0.3};
@@ -488,7 +488,7 @@ TEST(Estimator, GateOpensOnAPushAndRarelyOtherwise) {
   const auto K = LqrController::design(m, mass, dt).gain();
   // LQR on the estimate over 10 s on the twin; returns the rate error after the push.
   auto run = [&](const EstimatorSpec& spec, double impulse, long* openings) {
-    TrainingEnv env(m, "analytic", {}, dt);
+    TrainingEnv env(m, PlantKind::kAnalytic, {}, dt);
     EpisodeDraw draw;
     draw.plant_model = m;
     draw.sensor_sigma = {plain.sigma_theta, plain.sigma_theta, plain.sigma_omega, plain.sigma_omega};

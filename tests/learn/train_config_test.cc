@@ -67,7 +67,7 @@ TEST(TrainConfigValidate, NamesTheFieldAtFault) {
 TEST(TrainConfigValidate, ChoicesReadAsEnumsAndWriteBack) {
   const TrainConfig c = parseTrainConfig(
       "plant: simbody\nlearning: {prior: none, prior_gain: mid_mass, alpha: {shape: linear}}\n", "c.yaml");
-  EXPECT_EQ(c.plant, TrainPlant::kSimbody);
+  EXPECT_EQ(c.plant, PlantKind::kSimbody);
   EXPECT_EQ(c.prior, Prior::kNone);
   EXPECT_EQ(c.prior_gain, PriorGain::kMidMass);
   EXPECT_EQ(c.alpha.shape, ScheduleShape::kLinear);

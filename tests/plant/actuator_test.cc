@@ -26,7 +26,7 @@ TEST(Actuator, WholeStepDelayIsTheShiftedCommandSequence) {
   const BipedModel m = paperModel({"knee.torque_limit=5"});
   BipedModel delayed = m;
   delayed.ankle.delay = delayed.knee.delay = 0.04;  // two control steps
-  auto a = makePlant("analytic", delayed);
+  auto a = makePlant(PlantKind::kAnalytic, delayed);
   AnalyticPlant b(m);
   ASSERT_NE(dynamic_cast<ActuatedPlant*>(a.get()), nullptr);
   const State4 x0(0.01, -0.02, 0.0, 0.1);
@@ -45,7 +45,7 @@ TEST(Actuator, FractionalDelaySwitchesInsideTheStepPerJoint) {
   BipedModel delayed = m;
   delayed.ankle.delay = 0.006;  // 0.3 of a step
   delayed.knee.delay = 0.025;   // 1.25 steps
-  auto a = makePlant("analytic", delayed);
+  auto a = makePlant(PlantKind::kAnalytic, delayed);
   AnalyticPlant b(m);
   const State4 x0(0.0, 0.01, 0.05, 0.0);
   a->reset(0, x0);
@@ -86,7 +86,7 @@ TEST(Actuator, LagMeanOutputIsTheClosedForm) {
 TEST(Actuator, ResetForgetsThePreviousEpisode) {
   BipedModel m = paperModel();
   m.ankle.delay = 0.03;
-  auto p = makePlant("analytic", m);
+  auto p = makePlant(PlantKind::kAnalytic, m);
   p->reset(0, State4::Zero());
   for (int k = 0; k < 10; ++k) p->step(Torque2(5.0, 0.0), 0.02);
   p->reset(0, State4::Zero());
@@ -98,7 +98,7 @@ TEST(Actuator, PlantsRefuseANegativeDelay) {
   BipedModel m = paperModel();
   m.ankle.delay = -0.01;
   try {
-    makePlant("analytic", m);
+    makePlant(PlantKind::kAnalytic, m);
     FAIL() << "accepted a negative delay";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("ankle.delay"), std::string::npos) << e.what();

@@ -13,7 +13,7 @@ TEST(PlantOptions, OutOfRangeOptionsAreRefusedByName) {
   const BipedModel m = loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml");
   auto error = [&](const std::string& kind, PlantOptions o) {
     try {
-      makePlant(kind, m, o);
+      makePlant(plantKindFrom(kind), m, o);
     } catch (const InputError& e) {
       return std::string(e.what());
     }
@@ -32,6 +32,9 @@ TEST(PlantOptions, OutOfRangeOptionsAreRefusedByName) {
   o = {};
   o.fixed_step = -0.01;
   EXPECT_NE(error("simbody", o).find("fixed_step"), std::string::npos);
+  EXPECT_NE(error("mujoco", {}).find("unknown plant 'mujoco'"), std::string::npos);
+  EXPECT_EQ(plantKindFrom(plantKindName(PlantKind::kSimbody)), PlantKind::kSimbody);
+  EXPECT_EQ(plantKindFrom(plantKindName(PlantKind::kAnalytic)), PlantKind::kAnalytic);
 }
 
 }  // namespace

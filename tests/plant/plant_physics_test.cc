@@ -119,29 +119,29 @@ TEST(PlantAgreement, TorqueIsClampedToTheLimits) {
 }
 
 TEST(PaperModel, UnstablePolesMatchNotes) {
-  for (const std::string kind : {"analytic", "simbody"}) {
+  for (PlantKind kind : {PlantKind::kAnalytic, PlantKind::kSimbody}) {
     for (double mass : {8.5, 4.0}) {
       BipedModel m = paperModel({"trunk.mass=" + std::to_string(mass)});
       auto p = makePlant(kind, m);
       p->reset(0, State4::Zero());
       const auto poles = unstablePoles(linearize(*p).A);
       ASSERT_EQ(poles.size(), 2u);
-      EXPECT_NEAR(poles[0], mass == 8.5 ? 41.7 : 29.3, 0.01 * poles[0]) << kind << " " << mass;
-      EXPECT_NEAR(poles[1], 5.0, 0.05) << kind << " " << mass;
+      EXPECT_NEAR(poles[0], mass == 8.5 ? 41.7 : 29.3, 0.01 * poles[0]) << plantKindName(kind) << " " << mass;
+      EXPECT_NEAR(poles[1], 5.0, 0.05) << plantKindName(kind) << " " << mass;
     }
   }
 }
 
 TEST(PaperModel, OneTenNewtonMetreStepMovesThetaByAboutPoint095) {
   BipedModel m = paperModel();
-  for (const std::string kind : {"analytic", "simbody"}) {
+  for (PlantKind kind : {PlantKind::kAnalytic, PlantKind::kSimbody}) {
     auto p = makePlant(kind, m);
     p->reset(0, State4::Zero());
     p->step(Torque2(10.0, 0.0), 0.02);
     const State4 x = p->state();
-    EXPECT_NEAR(x[0], 0.095, 0.003) << kind;
-    EXPECT_NEAR(x[1], -0.095, 0.003) << kind;
-    EXPECT_NEAR(x[2], 8.3, 0.4) << kind;
+    EXPECT_NEAR(x[0], 0.095, 0.003) << plantKindName(kind);
+    EXPECT_NEAR(x[1], -0.095, 0.003) << plantKindName(kind);
+    EXPECT_NEAR(x[2], 8.3, 0.4) << plantKindName(kind);
   }
 }
 
@@ -232,7 +232,7 @@ TEST(PlantAgreement, Dp5AndVern7FollowTheReferenceOnBothPlants) {
   PlantOptions ref;
   ref.accuracy = 1e-10;
   for (const std::string integrator : {"vern7", "dp5"}) {
-    for (const std::string kind : {"simbody", "analytic"}) {
+    for (PlantKind kind : {PlantKind::kSimbody, PlantKind::kAnalytic}) {
       PlantOptions o;
       o.integrator = integrator;
       o.accuracy = 1e-7;
@@ -240,8 +240,8 @@ TEST(PlantAgreement, Dp5AndVern7FollowTheReferenceOnBothPlants) {
       auto p = makePlant(kind, m, o);
       SimbodyPlant r(m, ref);
       const double worst = openLoopWorst(*p, r, 4);
-      EXPECT_NEAR(p->time(), 0.3, 1e-12) << integrator << " " << kind;
-      EXPECT_LT(worst, 1e-6) << integrator << " " << kind;
+      EXPECT_NEAR(p->time(), 0.3, 1e-12) << integrator << " " << plantKindName(kind);
+      EXPECT_LT(worst, 1e-6) << integrator << " " << plantKindName(kind);
     }
   }
 }

@@ -173,7 +173,7 @@ TEST(Plots, TorqueIsDrawnAsHeldSteps) {
 }
 
 // The model geometry (docs/formats.md): x1 = l1 sin theta1, z1 = l1 cos theta1, the body mass l2 further along theta2.
-TEST(Plots, BipedPoseFollowsTheSpecAngles) {
+TEST(Plots, BipedPoseFollowsTheModelsAngles) {
   BipedGeometry g;
   g.shank = 0.3;
   g.trunk = 0.5;

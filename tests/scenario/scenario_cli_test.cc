@@ -28,7 +28,7 @@ using testing::slurp;
 const std::string kBase =
     "scenario --model models/paper_biped.yaml --controller lqr --scenario models/scenarios/dsp_to_ssp.yaml ";
 
-TEST(ScenarioCli, WritesTheSpecOutputs) {
+TEST(ScenarioCli, WritesItsOutputs) {
   const std::string d = tmp("outputs");
   const Ran r = biped(kBase + "--set scenario.duration=2 --out " + d);
   ASSERT_EQ(r.code, 0) << r.out;
@@ -88,7 +88,7 @@ TEST(Robustness, QuickBenchmarkScoresEveryCategory) {
   scenario::RobustnessConfig c;
   c.levels = 3;
   scenario::RunOptions twin;
-  twin.plant_kind = "analytic";
+  twin.plant_kind = PlantKind::kAnalytic;
   const double mass = 0.5 * (m.phase.trunk_mass_double_support + m.phase.trunk_mass_single_support);
   const LqrController lqr = LqrController::design(m, mass, m.control_dt);
   const auto r = scenario::runRobustness(base, m, lqr, "lqr", c, 2, twin);

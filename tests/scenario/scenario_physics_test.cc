@@ -65,7 +65,7 @@ TEST(ScenarioPhysics, PushChangesAngularMomentumByItsMomentImpulse) {
   // 10 N for 50 ms starting mid-step (at 13 ms): the runner must cut the steps there.
   const ScenarioSpec s =
       parseScenario(std::string(kFree) + "pushes:\n  - {time: 0.013, duration: 0.05, force: 10}\n", "p.yaml");
-  for (const char* kind : {"simbody", "analytic"}) {
+  for (PlantKind kind : {PlantKind::kSimbody, PlantKind::kAnalytic}) {
     ZeroController none;
     RunOptions opt;
     opt.plant_kind = kind;
@@ -85,10 +85,10 @@ TEST(ScenarioPhysics, PushChangesAngularMomentumByItsMomentImpulse) {
     const auto& last = r.trajectory.samples.back();
     const double L = angularMomentum(m, last.x, 8.5);
     EXPECT_NEAR(expected, 10.0 * 0.05 * 0.4, 2e-3);  // the lever arm barely changes
-    EXPECT_NEAR(L, expected, 2e-4 * std::fabs(expected)) << kind;
+    EXPECT_NEAR(L, expected, 2e-4 * std::fabs(expected)) << plantKindName(kind);
     // Without the push nothing moves.
     const RunResult quiet = runScenario(parseScenario(kFree, "q.yaml"), m, m, none, 1, false, opt);
-    EXPECT_NEAR(angularMomentum(m, quiet.trajectory.samples.back().x, 8.5), 0.0, 1e-12) << kind;
+    EXPECT_NEAR(angularMomentum(m, quiet.trajectory.samples.back().x, 8.5), 0.0, 1e-12) << plantKindName(kind);
   }
 }
 
@@ -99,7 +99,7 @@ TEST(ScenarioPhysics, TorquePulseAddsItsImpulseAtTheAnkle) {
       std::string(kFree) + "pushes:\n  - {time: 0.005, duration: 0.03, torque: [2.0, 0]}\n", "t.yaml");
   ZeroController none;
   RunOptions opt;
-  opt.plant_kind = "analytic";
+  opt.plant_kind = PlantKind::kAnalytic;
   opt.plant_options.substep = 1e-4;
   const RunResult r = runScenario(s, m, m, none, 1, false, opt);
   EXPECT_NEAR(angularMomentum(m, r.trajectory.samples.back().x, 8.5), 2.0 * 0.03, 1e-6);
@@ -112,7 +112,7 @@ TEST(ScenarioPhysics, TorquePulseAddsItsImpulseAtTheAnkle) {
 TEST(ScenarioPhysics, DelayShiftsTheCommandAndLagFiltersIt) {
   const BipedModel m = freeLeg();
   RunOptions opt;
-  opt.plant_kind = "analytic";
+  opt.plant_kind = PlantKind::kAnalytic;
   auto cmd = [](int k) { return 0.1 * (k + 1); };
   {  // two whole steps
     Scripted c(cmd);
@@ -150,7 +150,7 @@ TEST(ScenarioPhysics, SensorNoiseHasTheAskedSigmaAndDependsOnlyOnTheSeed) {
   const ScenarioSpec s = parseScenario(
       "duration: 40\nphase: {schedule: constant}\nsensor_noise: {theta1: 0.002, omega2: 0.05}\n", "n.yaml");
   RunOptions opt;
-  opt.plant_kind = "analytic";
+  opt.plant_kind = PlantKind::kAnalytic;
   Scripted c([](int) { return 0.0; });
   runScenario(s, m, m, c, 42, false, opt);
   ASSERT_EQ(c.seen.size(), 2000u);
@@ -202,7 +202,7 @@ mismatch:
   } spy;
   spy.inner = &lqr;
   RunOptions opt;
-  opt.plant_kind = "analytic";
+  opt.plant_kind = PlantKind::kAnalytic;
   const RunResult r = runScenario(s, nominal, nominal, spy, 1, false, opt);
   ASSERT_FALSE(spy.told.empty());
   EXPECT_DOUBLE_EQ(spy.told.front(), 8.5);
@@ -225,7 +225,7 @@ TEST(ScenarioPhysics, LqrSurvivesDoubleToSingleSupport) {
   EXPECT_DOUBLE_EQ(r.trajectory.samples.back().trunk_mass, 8.5);
   // Randomized starts, on the twin: all ten survive; a different batch seed moves the starts.
   RunOptions twin;
-  twin.plant_kind = "analytic";
+  twin.plant_kind = PlantKind::kAnalytic;
   const auto runs = runBatch(s, m, m, lqr, 10, 3, 2, twin);
   for (auto& run : runs) EXPECT_TRUE(run.metrics.survived);
   const auto other = runBatch(s, m, m, lqr, 1, 4, 1, twin);
@@ -249,7 +249,7 @@ TEST(ScenarioPhysics, ASimulationFailureEndsTheRunWithoutANonFiniteRow) {
   const BipedModel m = paper();
   const ScenarioSpec s = parseScenario("name: t\nduration: 1.0\nphase: {schedule: constant}\n", "t.yaml");
   RunOptions twin;
-  twin.plant_kind = "analytic";
+  twin.plant_kind = PlantKind::kAnalytic;
   BreaksAt ctl(5);
   const RunResult r = runScenario(s, m, m, ctl, 1, false, twin);
   EXPECT_FALSE(r.metrics.survived);
@@ -267,7 +267,7 @@ TEST(ScenarioPhysics, WithoutControlTheLegFalls) {
   const ScenarioSpec s = loadScenario(std::string(BIPED_SOURCE_DIR) + "/models/scenarios/dsp_to_ssp.yaml");
   ZeroController none;
   RunOptions twin;
-  twin.plant_kind = "analytic";
+  twin.plant_kind = PlantKind::kAnalytic;
   const RunResult r = runScenario(s, m, m, none, 1, false, twin);
   EXPECT_FALSE(r.metrics.survived);
   ASSERT_TRUE(r.metrics.time_to_failure.has_value());

@@ -58,7 +58,7 @@ TEST(SweepSpec, ResolvedYamlReadsBackToItself) {
     EXPECT_EQ(cellConfig(back, i).gamma, cellConfig(s, i).gamma);
   }
   EXPECT_EQ(back.eval_masses, (std::vector<double>{4, 8.5}));
-  EXPECT_EQ(back.eval_plant, "analytic");
+  EXPECT_EQ(back.eval_plant, PlantKind::kAnalytic);
 }
 
 TEST(SweepSpec, MalformedFilesAreRefusedNamingTheKey) {

@@ -59,7 +59,7 @@ Failure boundsFailure(const FailureBounds& b, const State4& x);
 
 struct EpisodeSpec {
   BipedModel model;                 // the robot simulated
-  std::string plant_kind = "simbody";  // "simbody" | "analytic" (makePlant)
+  PlantKind plant_kind = PlantKind::kSimbody;  // the backend makePlant builds
   PlantOptions plant_options;
   double dt_s = 0.02;               // control period
   MassSchedule carried;             // trunk mass the stance leg carries
@@ -68,7 +68,7 @@ struct EpisodeSpec {
   Disturbances disturbances;
   // The spec of `model` on `kind`: the model's own phase schedule carried and told, its
   // control period, the paper's bounds, no disturbance.
-  static EpisodeSpec of(const BipedModel& model, const std::string& kind = "simbody",
+  static EpisodeSpec of(const BipedModel& model, PlantKind kind = PlantKind::kSimbody,
                         const PlantOptions& options = {});
 };
 

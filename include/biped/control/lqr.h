@@ -3,6 +3,7 @@
 // plant at upright, torque saturated at the joint limits by the plant.
 #include <Eigen/Core>
 
+#include "biped/plant/plant.h"
 #include "biped/control/controller.h"
 #include "biped/plant/linearize.h"
 
@@ -35,7 +36,7 @@ DiscountedLqr solveDiscountedLqr(const DiscreteModel& d, const Eigen::Matrix4d& 
 // (its linearized, smoothed slope is a damping f/v_f that holds only within ±v_f, 0.01
 // rad/s; gains designed on it chatter), linearized at upright.
 LinearModel designLinearization(const BipedModel& model, double design_mass,
-                                const std::string& plant_kind = "analytic");
+                                PlantKind plant_kind = PlantKind::kAnalytic);
 
 // τ = −K x, with K designed on `plant` at its current trunk mass.
 class LqrController final : public Controller {
@@ -43,7 +44,7 @@ class LqrController final : public Controller {
   explicit LqrController(const Eigen::Matrix<double, 2, 4>& K) : K_(K) {}
   // Designs on designLinearization(model, design_mass, plant_kind), discretized at dt.
   static LqrController design(const BipedModel& model, double design_mass, double dt_s,
-                              const LqrWeights& w = {}, const std::string& plant_kind = "analytic");
+                              const LqrWeights& w = {}, PlantKind plant_kind = PlantKind::kAnalytic);
 
   Torque2 act(const Observation& obs) override { return -K_ * obs.x; }
   std::string name() const override { return "lqr"; }

@@ -65,7 +65,7 @@ struct RecordOptions {
   double outlier_size = 0.05;      // rad, σ of a glitch on the angles (rates scaled alike)
   uint64_t seed = 1;
   State4 initial = State4::Zero();
-  std::string plant = "simbody";
+  PlantKind plant = PlantKind::kSimbody;
   PlantOptions plant_options;
   double lqr_mass = 0.0;           // kg the LQR is designed at (required > 0)
   double fall_angle = 0.5;         // rad: |θ1| or |θ2| beyond this counts as a fall

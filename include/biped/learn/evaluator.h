@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "biped/plant/plant.h"
 #include "biped/control/controller.h"
 #include "biped/control/metrics.h"
 #include "biped/control/trajectory.h"
@@ -23,7 +24,7 @@ struct EvalSpec {
   double dt = 0.02;        // s, control period
   State4 initial = State4::Constant(0.05);  // uniform in ± this, per component
   FailureBounds bounds;
-  std::string plant = "simbody";
+  PlantKind plant = PlantKind::kSimbody;
   PlantOptions plant_options;
   double trunk_mass = 0.0;  // kg held constant; 0: the model's own schedule
   int threads = 1;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "biped/plant/plant.h"
 #include "biped/control/metrics.h"
 #include "biped/model/biped_model.h"
 
@@ -33,7 +34,7 @@ struct PaperAnalysis {
 // search runs on the closed-form twin. Random starts are uniform in ± `start_range`.
 PaperAnalysis analysePaperSetting(const BipedModel& model, double trunk_mass, double dt_s,
                                   const std::vector<double>& levels, const FailureBounds& bounds,
-                                  const std::string& plant_kind = "simbody", int max_depth = 12,
+                                  PlantKind plant_kind = PlantKind::kSimbody, int max_depth = 12,
                                   long random_starts = 100, double start_range = 0.05,
                                   uint64_t seed = 7);
 

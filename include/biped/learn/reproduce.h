@@ -33,7 +33,7 @@ struct ReproduceOptions {
   long eval_episodes = 200;
   long eval_seed = 1000;  // apart from every training seed's streams
   double eval_duration = 10.0;
-  std::string eval_plant = "simbody";
+  PlantKind eval_plant = PlantKind::kSimbody;
   int threads = 2;
   std::string command_line;  // recorded in the README
   std::function<void(const std::string&)> log;  // progress lines (stderr)

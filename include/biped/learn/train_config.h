@@ -20,11 +20,9 @@ namespace biped::learn {
 // The closed choices of a training config, as enums; the YAML reader and writer map
 // them to and from the config file's words (the names below).
 enum class ScheduleShape { kLinear, kExponential, kConstant };
-enum class TrainPlant { kAnalytic, kSimbody };  // the makePlant backends a learner trains on
 enum class Prior { kNone, kLqr };
 enum class PriorGain { kPerBin, kLagMargin, kMidMass };
 const char* shapeName(ScheduleShape s);  // linear | exponential | constant
-const char* plantName(TrainPlant p);     // analytic | simbody
 const char* priorName(Prior p);          // none | lqr
 const char* priorGainName(PriorGain g);  // per_bin | lag_margin | mid_mass
 
@@ -100,7 +98,7 @@ struct PlanningSpec {
 
 struct TrainConfig {
   // Plant the learner trains against (any makePlant backend).
-  TrainPlant plant = TrainPlant::kAnalytic;
+  PlantKind plant = PlantKind::kAnalytic;
   PlantOptions plant_options;
   double dt = 0.0;       // s, control period; 0: the model's control_dt
   long episodes = 0;

@@ -9,7 +9,7 @@ namespace biped::learn {
 
 // The nominal episode of a training run: `model` on `plant_kind`, control period dt,
 // failure bounds `bounds`, nothing drawn.
-EpisodeSpec nominalTrainingEpisode(const BipedModel& model, const std::string& plant_kind,
+EpisodeSpec nominalTrainingEpisode(const BipedModel& model, PlantKind plant_kind,
                                    const PlantOptions& options, double dt_s, const FailureBounds& bounds);
 
 // Writes into `out` the episode of `draw` on top of `nominal`: the drawn robot (or the

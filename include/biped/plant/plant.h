@@ -81,10 +81,15 @@ class Plant {
   MassSchedule schedule_;
 };
 
-// "simbody" (the reference) or "analytic" (the closed-form twin); wrapped in an
-// ActuatedPlant (plant/actuator.h) when the model's joints have a delay. Throws
-// InputError on a negative delay (identification may report one; a plant cannot).
-std::unique_ptr<Plant> makePlant(const std::string& kind, const BipedModel& model,
-                                 const PlantOptions& options = {});
+// The plant backends: the closed-form twin and Simbody (the reference).
+enum class PlantKind { kAnalytic, kSimbody };
+const char* plantKindName(PlantKind kind);  // "analytic" | "simbody", as files and flags write it
+// The backend a file's or a caller's word names; InputError naming `where` otherwise.
+PlantKind plantKindFrom(const std::string& word, const std::string& where = "plant");
+
+// The plant of `kind`, wrapped in an ActuatedPlant (plant/actuator.h) when the model's
+// joints have a delay. Throws InputError on a negative delay (identification may report
+// one; a plant cannot).
+std::unique_ptr<Plant> makePlant(PlantKind kind, const BipedModel& model, const PlantOptions& options = {});
 
 }  // namespace biped

@@ -20,7 +20,7 @@
 namespace biped::scenario {
 
 struct RunOptions {
-  std::string plant_kind = "simbody";
+  PlantKind plant_kind = PlantKind::kSimbody;
   PlantOptions plant_options;
   // Batches and the robustness benchmark call this with (runs finished so far, runs),
   // from any worker thread (progress display); empty: none.

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "biped/plant/plant.h"
 #include "biped/learn/train_config.h"
 #include "biped/model/biped_model.h"
 
@@ -25,7 +26,7 @@ struct SweepSpec {
   std::vector<long> seeds;
   long eval_episodes = 200;
   long eval_seed = 1000;
-  std::string eval_plant = "simbody";
+  PlantKind eval_plant = PlantKind::kSimbody;
   double eval_duration = 10.0;    // s
   std::vector<double> eval_masses;  // kg; empty: the model's own schedule
   int threads = 2;                // local run
