@@ -29,6 +29,7 @@ struct Args {
   std::string report;
   std::string score = "both";
   std::string settings = "given";
+  int threads = 2;
   std::vector<std::string> fit_candidates;
   std::string oe_covariance = "sandwich";  // output error's covariance (OutputErrorOptions::sandwich)
   // The typed options' text, parsed into `opt` (identify_options.h).
@@ -63,7 +64,7 @@ identify::ResultSettings chooseSettings(const Args& a, const BipedModel& model, 
   if (fits.empty()) fits.push_back(opt.fit);
   if (raw.size() < 2) throw InputError("--settings auto: needs at least two --log files to cross-validate on");
   const auto choice =
-      identify::chooseSettings(model, raw, opt, identify::defaultCandidates(fits), parseScorer(a.score));
+      identify::chooseSettings(model, raw, opt, identify::defaultCandidates(fits), parseScorer(a.score), a.threads);
   std::printf("settings by cross-validation inside the %zu fit logs (each left out in turn), score %s "
               "(held-out RMSE relative to the prior's):\n", raw.size(), a.score.c_str());
   identify::ResultSettings out;
@@ -192,6 +193,7 @@ void addLogOptions(CLI::App* cmd, const std::shared_ptr<Args>& args) {
                   "differences, 0.2 s trimmed) or both")
       ->check(CLI::IsMember({"biped", "dfki", "both"}))
       ->capture_default_str();
+  addThreadsOption(cmd, args->threads, "Fits of --settings auto run at once");
   cmd->add_option("--fit-candidates", args->fit_candidates,
                   "--settings auto: alternative parameter sets to choose among (repeatable; default: --fit)")
       ->take_all();

@@ -25,7 +25,7 @@ const std::string kData = std::getenv("BIPED_DFKI_DATA")
 const std::string kLogs[3] = {kData + "c1_sysid_20230629-143339.csv", kData + "c1_sysid_20230629-143524.csv",
                               kData + "c1_sysid_20230629-143704.csv"};
 
-// Their parameters (c1_model_{1.0,2.0}_parameters.yml) and their manipulator equations
+// Their parameters (c1_model_{1.0,2.0,1.1,3.0}_parameters.yml) and their manipulator equations
 // (double_pendulum/model/plant.py: M q̈ + C q̇ − G + F = τ, q1 from hanging, q2 relative).
 struct Theirs {
   double m1, m2, l1, r1, r2, I1, I2, b1, b2, cf1, cf2, Ir = 6.287203962819607e-05, gr = 6.0, g = 9.81;
@@ -49,6 +49,11 @@ const Theirs kModel1{0.5234602302310271, 0.6255677234174437, 0.2, 0.2, 0.2556930
 const Theirs kModel2{0.7586436245588385, 0.33693688400430855, 0.2, 0.2, 0.4684380078598044,
                      0.042111626356002546, 0.0510352807011669, 0.003690870343196907,
                      0.0006450852127932183, 0.17467189894350432, 0.10999997753612206};
+const Theirs kModel11{0.5234602302310271, 0.6255677234174437, 0.2, 0.2, 0.25569305436052964,
+                      0.031887199591513114, 0.05086984812807257, 0.0, 0.0, 0.0, 0.0, 0.0};
+const Theirs kModel3{0.874595478947918, 0.22041458616752638, 0.2, 0.2, 0.3267491550003389,
+                     0.03571133360368982, 0.010000000000000002, 0.049378979942464735, 0.020040916031588852,
+                     0.03314955511059797, 0.03521137546780113, 5.1336718481407864e-05};
 
 void ours(const BipedModel& m, const double q[2], const double qd[2], const double qdd[2], double tau[2]) {
   const auto in = dynamics::inertialOf<double>(m, m.trunk.mass);
@@ -61,8 +66,10 @@ void ours(const BipedModel& m, const double q[2], const double qd[2], const doub
 TEST(DfkiModels, ReproduceTheirEquationsOfMotion) {
   const std::vector<std::string> frictionless = {"ankle.coulomb=0", "knee.coulomb=0", "ankle.damping=0",
                                                  "knee.damping=0"};
-  const std::pair<std::string, const Theirs*> cases[2] = {{"/models/dfki_c1.yaml", &kModel1},
-                                                          {"/models/dfki_c1_model2.yaml", &kModel2}};
+  const std::pair<std::string, const Theirs*> cases[4] = {{"/models/dfki_c1.yaml", &kModel1},
+                                                          {"/models/dfki_c1_model2.yaml", &kModel2},
+                                                          {"/models/dfki_c1_model1_1.yaml", &kModel11},
+                                                          {"/models/dfki_c1_model3.yaml", &kModel3}};
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(-1, 1);
   for (const auto& [file, theirs] : cases) {
@@ -85,7 +92,7 @@ TEST(DfkiModels, ReproduceTheirEquationsOfMotion) {
         EXPECT_NEAR(a[1], b[1], 0.013 * M_PI / 2 * theirs->cf2 + 1e-12) << file;
       }
     }
-    EXPECT_NEAR(mf.ankle.coulomb / mf.ankle.coulomb_velocity, 100 * theirs->cf1, 1e-9);
+    EXPECT_NEAR(mf.ankle.coulomb / mf.ankle.coulomb_velocity, 100 * theirs->cf1, 1e-9) << file;
   }
 }
 

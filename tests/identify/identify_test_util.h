@@ -15,10 +15,10 @@ inline BipedModel paper(const std::vector<std::string>& sets = {}) {
   return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml", sets);
 }
 
-// `rates`: keep the velocity columns; `timing`: how the torque column is read.
-inline PreparedLog asLog(const Trajectory& tr, const BipedModel& m, bool rates,
-                         const DifferentiatorOptions& d = {}, TorqueTiming timing = TorqueTiming::kZoh,
-                         double controller_rate_hz = 0.0) {
+// A recorder trajectory as the log `biped record` writes. `rates`: keep the velocity
+// columns; `timing`: how the torque column is read.
+inline MotionLog asMotionLog(const Trajectory& tr, bool rates, TorqueTiming timing = TorqueTiming::kZoh,
+                             double controller_rate_hz = 0.0) {
   MotionLog log;
   log.source = "recorded";
   log.timing = timing;
@@ -37,7 +37,14 @@ inline PreparedLog asLog(const Trajectory& tr, const BipedModel& m, bool rates,
     log.trunk_mass.push_back(s.trunk_mass);
     log.line.push_back(static_cast<int>(i) + 2);
   }
-  return prepareLog(log, m, d);
+  return log;
+}
+
+// The same, prepared for the fits.
+inline PreparedLog asLog(const Trajectory& tr, const BipedModel& m, bool rates,
+                         const DifferentiatorOptions& d = {}, TorqueTiming timing = TorqueTiming::kZoh,
+                         double controller_rate_hz = 0.0) {
+  return prepareLog(asMotionLog(tr, rates, timing, controller_rate_hz), m, d);
 }
 
 }  // namespace biped::identify::testing

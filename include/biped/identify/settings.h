@@ -39,9 +39,10 @@ struct SettingsChoice {
 std::vector<SettingsCandidate> defaultCandidates(const std::vector<std::vector<Target>>& fits);
 
 // Needs at least two logs and a candidate (InputError otherwise). `base` gives
-// everything but the candidate's fields.
+// everything but the candidate's fields. The fits run on up to `threads` threads; the
+// choice and every trial are the same bytes on any number.
 SettingsChoice chooseSettings(const BipedModel& model, const std::vector<MotionLog>& logs,
                               const IdentifyOptions& base, const std::vector<SettingsCandidate>& candidates,
-                              Scorer scorer);
+                              Scorer scorer, int threads = 1);
 
 }  // namespace biped::identify

@@ -1,0 +1,82 @@
+// chooseSettings: leave-one-log-out inside the fit logs, on any number of logs and
+// threads.
+#include "biped/identify/settings.h"
+
+#include <gtest/gtest.h>
+
+#include "biped/identify/recorder.h"
+#include "biped/core/error.h"
+#include "identify_test_util.h"
+
+namespace biped::identify {
+namespace {
+
+using testing::asMotionLog;
+using testing::paper;
+
+// Three 8 s logs of a robot with a stiff, damped ankle (seeds 1-3, 200 Hz, noisy).
+std::vector<MotionLog> threeLogs(const BipedModel& truth) {
+  std::vector<MotionLog> logs;
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    RecordOptions o;
+    o.duration_s = 8;
+    o.rate_hz = 200;
+    o.noise = 0.002;
+    o.seed = seed;
+    o.lqr_mass = 6.25;
+    o.plant = PlantKind::kAnalytic;
+    logs.push_back(asMotionLog(record(truth, o).measured, true));
+  }
+  return logs;
+}
+
+std::vector<SettingsCandidate> twoFitSets() {
+  const auto damping = cli::parseFitList("ankle.damping");
+  const auto both = cli::parseFitList("ankle.stiffness,ankle.damping");
+  return {{0.05, 0.1, damping}, {0.05, 0.1, both}, {0.03, 0.05, both}};
+}
+
+TEST(Settings, TheFitSetThatHoldsTheTruthWinsHeldOut) {
+  // The truth has an ankle spring of 2.5 N m/rad where the prior has 0.01: a fit without
+  // the stiffness cannot predict a log it was not fitted on.
+  const BipedModel truth = paper({"ankle.stiffness=2.5", "ankle.damping=0.15"});
+  const std::vector<MotionLog> logs = threeLogs(truth);
+  IdentifyOptions base;
+  base.method = FitMethod::kEquation;
+  const SettingsChoice c = chooseSettings(paper(), logs, base, twoFitSets(), Scorer::kBoth, 1);
+  ASSERT_EQ(c.trials.size(), 3u);
+  for (const auto& t : c.trials) {
+    EXPECT_EQ(t.biped.size(), logs.size());  // one fold per log left out
+    EXPECT_EQ(t.dfki.size(), logs.size());
+  }
+  EXPECT_EQ(c.best.fit.size(), 2u);
+  EXPECT_LT(c.trials[1].score, c.trials[0].score);
+  EXPECT_LT(c.trials[1].score, 1.0);  // better than the prior on the logs left out
+}
+
+TEST(Settings, TheChoiceIsTheSameOnAnyNumberOfThreads) {
+  const BipedModel truth = paper({"ankle.stiffness=2.5", "ankle.damping=0.15"});
+  const std::vector<MotionLog> logs = threeLogs(truth);
+  IdentifyOptions base;
+  base.method = FitMethod::kEquation;
+  const SettingsChoice one = chooseSettings(paper(), logs, base, twoFitSets(), Scorer::kBoth, 1);
+  const SettingsChoice two = chooseSettings(paper(), logs, base, twoFitSets(), Scorer::kBoth, 2);
+  ASSERT_EQ(one.trials.size(), two.trials.size());
+  for (size_t i = 0; i < one.trials.size(); ++i) {
+    EXPECT_EQ(one.trials[i].score, two.trials[i].score) << i;
+    for (size_t k = 0; k < logs.size(); ++k) EXPECT_EQ(one.trials[i].dfki[k].pooled, two.trials[i].dfki[k].pooled);
+  }
+  EXPECT_EQ(one.best.window_s, two.best.window_s);
+  EXPECT_EQ(one.best.filter_s, two.best.filter_s);
+}
+
+TEST(Settings, OneLogOrNoCandidateIsRefused) {
+  const std::vector<MotionLog> logs = threeLogs(paper());
+  IdentifyOptions base;
+  EXPECT_THROW(chooseSettings(paper(), {logs[0]}, base, twoFitSets(), Scorer::kBoth), InputError);
+  EXPECT_THROW(chooseSettings(paper(), logs, base, {}, Scorer::kBoth), InputError);
+  EXPECT_THROW(chooseSettings(paper(), logs, base, twoFitSets(), Scorer::kBoth, 0), InputError);
+}
+
+}  // namespace
+}  // namespace biped::identify
