@@ -86,7 +86,7 @@ learn::EstimatorSpec parseEstimator(const std::string& text) {
   if (kind != "kalman")
     throw InputError("--lqr-estimator '" + text +
                      "': expected kalman or kalman:SIGMA_THETA,SIGMA_OMEGA,SIGMA_TORQUE[,SIGMA_PUSH,GATE]");
-  e.kind = kind;
+  e.kind = learn::EstimatorKind::kKalman;
   if (text.size() > kind.size()) {
     std::vector<double> v;
     std::stringstream ss(text.substr(kind.size() + 1));

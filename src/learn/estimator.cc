@@ -11,11 +11,10 @@
 
 namespace biped::learn {
 
+const char* estimatorKindName(EstimatorKind kind) { return kind == EstimatorKind::kKalman ? "kalman" : "none"; }
+
 StateEstimator::StateEstimator(const BipedModel& model, double dt, const EstimatorSpec& spec)
-    : model_(model), dt_(dt), spec_(spec) {
-  if (spec_.kind != "none" && spec_.kind != "kalman")
-    throw std::invalid_argument("estimator kind '" + spec_.kind + "' (expected none or kalman)");
-}
+    : model_(model), dt_(dt), spec_(spec) {}
 
 void StateEstimator::reset() {
   first_ = true;
@@ -155,7 +154,7 @@ void EstimatingController::reset() {
   inner_->reset();
 }
 
-std::string EstimatingController::name() const { return inner_->name() + "+" + spec_.kind; }
+std::string EstimatingController::name() const { return inner_->name() + "+" + estimatorKindName(spec_.kind); }
 
 std::unique_ptr<Controller> EstimatingController::clone() const {
   return std::make_unique<EstimatingController>(inner_->clone(), model_, dt_, spec_);

@@ -23,6 +23,7 @@ const std::vector<std::string> kShapeNames = {"linear", "exponential", "constant
 const std::vector<std::string> kPlantNames = {"analytic", "simbody"};
 const std::vector<std::string> kPriorNames = {"none", "lqr"};
 const std::vector<std::string> kPriorGainNames = {"per_bin", "lag_margin", "mid_mass"};
+const std::vector<std::string> kEstimatorNames = {"none", "kalman"};
 
 // The enum of `key`'s word among `names` (absent: `base`).
 template <class E>
@@ -98,8 +99,6 @@ void TrainConfig::validate(const std::string& source) const {
   interval(randomize.push.impulse, "push.impulse");
   if (!(randomize.push.probability >= 0 && randomize.push.probability <= 1))
     fail("randomize.push.probability", "must be in [0, 1]");
-  if (estimator.kind != "none" && estimator.kind != "kalman")
-    fail("estimator.kind", "'" + estimator.kind + "' (expected none or kalman)");
   if (estimator.active() && !(estimator.sigma_theta > 0 && estimator.sigma_omega > 0 && estimator.sigma_torque > 0))
     fail("estimator", "sigmas must be > 0");
   if (!(estimator.sigma_push >= 0) || !finite(estimator.sigma_push)) fail("estimator.sigma_push", "must be >= 0 N");
@@ -163,7 +162,7 @@ TrainConfig TrainConfig::defaults() {
   c.randomize.push.impulse = {0.0, 0.8};
   c.randomize.push.duration = 0.1;
   c.randomize.push.window = {0.5, 8.0};
-  c.estimator.kind = "kalman";
+  c.estimator.kind = EstimatorKind::kKalman;
   c.estimator.sigma_theta = 0.002;
   c.estimator.sigma_omega = 0.05;
   c.estimator.sigma_torque = 2.0;
@@ -437,7 +436,7 @@ void readCheck(FieldReader k, const TrainConfig& base, TrainConfig& c) {
 
 EstimatorSpec readEstimator(FieldReader e, const EstimatorSpec& base) {
   EstimatorSpec x = base;
-  x.kind = e.choice("kind", {"none", "kalman"}, base.kind);
+  x.kind = readEnum(e, "kind", kEstimatorNames, base.kind);
   x.sigma_theta = e.number("sigma_theta", base.sigma_theta, 0.0);
   x.sigma_omega = e.number("sigma_omega", base.sigma_omega, 0.0);
   x.sigma_torque = e.number("sigma_torque", base.sigma_torque, 0.0);

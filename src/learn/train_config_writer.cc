@@ -116,7 +116,7 @@ std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_co
   writeLearning(o, c);
   writeEpisode(o, c);
   o << "randomize:\n" << randomizeToYaml(c.randomize, "  ");
-  o << "estimator: {kind: " << c.estimator.kind << ", sigma_theta: " << f(c.estimator.sigma_theta)
+  o << "estimator: {kind: " << estimatorKindName(c.estimator.kind) << ", sigma_theta: " << f(c.estimator.sigma_theta)
     << ", sigma_omega: " << f(c.estimator.sigma_omega) << ", sigma_torque: " << f(c.estimator.sigma_torque)
     << ", sigma_push: " << f(c.estimator.sigma_push) << ", gate: " << f(c.estimator.gate) << "}\n";
   o << "adapt_to_model: " << (c.adapt_to_model ? "true" : "false")

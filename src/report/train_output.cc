@@ -110,7 +110,7 @@ io::Json trainSummaryJson(const std::vector<std::unique_ptr<learn::Trainer>>& tr
   s.set("actions", static_cast<long>(t.table().actionCount()));
   s.set("cells_visited", visitedCells(policy.table, t.initialTable()));
   s.set("longest_episode_steps", t.longestEpisode());
-  s.set("estimator", c.estimator.kind);
+  s.set("estimator", learn::estimatorKindName(c.estimator.kind));
   s.set("prior", learn::priorName(c.prior));
   {
     // Sweeps happen before every episode e with e % every == 0.

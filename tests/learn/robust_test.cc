@@ -248,7 +248,7 @@ TEST(Randomize, ResolvedYamlReadsBackToTheSameSpec) {
   c.check.randomized = 0;
   c.randomize = specFromYaml("model: {ankle.damping: {scale: [0.5, 2]}}\ndelay: [0, 0.01]\n");
   c.randomize.uncertainty = readUncertainty(path, paperModel(), 1.5);
-  c.estimator.kind = "kalman";
+  c.estimator.kind = EstimatorKind::kKalman;
   c.estimator.sigma_push = 5.5;
   c.estimator.gate = 9.2;
   c.check.initial = true;
@@ -394,7 +394,7 @@ TEST(Policy, InterpolatedTableWithPreviousCommandRoundTrips) {
 TEST(Estimator, RecoversRatesFromCleanAnglesUnderRateNoise) {
   const BipedModel m = paperModel();
   EstimatorSpec spec;
-  spec.kind = "kalman";
+  spec.kind = EstimatorKind::kKalman;
   spec.sigma_theta = 0.0005;
   spec.sigma_omega = 0.3;
   auto lqr = std::make_unique<LqrController>(LqrController::design(m, 8.5, 0.02));
@@ -436,7 +436,7 @@ TEST(Estimator, PushAwareFilterIsTheBetterOneWhenTheTrunkIsPushed) {
   const Eigen::Vector4d push = pushResponse(p, dt);
   const auto K = LqrController::design(m, mass, dt).gain();
   EstimatorSpec plain;
-  plain.kind = "kalman";
+  plain.kind = EstimatorKind::kKalman;
   plain.sigma_theta = 0.002;
   plain.sigma_omega = 0.05;
   plain.sigma_torque = s_tau;
@@ -478,7 +478,7 @@ TEST(Estimator, GateOpensOnAPushAndRarelyOtherwise) {
   const BipedModel m = paperModel();
   const double dt = 0.02, mass = 8.5;
   EstimatorSpec plain;
-  plain.kind = "kalman";
+  plain.kind = EstimatorKind::kKalman;
   plain.sigma_theta = 0.002;
   plain.sigma_omega = 0.05;
   plain.sigma_torque = 2.0;
@@ -573,7 +573,7 @@ TEST(Trainer, RandomizedTrainingIsDeterministic) {
   c.randomize = specFromYaml(
       "model: {ankle.damping: {scale: [0.5, 2]}}\nsensor_noise: {omega: [0, 0.05]}\n"
       "torque_noise: [0, 0.3]\ndelay: [0, 0.01]\nlag: [0, 0.01]\npush: {probability: 0.3, impulse: [0, 0.5]}\n");
-  c.estimator.kind = "kalman";
+  c.estimator.kind = EstimatorKind::kKalman;
   c.interpolate = true;
   c.previous_command_edges = {-0.75, 0.75};
   c.reward.torque_rate_cost = 0.01;

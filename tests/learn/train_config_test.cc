@@ -45,8 +45,6 @@ TEST(TrainConfigValidate, NamesTheFieldAtFault) {
             "training config: actions.ankle: needs at least one torque level");
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.randomize.delay = {0.01, 0.005}; }),
             "training config: randomize.delay: needs 0 <= lo <= hi");
-  EXPECT_EQ(errorOf([](TrainConfig& c) { c.estimator.kind = "ekf"; }),
-            "training config: estimator.kind: 'ekf' (expected none or kalman)");
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.estimator.sigma_push = -1; }),
             "training config: estimator.sigma_push: must be >= 0 N");
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.estimator.gate = -1; }), "training config: estimator.gate: must be >= 0");
@@ -66,13 +64,16 @@ TEST(TrainConfigValidate, NamesTheFieldAtFault) {
 // naming the key and the accepted words.
 TEST(TrainConfigValidate, ChoicesReadAsEnumsAndWriteBack) {
   const TrainConfig c = parseTrainConfig(
-      "plant: simbody\nlearning: {prior: none, prior_gain: mid_mass, alpha: {shape: linear}}\n", "c.yaml");
+      "plant: simbody\nlearning: {prior: none, prior_gain: mid_mass, alpha: {shape: linear}}\n"
+      "estimator: {kind: kalman}\n", "c.yaml");
   EXPECT_EQ(c.plant, PlantKind::kSimbody);
+  EXPECT_EQ(c.estimator.kind, EstimatorKind::kKalman);
   EXPECT_EQ(c.prior, Prior::kNone);
   EXPECT_EQ(c.prior_gain, PriorGain::kMidMass);
   EXPECT_EQ(c.alpha.shape, ScheduleShape::kLinear);
   EXPECT_EQ(trainConfigToYaml(parseTrainConfig(trainConfigToYaml(c), "c.yaml")), trainConfigToYaml(c));
-  for (const char* bad : {"plant: twin\n", "learning: {prior: lqg}\n", "learning: {epsilon: {shape: cubic}}\n"}) {
+  for (const char* bad : {"plant: twin\n", "learning: {prior: lqg}\n", "learning: {epsilon: {shape: cubic}}\n",
+                          "estimator: {kind: ekf}\n"}) {
     SCOPED_TRACE(bad);
     try {
       parseTrainConfig(bad, "c.yaml");

@@ -26,14 +26,18 @@
 
 namespace biped::learn {
 
+// No estimator (the controller sees the measurement), or the gated push-aware Kalman filter.
+enum class EstimatorKind { kNone, kKalman };
+const char* estimatorKindName(EstimatorKind kind);  // "none" | "kalman", as files and flags write it
+
 struct EstimatorSpec {
-  std::string kind = "none";   // none | kalman
+  EstimatorKind kind = EstimatorKind::kNone;
   double sigma_theta = 0.002;  // rad, assumed sensor noise on θ1, θ2
   double sigma_omega = 0.05;   // rad/s, on ω1, ω2
   double sigma_torque = 0.5;   // N m, assumed process noise, as an ankle torque per step
   double sigma_push = 0.0;     // N, assumed process noise as a horizontal force on the trunk
   double gate = 0.0;           // 0: σ_push always; > 0: σ_push only when the angle NIS exceeds it
-  bool active() const { return kind != "none"; }
+  bool active() const { return kind != EstimatorKind::kNone; }
 };
 
 class StateEstimator {
