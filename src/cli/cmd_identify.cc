@@ -273,7 +273,7 @@ void setup(CLI::App& root) {
     opt.method = parseFitMethod(args->method);
     opt.prior_sigma = parsePriorSigmas(args->prior_sigma);
     opt.differentiator.use_rates = parseRateUse(args->rates);
-    withFlagErrors([&] { run(*args); });
+    run(*args);
   });
 }
 

@@ -121,7 +121,7 @@ void setup(CLI::App& root) {
   cmd->add_option("--out", args->out, "Log CSV to write (time,theta1,theta2,omega1,omega2,tau1,tau2,trunk_mass; docs/formats.md)")->required();
   cmd->callback([args] {
     args->rec.excitation.kind = parseExcitationKind(args->excitation);
-    withFlagErrors([&] { run(*args); });
+    run(*args);
   });
 }
 

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "cli/command.h"
-#include "cli/identify_options.h"
+#include "cli/flag_messages.h"
 #include "biped/core/error.h"
 
 int main(int argc, char** argv) {

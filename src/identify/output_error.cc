@@ -299,6 +299,26 @@ ceres::Solver::Options solverOptions(const OutputErrorOptions& o, bool link, cer
   return so;
 }
 
+// Simulates every segment at the parameters `x` and calls f(segment, row, state,
+// measured channels) at each of its rows that the fit scores (before the segment's end,
+// outliers left out).
+template <class F>
+void forEachFittedRow(const Shooting& sh, const BipedModel& model, const ParameterSet& ps,
+                      const std::vector<double>& x, const OutputErrorOptions& o, F&& f) {
+  for (size_t k = 0; k < sh.segs.size(); ++k) {
+    const Segment& seg = sh.segs[k];
+    const MotionLog& L = seg.log->log;
+    const double* const meas[4] = {L.theta1.data(), L.theta2.data(), L.omega1.data(), L.omega2.data()};
+    const auto& out = seg.log->smooth.outlier;
+    const size_t stop = seg.stop();
+    const auto uk = freeOf(seg, sh.u);
+    simulate(seg, model, ps, sh.states[k].data(), x.data(), ptr(uk), o.max_substep_s,
+             [&](size_t row, const double* st) {
+               if (row < stop && !out[row]) f(k, row, st, meas);
+             });
+  }
+}
+
 // The differentiator's residuals overstate the rate noise where the true rate is
 // rough (a torque that jumps every row): every log's channels re-weighted by the
 // robust spread of their own output-error residuals.
@@ -306,20 +326,10 @@ void reweight(Shooting& sh, const BipedModel& model, const ParameterSet& ps, con
               const std::vector<PreparedLog>& logs, const OutputErrorOptions& o) {
   auto& segs = sh.segs;
   std::vector<std::vector<std::vector<double>>> err(logs.size(), std::vector<std::vector<double>>(4));
-  for (size_t k = 0; k < segs.size(); ++k) {
-    const MotionLog& L = segs[k].log->log;
+  forEachFittedRow(sh, model, ps, x, o, [&](size_t k, size_t row, const double* st, const double* const meas[4]) {
     const size_t li = static_cast<size_t>(segs[k].log - logs.data());
-    const std::vector<double>* meas[4] = {&L.theta1, &L.theta2, &L.omega1, &L.omega2};
-    const auto& out = segs[k].log->smooth.outlier;
-    const size_t stop = segs[k].stop();
-    const int ch = segs[k].channels;
-    const auto uk = freeOf(segs[k], sh.u);
-    simulate(segs[k], model, ps, sh.states[k].data(), x.data(), ptr(uk), o.max_substep_s,
-             [&](size_t row, const double* st) {
-               if (row >= stop || out[row]) return;
-               for (int c = 0; c < ch; ++c) err[li][c].push_back(std::fabs((*meas[c])[row] - st[c]));
-             });
-  }
+    for (int c = 0; c < segs[k].channels; ++c) err[li][c].push_back(std::fabs(meas[c][row] - st[c]));
+  });
   for (auto& seg : segs) {
     const size_t li = static_cast<size_t>(seg.log - logs.data());
     for (int c = 0; c < seg.channels; ++c)
@@ -365,26 +375,15 @@ void scoreSolution(const Shooting& sh, const BipedModel& model, const ParameterS
                    FitResult& res) {
   double ss = 0, common = 0;
   size_t n = 0;
-  const auto& segs = sh.segs;
-  for (size_t k = 0; k < segs.size(); ++k) {
-    const MotionLog& L = segs[k].log->log;
-    const std::vector<double>* meas[4] = {&L.theta1, &L.theta2, &L.omega1, &L.omega2};
-    const auto& out = segs[k].log->smooth.outlier;
-    const size_t stop = segs[k].stop();
-    const int ch = segs[k].channels;
-    const auto uk = freeOf(segs[k], sh.u);
-    simulate(segs[k], model, ps, sh.states[k].data(), x.data(), ptr(uk), o.max_substep_s,
-             [&](size_t row, const double* s) {
-               if (row >= stop || out[row]) return;
-               const double e1 = L.theta1[row] - s[0], e2 = L.theta2[row] - s[1];
-               ss += e1 * e1 + e2 * e2;
-               n += 2;
-               for (int c = 0; c < ch; ++c) {
-                 const double e = ((*meas[c])[row] - s[c]) * inv_sigma0[k][c];
-                 common += 0.5 * e * e;
-               }
-             });
-  }
+  forEachFittedRow(sh, model, ps, x, o, [&](size_t k, size_t row, const double* st, const double* const meas[4]) {
+    const double e1 = meas[0][row] - st[0], e2 = meas[1][row] - st[1];
+    ss += e1 * e1 + e2 * e2;
+    n += 2;
+    for (int c = 0; c < sh.segs[k].channels; ++c) {
+      const double e = (meas[c][row] - st[c]) * inv_sigma0[k][c];
+      common += 0.5 * e * e;
+    }
+  });
   res.common_cost = common;
   res.rms_residual = n ? std::sqrt(ss / n) : 0.0;
   res.rms_units = "rad";

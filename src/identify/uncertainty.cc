@@ -225,6 +225,15 @@ std::string fmt(double v) {
   return buf;
 }
 
+// The parameters that take part in an unresolved direction `v` (components > 0.2), as
+// "a, b, c".
+std::string inseparableGroup(const Eigen::VectorXd& v, const std::vector<std::string>& paths) {
+  std::string group;
+  for (size_t i = 0; i < paths.size(); ++i)
+    if (std::fabs(v[static_cast<Eigen::Index>(i)]) > 0.2) group += (group.empty() ? "" : ", ") + paths[i];
+  return group;
+}
+
 // Without a covariance: which parameters the data cannot see or cannot separate, from
 // the normalized information matrix of the fitted parameters alone.
 void explainRankDeficiency(ceres::Problem& problem, double* block, const std::vector<std::string>& paths,
@@ -254,9 +263,7 @@ void explainRankDeficiency(ceres::Problem& problem, double* block, const std::ve
   bool any = false;
   for (int k = 0; k < p; ++k) {
     if (ev[k] > 1e-10 * ev.maxCoeff()) continue;
-    std::string group;
-    for (int i = 0; i < p; ++i)
-      if (std::fabs(es.eigenvectors()(i, k)) > 0.2) group += (group.empty() ? "" : ", ") + paths[i];
+    const std::string group = inseparableGroup(es.eigenvectors().col(k), paths);
     for (int i = 0; i < p; ++i)
       if (std::fabs(es.eigenvectors()(i, k)) > 0.2 && !u.params[i].structural) {
         u.params[i].structural = true;
@@ -291,9 +298,7 @@ Eigen::VectorXd correlationOf(const Eigen::MatrixXd& C, const std::vector<std::s
   u.reciprocal_condition = ev.maxCoeff() > 0 ? std::max(0.0, ev.minCoeff()) / ev.maxCoeff() : 0.0;
   for (int k = 0; k < p; ++k) {
     if (ev[k] > 1e-10 * ev.maxCoeff()) continue;
-    std::string group;
-    for (int i = 0; i < p; ++i)
-      if (std::fabs(es.eigenvectors()(i, k)) > 0.2) group += (group.empty() ? "" : ", ") + paths[i];
+    const std::string group = inseparableGroup(es.eigenvectors().col(k), paths);
     for (int i = 0; i < p; ++i)
       if (std::fabs(es.eigenvectors()(i, k)) > 0.2) {
         u.params[i].identifiable = false;

@@ -277,4 +277,12 @@ size_t editDistance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
+std::string yamlComment(const std::string& text) {
+  std::string out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) out += "# " + line + "\n";
+  return out;
+}
+
 }  // namespace biped::io

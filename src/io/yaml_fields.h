@@ -73,4 +73,7 @@ class FieldReader {
 // Edit distance, for "did you mean" suggestions.
 size_t editDistance(const std::string& a, const std::string& b);
 
+// `text` as YAML comment lines, "# " before each of its lines (empty text: nothing).
+std::string yamlComment(const std::string& text);
+
 }  // namespace biped::io

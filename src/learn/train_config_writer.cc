@@ -4,6 +4,7 @@
 
 #include "biped/io/csv.h"
 #include "biped/learn/train_config.h"
+#include "io/yaml_fields.h"
 #include "learn/randomize_yaml.h"
 
 namespace biped::learn {
@@ -99,11 +100,7 @@ void writeEpisode(std::ostream& o, const TrainConfig& c) {
 
 std::string trainConfigToYaml(const TrainConfig& c, const std::string& header_comment) {
   std::ostringstream o;
-  if (!header_comment.empty()) {
-    std::istringstream in(header_comment);
-    std::string line;
-    while (std::getline(in, line)) o << "# " << line << "\n";
-  }
+  o << io::yamlComment(header_comment);
   auto f = [](double v) { return formatDouble(v); };
   o << "plant: " << plantKindName(c.plant) << "              # training plant: analytic (twin) | simbody\n";
   o << "plant_options: {substep: " << f(c.plant_options.substep)

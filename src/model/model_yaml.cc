@@ -139,11 +139,7 @@ BipedModel loadModel(const std::string& path, const std::vector<std::string>& ov
 std::string modelToYaml(const BipedModel& m, const std::string& header_comment) {
   using io::formatDouble;
   std::ostringstream o;
-  if (!header_comment.empty()) {
-    std::istringstream in(header_comment);
-    std::string line;
-    while (std::getline(in, line)) o << "# " << line << "\n";
-  }
+  o << io::yamlComment(header_comment);
   auto f = [](double v) { return formatDouble(v); };
   o << "gravity: " << f(m.gravity) << "        # m/s^2\n";
   o << "control_dt: " << f(m.control_dt) << "     # s, default control period\n";

@@ -36,14 +36,29 @@ std::vector<SettingsCandidate> twoFitSets() {
   return {{0.05, 0.1, damping}, {0.05, 0.1, both}, {0.03, 0.05, both}};
 }
 
-TEST(Settings, TheFitSetThatHoldsTheTruthWinsHeldOut) {
-  // The truth has an ankle spring of 2.5 N m/rad where the prior has 0.01: a fit without
-  // the stiffness cannot predict a log it was not fitted on.
-  const BipedModel truth = paper({"ankle.stiffness=2.5", "ankle.damping=0.15"});
-  const std::vector<MotionLog> logs = threeLogs(truth);
-  IdentifyOptions base;
-  base.method = FitMethod::kEquation;
-  const SettingsChoice c = chooseSettings(paper(), logs, base, twoFitSets(), Scorer::kBoth, 1);
+// The truth has an ankle spring of 2.5 N m/rad where the prior has 0.01: a fit without
+// the stiffness cannot predict a log it was not fitted on. Its logs are recorded once.
+class Settings : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    logs_ = new std::vector<MotionLog>(threeLogs(paper({"ankle.stiffness=2.5", "ankle.damping=0.15"})));
+  }
+  static void TearDownTestSuite() {
+    delete logs_;
+    logs_ = nullptr;
+  }
+  static IdentifyOptions equationError() {
+    IdentifyOptions o;
+    o.method = FitMethod::kEquation;
+    return o;
+  }
+  static std::vector<MotionLog>* logs_;
+};
+std::vector<MotionLog>* Settings::logs_ = nullptr;
+
+TEST_F(Settings, TheFitSetThatHoldsTheTruthWinsHeldOut) {
+  const std::vector<MotionLog>& logs = *logs_;
+  const SettingsChoice c = chooseSettings(paper(), logs, equationError(), twoFitSets(), Scorer::kBoth, 1);
   ASSERT_EQ(c.trials.size(), 3u);
   for (const auto& t : c.trials) {
     EXPECT_EQ(t.biped.size(), logs.size());  // one fold per log left out
@@ -54,13 +69,10 @@ TEST(Settings, TheFitSetThatHoldsTheTruthWinsHeldOut) {
   EXPECT_LT(c.trials[1].score, 1.0);  // better than the prior on the logs left out
 }
 
-TEST(Settings, TheChoiceIsTheSameOnAnyNumberOfThreads) {
-  const BipedModel truth = paper({"ankle.stiffness=2.5", "ankle.damping=0.15"});
-  const std::vector<MotionLog> logs = threeLogs(truth);
-  IdentifyOptions base;
-  base.method = FitMethod::kEquation;
-  const SettingsChoice one = chooseSettings(paper(), logs, base, twoFitSets(), Scorer::kBoth, 1);
-  const SettingsChoice two = chooseSettings(paper(), logs, base, twoFitSets(), Scorer::kBoth, 2);
+TEST_F(Settings, TheChoiceIsTheSameOnAnyNumberOfThreads) {
+  const std::vector<MotionLog>& logs = *logs_;
+  const SettingsChoice one = chooseSettings(paper(), logs, equationError(), twoFitSets(), Scorer::kBoth, 1);
+  const SettingsChoice two = chooseSettings(paper(), logs, equationError(), twoFitSets(), Scorer::kBoth, 2);
   ASSERT_EQ(one.trials.size(), two.trials.size());
   for (size_t i = 0; i < one.trials.size(); ++i) {
     EXPECT_EQ(one.trials[i].score, two.trials[i].score) << i;
@@ -70,9 +82,9 @@ TEST(Settings, TheChoiceIsTheSameOnAnyNumberOfThreads) {
   EXPECT_EQ(one.best.filter_s, two.best.filter_s);
 }
 
-TEST(Settings, OneLogOrNoCandidateIsRefused) {
-  const std::vector<MotionLog> logs = threeLogs(paper());
-  IdentifyOptions base;
+TEST_F(Settings, OneLogOrNoCandidateIsRefused) {
+  const std::vector<MotionLog>& logs = *logs_;
+  const IdentifyOptions base = equationError();
   EXPECT_THROW(chooseSettings(paper(), {logs[0]}, base, twoFitSets(), Scorer::kBoth), InputError);
   EXPECT_THROW(chooseSettings(paper(), logs, base, {}, Scorer::kBoth), InputError);
   EXPECT_THROW(chooseSettings(paper(), logs, base, twoFitSets(), Scorer::kBoth, 0), InputError);

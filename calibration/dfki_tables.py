@@ -1,0 +1,68 @@
+"""The tables of dfki_split.sh and dfki_leave_one_out.sh from their score directories
+(dfki_score.sh): held-out torque RMSE of our fit and of their four parameter files.
+Usage: dfki_tables.py split OUT "FIRST RUNS" "SECOND RUNS" | dfki_tables.py loo OUT "RUNS"
+"""
+import json
+import sys
+
+NAMES = [("ours", "calibrated.yaml"), ("model_1.0", None), ("model_1.1", "dfki_c1_model1_1.yaml"),
+         ("model_2.0", "dfki_c1_model2.yaml"), ("model_3.0", "dfki_c1_model3.yaml")]
+
+
+def rmses(score_json, scorer):
+    """The held-out RMSE of each of NAMES under `scorer` (biped | dfki)."""
+    models = json.load(open(score_json))["holdout"]["models"]
+    out = []
+    for _, key in NAMES:
+        if key is None:  # model_1.0 is the prior of the scoring run
+            v = [v for k, v in models.items() if k.startswith("prior")][0]
+        else:
+            v = [v for k, v in models.items() if k.endswith(key)][0]
+        out.append(v[scorer]["rmse"])
+    return out
+
+
+def header(extra):
+    print("| " + " | ".join(extra[:-1]) + " | " + " | ".join(n for n, _ in NAMES) + " | " + extra[-1] + " |")
+    print("|" + "---|" * (len(extra) + len(NAMES)))
+
+
+def split(out, first, second):
+    header(["fitted on", "held out", "scorer", "ours / best of theirs"])
+    for side, held in (("first", second), ("second", first)):
+        for sc in ("biped", "dfki"):
+            sums = [0.0] * len(NAMES)
+            for h in held:
+                vals = rmses(f"{out}/fit_{side}/score_{h}/identify.json", sc)
+                sums = [a + b for a, b in zip(sums, vals)]
+                print(f"| {side} three | {h} | {sc} | " + " | ".join(f"{v:.4f}" for v in vals) +
+                      f" | {vals[0] / min(vals[1:]):.3f} |")
+            means = [s / len(held) for s in sums]
+            print(f"| {side} three | **mean** | {sc} | " + " | ".join(f"**{v:.4f}**" for v in means) +
+                  f" | **{means[0] / min(means[1:]):.3f}** |")
+
+
+def loo(out, runs):
+    print("| held out | scorer | " + " | ".join(n for n, _ in NAMES) + " | ours / best of theirs | settings chosen |")
+    print("|---|---|" + "---|" * (len(NAMES) + 2))
+    for sc in ("biped", "dfki"):
+        sums, wins = [0.0] * len(NAMES), 0
+        for h in runs:
+            d = f"{out}/heldout_{h}"
+            vals = rmses(f"{d}/score/identify.json", sc)
+            s = json.load(open(f"{d}/report/identify.json"))["settings"]
+            sums = [a + b for a, b in zip(sums, vals)]
+            wins += vals[0] < min(vals[1:])
+            fit = s["fit"].replace("ankle.damping,ankle.coulomb,knee.damping,knee.coulomb", "friction")
+            print(f"| {h} | {sc} | " + " | ".join(f"{v:.4f}" for v in vals) +
+                  f" | {vals[0] / min(vals[1:]):.3f} | window {s['window']:g} s, filter {s['filter']:g} s, {fit} |")
+        means = [x / len(runs) for x in sums]
+        print(f"| **mean** | {sc} | " + " | ".join(f"**{v:.4f}**" for v in means) +
+              f" | **{means[0] / min(means[1:]):.3f}** | below every file on {wins} of {len(runs)} |")
+
+
+if __name__ == "__main__":
+    if sys.argv[1] == "split":
+        split(sys.argv[2], sys.argv[3].split(), sys.argv[4].split())
+    else:
+        loo(sys.argv[2], sys.argv[3].split())
