@@ -228,6 +228,8 @@ IdentifyResult identify(const BipedModel& model, const std::vector<PreparedLog>&
   checkTrunkMass(r.params, logs);
   for (const auto& L : logs) {
     r.log_notes.push_back(logNote(L));
+    const std::string hint = torqueTimingHint(L.log);
+    if (!hint.empty()) r.warnings.push_back(hint);
     if (L.log.timing == TorqueTiming::kHeldSampled && L.clock.switches_unexplained > L.log.size() / 100)
       r.warnings.push_back(L.log.source + ": the torque changes " + std::to_string(L.clock.switches_unexplained) +
                            " times between rows with no controller instant at " + g(1.0 / L.clock.period_s) +

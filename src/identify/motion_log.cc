@@ -1,6 +1,8 @@
 #include "biped/identify/motion_log.h"
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <utility>
 
 #include "biped/io/atomic_file.h"
@@ -303,6 +305,35 @@ MotionLog parseMotionLog(const std::string& text, const std::string& source,
 
 MotionLog readMotionLog(const std::string& path, const ColumnMap& map, size_t min_rows) {
   return parseMotionLog(io::readFile(path), path, map, min_rows);
+}
+
+std::string torqueTimingHint(const MotionLog& log) {
+  const size_t n = log.size();
+  if (log.timing != TorqueTiming::kZoh || n < 20 || !(log.tau1_known || log.tau2_known)) return "";
+  std::vector<double> dt(n - 1);
+  for (size_t i = 0; i + 1 < n; ++i) dt[i] = log.t[i + 1] - log.t[i];
+  std::vector<double> sorted = dt;
+  std::sort(sorted.begin(), sorted.end());
+  // Uneven: the longest tenth of the intervals at least 1.5 times the shortest tenth.
+  const double short_dt = sorted[sorted.size() / 10], long_dt = sorted[sorted.size() * 9 / 10];
+  if (!(long_dt > 1.5 * short_dt)) return "";
+  std::vector<double> change_t;  // the rows where any known torque column changes
+  for (size_t i = 1; i < n; ++i)
+    if ((log.tau1_known && log.tau1[i] != log.tau1[i - 1]) || (log.tau2_known && log.tau2[i] != log.tau2[i - 1]))
+      change_t.push_back(log.t[i]);
+  // A held command changes at no more rows than there are controller instants; a
+  // measurement or a command at the rows changes at (nearly) all of them.
+  if (change_t.size() < 3 || change_t.size() > (n - 1) * 8 / 10) return "";
+  std::vector<double> gaps;
+  for (size_t i = 1; i < change_t.size(); ++i) gaps.push_back(change_t[i] - change_t[i - 1]);
+  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+  const double period = gaps[gaps.size() / 2];
+  std::ostringstream o;
+  o << log.source << ": the rows are uneven and the torque changes at only " << change_t.size() << " of "
+    << n - 1 << " of them, as a command held by a controller with its own clock and read by a logger does; "
+    << "read as zoh (held from each row) it is misplaced in time: declare torque_timing: held_sampled "
+    << "with controller_rate (the changes suggest about " << io::formatDouble(std::round(1.0 / period)) << " Hz)";
+  return o.str();
 }
 
 }  // namespace biped::identify

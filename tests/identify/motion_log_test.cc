@@ -9,6 +9,7 @@
 #include "biped/identify/motion_log.h"
 #include "biped/identify/prepared_log.h"
 #include "biped/core/error.h"
+#include "biped/core/random.h"
 #include "biped/model/model_yaml.h"
 
 namespace biped::identify {
@@ -221,6 +222,46 @@ tau2: u2
 )",
                                       "good_units.yaml");
   EXPECT_NO_THROW(prepareLog(parseMotionLog(text, "deg.csv", ok), model, {}));
+}
+
+// A log with rows at jittered instants around `log_hz` whose torque is a command of a
+// controller at `ctl_hz` (held between its instants) or, when ctl_hz is 0, a new value
+// at every row.
+MotionLog jitteredLog(double log_hz, double ctl_hz, TorqueTiming timing) {
+  MotionLog log;
+  log.source = "held.csv";
+  log.timing = timing;
+  Rng rng(11);
+  double t = 0;
+  for (int i = 0; i < 600; ++i) {
+    log.t.push_back(t);
+    log.theta1.push_back(0.05 * std::sin(t));
+    log.theta2.push_back(-0.02 * std::sin(t));
+    const double k = ctl_hz > 0 ? std::floor(t * ctl_hz) : i;
+    log.tau1.push_back(std::sin(0.37 * k + 0.1));
+    log.tau2.push_back(0.0);
+    t += (1.0 / log_hz) * rng.uniform(0.5, 1.5);
+  }
+  return log;
+}
+
+TEST(TorqueTimingHint, AHeldCommandReadByAnUnevenLoggerNamesHeldSampledAndItsRate) {
+  const std::string w = torqueTimingHint(jitteredLog(200, 50, TorqueTiming::kZoh));
+  EXPECT_TRUE(oneLine(w)) << w;
+  EXPECT_NE(w.find("held.csv"), std::string::npos) << w;
+  EXPECT_NE(w.find("torque_timing: held_sampled"), std::string::npos) << w;
+  EXPECT_NE(w.find("about 50 Hz"), std::string::npos) << w;
+}
+
+TEST(TorqueTimingHint, SilentWhereTheTimingIsDeclaredOrTheRowsAreTheCommandsOwn) {
+  // Declared held_sampled: nothing to say.
+  EXPECT_EQ(torqueTimingHint(jitteredLog(200, 50, TorqueTiming::kHeldSampled)), "");
+  // A new torque at every uneven row: a controller at the rows, or a measurement.
+  EXPECT_EQ(torqueTimingHint(jitteredLog(200, 0, TorqueTiming::kZoh)), "");
+  // Even rows: a regular logger; a command held over several rows is zoh at the rows.
+  MotionLog even = jitteredLog(200, 50, TorqueTiming::kZoh);
+  for (size_t i = 0; i < even.size(); ++i) even.t[i] = 0.005 * i;
+  EXPECT_EQ(torqueTimingHint(even), "");
 }
 
 }  // namespace

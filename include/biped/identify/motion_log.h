@@ -83,4 +83,10 @@ MotionLog readMotionLog(const std::string& path, const ColumnMap& map = specColu
 MotionLog parseMotionLog(const std::string& text, const std::string& source,
                          const ColumnMap& map = specColumnMap(), size_t min_rows = 20);
 
+// What a log read as zoh (the default) says about its torque timing: empty, or a
+// warning when its rows are uneven and its known torque columns change at only some of
+// them (a controller with its own clock, read by a logger), naming the timing to
+// declare and the controller rate the changes suggest.
+std::string torqueTimingHint(const MotionLog& log);
+
 }  // namespace biped::identify
