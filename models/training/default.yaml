@@ -24,6 +24,9 @@ actions:
   # Fine levels near 0 set the residual cycle, the largest the region of attraction.
   ankle: [-10, -6, -4, -2.5, -1.5, -1, -0.75, -0.5, -0.35, -0.2, -0.1, -0.05, -0.025, 0, 0.025, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1, 1.5, 2.5, 4, 6, 10]
   knee: [0]                  # passive knee, as in the paper
+  # The best level refined to the peak of the parabola through its value and its two
+  # neighbours' (the values read between the levels); the sweeps back up that peak.
+  readout: parabolic
 learning:
   # The values are learned by the planning sweeps; the episodes' own updates are off
   # (on top of the sweeps they enlarge the residual cycle: docs/learn.md).
@@ -36,7 +39,7 @@ learning:
   prior_gain: lag_margin     # each mass bin's prior gain keeps the mid-mass design's linear lag margin at the bin's mass (its rate cost raised)
   # Planning sweeps on the twin: before every episode, the Q-learning update on one
   # simulated control step from a state drawn in every row's cell, for every action.
-  planning: {every: 1, sweeps: 1, alpha: {start: 0.5, end: 0.1, shape: linear, over: 1}, states: sampled, actuation: false}
+  planning: {every: 1, sweeps: 1, alpha: {start: 0.5, end: 0.1, shape: linear, over: 1}, states: sampled, actuation: false, push: 0}
 reward: {failure: -1, step: 0, angle_cost: 0.01, rate_cost: 0.0001, torque_cost: 0.0001, torque_rate_cost: 0}
 failure: {theta1: 0.209, theta2: 0.1046}                       # rad, the paper's bounds
 initial: {theta1: 0.05, theta2: 0.05, omega1: 0.05, omega2: 0.05}  # uniform in +-

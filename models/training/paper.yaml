@@ -19,6 +19,7 @@ state:
 actions:
   ankle: [-10, 10]
   knee: [0]
+  readout: greedy          # the paper's levels, as they are
 learning:
   alpha: {start: 0.5, end: 0.5, shape: constant, over: 1}
   epsilon: {start: 0.1, end: 0.1, shape: constant, over: 1}

@@ -49,7 +49,7 @@ long Trainer::greedyEpisode(const EpisodeDraw& draw, double told, const State4& 
   for (long k = 0; k < config_.max_steps; ++k) {
     const Observation& o = ep_->observation();
     grid.features(observe(o.x, o.trunk_mass), o.trunk_mass, prev, f);
-    const Torque2 command = table_.actions()[table_.greedy(f)];
+    const Torque2 command = table_.command(f, config_.parabolic_readout);
     if (estimator_) estimator_->commanded(ep_->clampTorque(command));
     // Steps taken, the failing one included (as the evaluator counts).
     if (ep_->step(command).failed()) return k + 1;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "biped/core/error.h"
 #include "biped/learn/training_episode.h"
@@ -77,13 +78,25 @@ void planningSweep(QTable& table, Episode& ep, const EpisodeSpec& nominal, Episo
     float* q = table.row(row);
     const bool outside = config.failure.violated(x);
     const bool actuated = config.planning.actuation && !outside;
+    row_draw.push = draw.push;
+    bool pushed = false;
+    if (config.planning.push > 0 && !outside && rng.uniform() < config.planning.push) {
+      const RandomizeSpec& rz = config.randomize;
+      const double J = rng.uniform(rz.push.impulse.lo, rz.push.impulse.hi);
+      row_draw.push = pushed = true;
+      row_draw.push_time = 0.0;
+      row_draw.push_duration = nominal.dt_s;
+      row_draw.push_force = (rng.uniform() < 0.5 ? -1.0 : 1.0) * J / rz.push.duration;
+    }
     if (sampled || actuated) grid.features(x, told, prev, f1);
     if (actuated) {
       row_draw.delay = config.randomize.delay.active() ? rng.uniform(config.randomize.delay.lo, config.randomize.delay.hi) : 0.0;
-      row_draw.lag = config.randomize.lag.active() ? rng.uniform(config.randomize.lag.lo, config.randomize.lag.hi) : 0.0;
-      held = actions[table.greedy(f1)];
+      const double lag = config.randomize.lag.active() ? rng.uniform(config.randomize.lag.lo, config.randomize.lag.hi) : 0.0;
+      row_draw.lag = 0.0;
+      if (lag > 0) row_draw.delay += lag * (1.0 - std::exp(-nominal.dt_s / lag));
+      held = table.command(f1, config.parabolic_readout);
     }
-    if (!outside) drawnTrainingEpisode(nominal, actuated ? row_draw : draw, told, scratch);
+    if (!outside) drawnTrainingEpisode(nominal, actuated || pushed ? row_draw : draw, told, scratch);
     for (size_t a = 0; a < na; ++a) {
       float target = failure;
       if (!outside) {
@@ -97,7 +110,8 @@ void planningSweep(QTable& table, Episode& ep, const EpisodeSpec& nominal, Episo
           const double r = stepReward(config.reward, x2, actions[a][0], prev, rate_factor);
           grid.features(x2, ep.toldMassAt(x2), actions[a][0], f2);
           table.values(f2, qn.data());
-          target = static_cast<float>(r) + gamma * table.maxOf(qn.data());
+          target = static_cast<float>(r) +
+                   gamma * (config.parabolic_readout ? table.refinedMaxOf(qn.data()) : table.maxOf(qn.data()));
         }
       }
       if (sampled) {

@@ -91,12 +91,12 @@ PolicyFit checkPolicyFit(const Policy& policy, const std::string& source, const 
 std::unique_ptr<Controller> makePolicyController(const Policy& policy, const std::string& source,
                                                  std::string label) {
   auto table = std::make_shared<const QTable>(policy.table);
-  std::unique_ptr<Controller> c = std::make_unique<QPolicyController>(table, label);
-  if (policy.info.config_yaml.empty()) return c;
+  if (policy.info.config_yaml.empty()) return std::make_unique<QPolicyController>(table, label);
   // Read on neutral defaults: a key a policy file predates is absent, not the
   // current default's value.
   const TrainConfig cfg = parseTrainConfig(policy.info.config_yaml, source + " (training config)", {},
                                            TrainConfig{});
+  std::unique_ptr<Controller> c = std::make_unique<QPolicyController>(table, label, cfg.parabolic_readout);
   if (!cfg.estimator.active()) return c;
   const BipedModel trained = parseModel(policy.info.model_yaml, source + " (training model)");
   return std::make_unique<EstimatingController>(std::move(c), trained, policy.info.dt, cfg.estimator);

@@ -32,6 +32,43 @@ QTable::QTable(StateGrid grid, std::vector<Torque2> actions, float init)
     return actions_[a].cwiseAbs().sum() < actions_[b].cwiseAbs().sum();
   });
   values_.assign(grid_.cells() * actions_.size(), init);
+  const size_t none = static_cast<size_t>(-1);
+  below_.assign(actions_.size(), none);
+  above_.assign(actions_.size(), none);
+  for (size_t a = 0; a < actions_.size(); ++a)
+    for (size_t b = 0; b < actions_.size(); ++b) {
+      if (actions_[b][1] != actions_[a][1]) continue;
+      const double t = actions_[b][0];
+      if (t < actions_[a][0] && (below_[a] == none || t > actions_[below_[a]][0])) below_[a] = b;
+      if (t > actions_[a][0] && (above_[a] == none || t < actions_[above_[a]][0])) above_[a] = b;
+    }
+}
+
+QTable::Refined QTable::refine(const float* q, size_t a) const {
+  const size_t none = static_cast<size_t>(-1);
+  Refined out{actions_[a], q[a]};
+  if (below_[a] == none || above_[a] == none) return out;
+  // The parabola y = y1 + p s + c s² (s = τ − x1) through the greedy level and its two
+  // neighbours; y1 is the largest of the three, so a concave one peaks within [x0, x2].
+  const double x1 = actions_[a][0], y1 = q[a];
+  const double d0 = actions_[below_[a]][0] - x1, d2 = actions_[above_[a]][0] - x1;
+  const double s0 = (q[below_[a]] - y1) / d0, s2 = (q[above_[a]] - y1) / d2;
+  const double c = (s0 - s2) / (d0 - d2), p = s0 - c * d0;
+  if (!(c < 0)) return out;
+  const double s = std::min(d2, std::max(d0, -p / (2.0 * c)));
+  out.command[0] = x1 + s;
+  out.value = y1 + p * s + c * s * s;
+  return out;
+}
+
+Torque2 QTable::command(const Features& f, bool parabolic) const {
+  float q[1024];
+  const size_t a = greedy(f, q);
+  return parabolic ? refine(q, a).command : actions_[a];
+}
+
+float QTable::refinedMaxOf(const float* q) const {
+  return static_cast<float>(refine(q, argmaxPreferred(q)).value);
 }
 
 size_t QTable::argmaxPreferred(const float* q) const {

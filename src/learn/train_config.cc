@@ -77,6 +77,7 @@ void TrainConfig::validate(const std::string& source) const {
   if (!finite(q_init)) fail("learning.q_init", "must be finite");
   if (planning.every < 0) fail("learning.planning.every", "must be >= 0");
   if (planning.sweeps < 1) fail("learning.planning.sweeps", "must be >= 1");
+  if (!(planning.push >= 0 && planning.push <= 1)) fail("learning.planning.push", "must be in [0, 1]");
   if (!(planning.alpha.start > 0 && planning.alpha.start <= 1)) fail("learning.planning.alpha.start", "must be in (0, 1]");
   if (!(planning.alpha.end >= 0 && planning.alpha.end <= 1)) fail("learning.planning.alpha.end", "must be in [0, 1]");
   if (!(planning.alpha.over > 0 && planning.alpha.over <= 1)) fail("learning.planning.alpha.over", "must be in (0, 1]");
@@ -135,6 +136,8 @@ TrainConfig TrainConfig::defaults() {
   c.mass_axis.max = 9.25;
   c.ankle_levels = {-10, -6, -4, -2.5, -1.5, -1, -0.75, -0.5, -0.35, -0.2, -0.1, -0.05, -0.025, 0,
                     0.025, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1, 1.5, 2.5, 4, 6, 10};
+  // Torques between the levels: the residual cycle of the level spacing goes (docs/learn.md).
+  c.parabolic_readout = true;
   // The episodes' own updates are off: on top of the sweeps they enlarge the residual
   // cycle (docs/learn.md, the ablation); the sweeps learn the values.
   c.alpha = {0.0, 0.0, ScheduleShape::kConstant, 1.0};
@@ -198,6 +201,7 @@ TrainConfig TrainConfig::paper() {
   c.check.amplitude_weight = 0.0;
   c.ankle_levels = {-10.0, 10.0};
   c.knee_levels = {0.0};
+  c.parabolic_readout = false;
   c.alpha = {0.5, 0.5, ScheduleShape::kConstant, 1.0};
   c.epsilon = {0.1, 0.1, ScheduleShape::kConstant, 1.0};
   c.gamma = 0.85;
@@ -343,6 +347,9 @@ void readActions(FieldReader a, const TrainConfig& base, TrainConfig& c) {
   if (c.knee_levels.empty()) a.fail("knee", "needs at least one torque level (0: passive)");
   if (c.ankle_levels.size() * c.knee_levels.size() > 1024)
     a.fail("ankle", "more than 1024 actions");
+  const std::string readout = a.string("readout", base.parabolic_readout ? "parabolic" : "greedy");
+  if (readout != "greedy" && readout != "parabolic") a.fail("readout", "expected greedy or parabolic");
+  c.parabolic_readout = readout == "parabolic";
   a.finish();
   if (c.previous_command_edges.size() == 1 && std::isnan(c.previous_command_edges[0])) {
     // previous_command: levels: one bin per ankle level, cut midway between them.
@@ -363,6 +370,7 @@ PlanningSpec readPlanning(FieldReader pl, const PlanningSpec& base) {
   if (!(p.alpha.start > 0 && p.alpha.start <= 1) || p.alpha.end > 1)
     pl.fail("alpha", "alpha.start must be in (0, 1] and alpha.end <= 1");
   p.actuation = pl.boolean("actuation", base.actuation);
+  p.push = pl.number("push", base.push, 0.0, 1.0);
   p.states = pl.choice("states", {"nodes", "sampled"},
                        base.states == PlanningStates::kNodes ? "nodes" : "sampled") == "nodes"
                  ? PlanningStates::kNodes

@@ -55,6 +55,7 @@ void writeLearning(std::ostream& o, const TrainConfig& c) {
   o << "actions:                 # N m; the action set is ankle x knee\n";
   o << "  ankle: " << list(c.ankle_levels) << "\n";
   o << "  knee: " << list(c.knee_levels) << "\n";
+  o << "  readout: " << (c.parabolic_readout ? "parabolic" : "greedy") << "\n";
   auto sched = [&](const char* name, const Schedule& s) {
     o << "  " << name << ": {start: " << f(s.start) << ", end: " << f(s.end) << ", shape: " << shapeName(s.shape)
       << ", over: " << f(s.over) << "}\n";
@@ -71,8 +72,8 @@ void writeLearning(std::ostream& o, const TrainConfig& c) {
     << ", alpha: {start: " << f(c.planning.alpha.start) << ", end: " << f(c.planning.alpha.end)
     << ", shape: " << shapeName(c.planning.alpha.shape) << ", over: " << f(c.planning.alpha.over) << "}"
     << ", states: " << (c.planning.states == PlanningStates::kNodes ? "nodes" : "sampled")
-    << ", actuation: " << (c.planning.actuation ? "true" : "false")
-    << "}   # sweeps on the model: episodes between (0: none), sweeps each, step size, states, delay and lag\n";
+    << ", actuation: " << (c.planning.actuation ? "true" : "false") << ", push: " << f(c.planning.push)
+    << "}   # sweeps on the model: episodes between (0: none), sweeps each, step size, states, delay and lag, share of rows pushed\n";
 }
 
 // reward, failure, initial, trunk_mass and check.

@@ -138,6 +138,37 @@ TEST(QLearning, GreedyTiesGoToTheGentlestTorque) {
   EXPECT_EQ(q.actions()[q.greedy(0)][0], 10.0);
 }
 
+TEST(QLearning, ParabolicReadoutFindsTheVertexOfQuadraticValues) {
+  // Values −(a − 0.3)² over uneven levels: the greedy level is 0.5, the vertex 0.3
+  // exactly (a parabola through three points of a parabola is that parabola).
+  QTable q(paperGrid(), makeActions({-10, -1, 0, 0.5, 1.5, 10}, {0}));
+  for (size_t a = 0; a < q.actionCount(); ++a) {
+    const double d = q.actions()[a][0] - 0.3;
+    q.row(0)[a] = static_cast<float>(-d * d);
+  }
+  Features f;
+  f.count = 1;
+  f.row[0] = 0;
+  f.weight[0] = 1.0f;
+  EXPECT_EQ(q.command(f, false)[0], 0.5);  // the greedy level, nearest 0.3
+  EXPECT_NEAR(q.command(f, true)[0], 0.3, 1e-6);
+  // Its value there is the parabola's peak, 0: what a refined command backs up.
+  EXPECT_NEAR(q.refinedMaxOf(q.row(0)), 0.0, 1e-6);
+  EXPECT_NEAR(q.maxOf(q.row(0)), -0.04, 1e-6);
+  // At the largest level there is no neighbour beyond it: the level itself.
+  for (size_t a = 0; a < q.actionCount(); ++a) q.row(0)[a] = static_cast<float>(q.actions()[a][0]);
+  EXPECT_EQ(q.command(f, true)[0], 10.0);
+  // Knee levels: the ankle is refined among the actions of the greedy knee torque.
+  QTable k(paperGrid(), makeActions({-1, 0, 1}, {-2, 2}));
+  for (size_t a = 0; a < k.actionCount(); ++a) {
+    const double da = k.actions()[a][0] + 0.25, dk = k.actions()[a][1] - 2.0;
+    k.row(0)[a] = static_cast<float>(-da * da - dk * dk);
+  }
+  const Torque2 u = k.command(f, true);
+  EXPECT_NEAR(u[0], -0.25, 1e-6);
+  EXPECT_EQ(u[1], 2.0);
+}
+
 TEST(PolicyFile, RoundTripsAndRefusesDamagedFiles) {
   const BipedModel m = paperModel();
   Trainer t(tinyConfig(), m);

@@ -42,6 +42,36 @@ TrainConfig smallConfig() {
   return c;
 }
 
+// gamma 0, alpha 1, a 4 x 4 x 3 x 3 grid of nodes: one sweep leaves every (node,
+// action) at the reward of one control step from that node.
+TrainConfig nodeBackupConfig() {
+  TrainConfig c = smallConfig();
+  c.axes[0] = {4, 0.02, 1.0, {}};
+  c.axes[1] = {4, 0.02, 1.0, {}};
+  c.axes[2] = {3, 0.02, 1.0, {}};
+  c.axes[3] = {3, 0.02, 1.0, {}};
+  c.gamma = 0.0;
+  c.planning.states = PlanningStates::kNodes;
+  c.planning.alpha = {1.0, 1.0, ScheduleShape::kConstant, 1.0};
+  c.episodes = 1;
+  c.check.every = 0;
+  c.check.keep_best = false;
+  return c;
+}
+
+// The reward of one control step of the twin from x under u and a trunk force (N),
+// computed apart from the trainer: failure if x or the next state is outside the bounds.
+double oneStepReward(const TrainConfig& c, AnalyticPlant& twin, const State4& x, const Torque2& u, double dt,
+                     double force = 0.0) {
+  twin.reset(0.0, x);
+  twin.setBodyForce(force);
+  twin.step(u, dt);
+  const State4 x2 = twin.state();
+  if (c.failure.violated(x2) || c.failure.violated(x)) return c.reward.failure;
+  return -c.reward.angle_cost * (x2[0] * x2[0] + x2[1] * x2[1]) -
+         c.reward.rate_cost * (x2[2] * x2[2] + x2[3] * x2[3]) - c.reward.torque_cost * u[0] * u[0];
+}
+
 TEST(Planning, FromNoPriorASmallTableLearnsToBalanceWhereEpisodesAloneDoNot) {
   const BipedModel m = paperModel();
   TrainConfig c = smallConfig();
@@ -64,17 +94,7 @@ TEST(Planning, NodeUpdateIsTheRewardOfTheModelsOwnStep) {
   // gamma 0 and alpha 1: one sweep leaves every (node, action) at the reward of one
   // control step of the twin from that node, computed here independently.
   const BipedModel m = paperModel();
-  TrainConfig c = smallConfig();
-  c.axes[0] = {4, 0.02, 1.0, {}};
-  c.axes[1] = {4, 0.02, 1.0, {}};
-  c.axes[2] = {3, 0.02, 1.0, {}};
-  c.axes[3] = {3, 0.02, 1.0, {}};
-  c.gamma = 0.0;
-  c.planning.states = PlanningStates::kNodes;
-  c.planning.alpha = {1.0, 1.0, ScheduleShape::kConstant, 1.0};
-  c.episodes = 1;
-  c.check.every = 0;
-  c.check.keep_best = false;
+  TrainConfig c = nodeBackupConfig();
   Trainer t(c, m);
   t.run(1);
   const QTable& q = t.table();
@@ -84,20 +104,42 @@ TEST(Planning, NodeUpdateIsTheRewardOfTheModelsOwnStep) {
   for (size_t row = 0; row < q.cells(); ++row) {
     const State4 x = q.grid().stateOf(q.grid().rowCoordinates(row), m.trunk.mass);
     for (size_t a = 0; a < q.actionCount(); ++a) {
-      twin.reset(0.0, x);
-      twin.step(q.actions()[a], dt);
-      const State4 x2 = twin.state();
-      double r = c.reward.failure;
-      if (!c.failure.violated(x2) && !c.failure.violated(x)) {
-        const double u = q.actions()[a][0];
-        r = -c.reward.angle_cost * (x2[0] * x2[0] + x2[1] * x2[1]) -
-            c.reward.rate_cost * (x2[2] * x2[2] + x2[3] * x2[3]) - c.reward.torque_cost * u * u;
-      }
+      const double r = oneStepReward(c, twin, x, q.actions()[a], dt);
       EXPECT_NEAR(q.row(row)[a], r, 1e-6 * std::max(1.0, std::fabs(r))) << "row " << row << " action " << a;
       ++checked;
     }
   }
   EXPECT_EQ(checked, static_cast<long>(q.cells() * q.actionCount()));
+}
+
+TEST(Planning, APushedRowsStepIsTheTwinsStepUnderTheTrunkForce) {
+  // planning.push 1, one impulse: every (node, action) is the reward of the twin's step
+  // with the trunk force +J/duration or −J/duration over the whole step.
+  const BipedModel m = paperModel();
+  TrainConfig c = nodeBackupConfig();
+  c.planning.push = 1.0;
+  c.randomize.push.impulse = {0.5, 0.5};
+  c.randomize.push.duration = 0.1;
+  Trainer t(c, m);
+  t.run(1);
+  const QTable& q = t.table();
+  AnalyticPlant twin(m);
+  long plus = 0, minus = 0;
+  for (size_t row = 0; row < q.cells(); ++row) {
+    const State4 x = q.grid().stateOf(q.grid().rowCoordinates(row), m.trunk.mass);
+    if (c.failure.violated(x)) continue;
+    const Torque2 u = q.actions()[0];
+    const double rp = oneStepReward(c, twin, x, u, m.control_dt, 5.0),
+                 rm = oneStepReward(c, twin, x, u, m.control_dt, -5.0);
+    if (rp == rm) continue;  // both fail: the sign cannot be told
+    const double v = q.row(row)[0];
+    const double tol = 1e-6 * std::max(1.0, std::fabs(v));
+    if (std::fabs(v - rp) < tol) ++plus;
+    else if (std::fabs(v - rm) < tol) ++minus;
+    else ADD_FAILURE() << "row " << row << ": " << v << " is neither " << rp << " nor " << rm;
+  }
+  EXPECT_GT(plus, 0);
+  EXPECT_GT(minus, 0);
 }
 
 TEST(Planning, SameSeedSameBytesAndResumeGivesTheUninterruptedTable) {

@@ -719,7 +719,7 @@ TEST(Trainer, GreedyCheckAmplitudeIsTheEvaluatorsLimitCycle) {
   EvalSpec spec = t.checkSpec(8.5);
   spec.episodes = 5;
   const auto table = std::make_shared<const QTable>(t.table());
-  const EvalResult r = evaluateController(paperModel(), QPolicyController(table), spec);
+  const EvalResult r = evaluateController(paperModel(), QPolicyController(table, "q-policy", c.parabolic_readout), spec);
   EpisodeDraw d;
   d.plant_model = paperModel();
   int compared = 0;

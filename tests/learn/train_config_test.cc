@@ -41,6 +41,8 @@ TEST(TrainConfigValidate, NamesTheFieldAtFault) {
             "training config: learning.planning.alpha.start: must be in (0, 1]");
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.planning.sweeps = 0; }),
             "training config: learning.planning.sweeps: must be >= 1");
+  EXPECT_EQ(errorOf([](TrainConfig& c) { c.planning.push = 1.5; }),
+            "training config: learning.planning.push: must be in [0, 1]");
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.ankle_levels.clear(); }),
             "training config: actions.ankle: needs at least one torque level");
   EXPECT_EQ(errorOf([](TrainConfig& c) { c.randomize.delay = {0.01, 0.005}; }),
@@ -71,9 +73,13 @@ TEST(TrainConfigValidate, ChoicesReadAsEnumsAndWriteBack) {
   EXPECT_EQ(c.prior, Prior::kNone);
   EXPECT_EQ(c.prior_gain, PriorGain::kMidMass);
   EXPECT_EQ(c.alpha.shape, ScheduleShape::kLinear);
+  EXPECT_TRUE(TrainConfig::defaults().parabolic_readout);  // the recipe reads between the levels
+  EXPECT_FALSE(TrainConfig::paper().parabolic_readout);    // the paper's table commands its levels
+  EXPECT_FALSE(parseTrainConfig("actions: {readout: greedy}\n", "c.yaml").parabolic_readout);
   EXPECT_EQ(trainConfigToYaml(parseTrainConfig(trainConfigToYaml(c), "c.yaml")), trainConfigToYaml(c));
   for (const char* bad : {"plant: twin\n", "learning: {prior: lqg}\n", "learning: {epsilon: {shape: cubic}}\n",
-                          "estimator: {kind: ekf}\n"}) {
+                          "estimator: {kind: ekf}\n", "actions: {readout: cubic}\n",
+                          "learning: {planning: {push: 2}}\n"}) {
     SCOPED_TRACE(bad);
     try {
       parseTrainConfig(bad, "c.yaml");

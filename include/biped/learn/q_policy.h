@@ -15,19 +15,20 @@ namespace biped::learn {
 
 class QPolicyController final : public Controller {
  public:
-  explicit QPolicyController(std::shared_ptr<const QTable> table, std::string label = "q-policy")
-      : table_(std::move(table)), label_(std::move(label)) {}
+  explicit QPolicyController(std::shared_ptr<const QTable> table, std::string label = "q-policy",
+                             bool parabolic = false)
+      : table_(std::move(table)), label_(std::move(label)), parabolic_(parabolic) {}
   Torque2 act(const Observation& obs) override {
     Features f;
     table_->grid().features(obs.x, obs.trunk_mass, previous_, f);
-    const Torque2 u = table_->actions()[table_->greedy(f)];
+    const Torque2 u = table_->command(f, parabolic_);
     previous_ = u[0];
     return u;
   }
   void reset() override { previous_ = 0.0; }
   std::string name() const override { return label_; }
   std::unique_ptr<Controller> clone() const override {
-    return std::make_unique<QPolicyController>(table_, label_);
+    return std::make_unique<QPolicyController>(table_, label_, parabolic_);
   }
   const QTable& table() const { return *table_; }
   std::shared_ptr<const QTable> sharedTable() const { return table_; }
@@ -35,6 +36,7 @@ class QPolicyController final : public Controller {
  private:
   std::shared_ptr<const QTable> table_;
   std::string label_;
+  bool parabolic_ = false;  // actions.readout: parabolic
   double previous_ = 0.0;  // N m, the last ankle command (0 before the first)
 };
 

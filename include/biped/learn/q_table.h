@@ -51,13 +51,28 @@ class QTable {
   float maxOf(const float* q) const;
   // Index of the action with the smallest |τ1| + |τ2| (ties: the lower index).
   size_t gentlest() const { return preference_.empty() ? 0 : preference_[0]; }
+  // The command at f: the greedy action, or (parabolic) its ankle torque moved to the
+  // vertex of the parabola through the values of it and its two neighbouring ankle
+  // levels at the same knee torque (the learned values read between the levels).
+  Torque2 command(const Features& f, bool parabolic) const;
+  // The value at that vertex (the largest value a refined command reaches), from the
+  // values q of every action: the backup of a table that commands refined torques.
+  float refinedMaxOf(const float* q) const;
 
  private:
+  // The greedy action a's ankle torque refined by the parabola through its neighbours'
+  // values, and the parabola's value there (a itself where it has no two neighbours).
+  struct Refined {
+    Torque2 command;
+    double value;
+  };
+  Refined refine(const float* q, size_t a) const;
   // The best action of one row of values; ties go to the earlier action in preference_.
   size_t argmaxPreferred(const float* q) const;
   StateGrid grid_;
   std::vector<Torque2> actions_;
   std::vector<size_t> preference_;  // action indices by increasing |torque|
+  std::vector<size_t> below_, above_;  // the next lower / higher ankle level at the same knee torque (npos: none)
   std::vector<float> values_;
 };
 

@@ -92,7 +92,13 @@ struct PlanningSpec {
   // Each row's transitions under a delay and a lag drawn from randomize.delay and
   // randomize.lag, the actuator holding what the table commands at that state before
   // the step (a loop already running), so the values learn that a command acts late.
+  // The lag is stepped as the dead time that gives the step the same torque impulse,
+  // T (1 − e^(−dt/T)): one twin step per action, where the lag itself takes up to 8.
   bool actuation = false;
+  // The share of rows whose step has a push acting over the whole step: a trunk force
+  // of ±(an impulse drawn from randomize.push.impulse) / randomize.push.duration, so the
+  // values learn that a push may still be acting (0: none).
+  double push = 0.0;
   bool active() const { return every > 0 && sweeps > 0; }
 };
 
@@ -118,6 +124,9 @@ struct TrainConfig {
 
   std::vector<double> ankle_levels;  // N m, the action set is ankle × knee levels
   std::vector<double> knee_levels = {0.0};
+  // The command the table gives: its greedy level, or that level refined to the vertex
+  // of the parabola through the values of the two neighbouring ankle levels.
+  bool parabolic_readout = false;
 
   Schedule alpha, epsilon;
   double gamma = 0.95;
