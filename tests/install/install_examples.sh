@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the built project to a temporary prefix, configures examples/ against it in
-# a fresh directory (find_package(biped) only), builds the four examples and runs each
+# a fresh directory (find_package(biped) only), builds the five examples and runs each
 # to its stated output. Usage: install_examples.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 src=$1; build=$2
@@ -31,4 +31,8 @@ awk -v k="$k" -v c="$c" 'BEGIN { exit !(k > 2.4 && k < 2.6 && c > 0.13 && c < 0.
 out=$("$work/examples/push_episode")
 echo "$out"
 grep -q '^recovered: yes$' <<<"$out" || fail "push_episode: LQR did not recover from the push"
-echo "install_examples: all four examples ran to their stated output"
+# The shipped policy is the LQR prior read through the parabolic readout: one linear law.
+out=$("$work/examples/policy_gains" "$src/models/training/default_policy.qtable" "$src/models/paper_biped.yaml" 8.5)
+echo "$out"
+grep -q '^one linear law: yes' <<<"$out" || fail "policy_gains: the shipped prior does not read as one linear law"
+echo "install_examples: all five examples ran to their stated output"
