@@ -172,15 +172,15 @@ def test_uncertainty_draws_a_plant_per_episode_from_the_covariance():
 
 
 def test_an_agent_trained_elsewhere_balances_in_the_env():
-    env = biped.gym.BalanceEnv(model=PAPER, action="discrete", max_steps=200)
+    # The shipped policy commands torques between its levels (actions.readout: parabolic).
+    env = biped.gym.BalanceEnv(model=PAPER, action="continuous", max_steps=200)
     pol = biped.load_policy(POLICY)
-    levels = [a for a, _ in env.levels]
     obs, _ = env.reset(seed=11)
     pol.reset()
     total, done = 0.0, False
     while not done:
         u = pol.act(obs)[0]
-        obs, r, term, trunc, _ = env.step(levels.index(u))
+        obs, r, term, trunc, _ = env.step([u])
         total += r
         done = term or trunc
     assert trunc and total > -1.0
