@@ -48,6 +48,7 @@ names = {"a": "200 Hz controller, held command sampled at the rows (held_sampled
 for c in conventions:
     print(f"== {names[c]}, {seeds} seeds" + (f", ankle delay {delay*1e3:g} ms" if delay else ""))
     within = {p: 0 for p in truth}; cover = dict(within); errs = {p: [] for p in truth}; valid = 0
+    zs = {p: [] for p in truth}  # (estimate - truth) / its standard error
     # A fit stopped by hand leaves no report: the summary is over the seeds that finished.
     done = [s for s in range(1, seeds + 1) if os.path.exists(f"{out}/{c}{s}.report/identify.json")]
     if len(done) < seeds:
@@ -63,6 +64,7 @@ for c in conventions:
             within[p] += ok
             cover[p] += ci is not None and ci[0] <= t <= ci[1]
             errs[p].append((v - t) * 1e3 if p.endswith("delay") else 100 * (v - t) / t)
+            if e.get("std_error"): zs[p].append((v - t) / e["std_error"])
             row.append(f"{p} {errs[p][-1]:+6.2f}{' ms' if p.endswith('delay') else ' %'}")
         print(f"seed {s:2d}: " + ", ".join(row) + f", validation {'passed' if j['validation']['passed'] else 'FAILED'}")
     for p in truth:
@@ -71,5 +73,11 @@ for c in conventions:
         target = "1 ms" if p.endswith("delay") else f"{100*tol[p]:g} %"
         print(f"  {p:16s} within {target}: {within[p]:2d}/{len(done)}, 95 % interval covers the truth: {cover[p]:2d}/{len(done)}, "
               f"error mean {mean:+.2f} {unit}, spread {sd:.2f} {unit}")
+        z = zs[p]
+        if z:
+            zm = sum(z) / len(z); zsd = (sum((x - zm) ** 2 for x in z) / max(1, len(z) - 1)) ** 0.5
+            print(f"  {'':16s} z = error / standard error: mean |z| {sum(abs(x) for x in z) / len(z):.2f} "
+                  f"(0.80 for an honest one), mean {zm:+.2f}, spread {zsd:.2f} (1 for an honest one), "
+                  f"|z| <= 1.96 in {sum(abs(x) <= 1.96 for x in z)}/{len(z)}")
     print(f"  validation passed: {valid}/{len(done)}")
 PY
