@@ -310,9 +310,8 @@ MotionLog readMotionLog(const std::string& path, const ColumnMap& map, size_t mi
 std::string torqueTimingHint(const MotionLog& log) {
   const size_t n = log.size();
   if (log.timing != TorqueTiming::kZoh || n < 20 || !(log.tau1_known || log.tau2_known)) return "";
-  std::vector<double> dt(n - 1);
-  for (size_t i = 0; i + 1 < n; ++i) dt[i] = log.t[i + 1] - log.t[i];
-  std::vector<double> sorted = dt;
+  std::vector<double> sorted(n - 1);  // the row intervals, shortest first
+  for (size_t i = 0; i + 1 < n; ++i) sorted[i] = log.t[i + 1] - log.t[i];
   std::sort(sorted.begin(), sorted.end());
   // Uneven: the longest tenth of the intervals at least 1.5 times the shortest tenth.
   const double short_dt = sorted[sorted.size() / 10], long_dt = sorted[sorted.size() * 9 / 10];

@@ -110,8 +110,7 @@ void planningSweep(QTable& table, Episode& ep, const EpisodeSpec& nominal, Episo
           const double r = stepReward(config.reward, x2, actions[a][0], prev, rate_factor);
           grid.features(x2, ep.toldMassAt(x2), actions[a][0], f2);
           table.values(f2, qn.data());
-          target = static_cast<float>(r) +
-                   gamma * (config.parabolic_readout ? table.refinedMaxOf(qn.data()) : table.maxOf(qn.data()));
+          target = static_cast<float>(r) + gamma * table.backupOf(qn.data(), config.parabolic_readout);
         }
       }
       if (sampled) {

@@ -32,22 +32,20 @@ QTable::QTable(StateGrid grid, std::vector<Torque2> actions, float init)
     return actions_[a].cwiseAbs().sum() < actions_[b].cwiseAbs().sum();
   });
   values_.assign(grid_.cells() * actions_.size(), init);
-  const size_t none = static_cast<size_t>(-1);
-  below_.assign(actions_.size(), none);
-  above_.assign(actions_.size(), none);
+  below_.assign(actions_.size(), kNoLevel);
+  above_.assign(actions_.size(), kNoLevel);
   for (size_t a = 0; a < actions_.size(); ++a)
     for (size_t b = 0; b < actions_.size(); ++b) {
       if (actions_[b][1] != actions_[a][1]) continue;
       const double t = actions_[b][0];
-      if (t < actions_[a][0] && (below_[a] == none || t > actions_[below_[a]][0])) below_[a] = b;
-      if (t > actions_[a][0] && (above_[a] == none || t < actions_[above_[a]][0])) above_[a] = b;
+      if (t < actions_[a][0] && (below_[a] == kNoLevel || t > actions_[below_[a]][0])) below_[a] = b;
+      if (t > actions_[a][0] && (above_[a] == kNoLevel || t < actions_[above_[a]][0])) above_[a] = b;
     }
 }
 
 QTable::Refined QTable::refine(const float* q, size_t a) const {
-  const size_t none = static_cast<size_t>(-1);
   Refined out{actions_[a], q[a]};
-  if (below_[a] == none || above_[a] == none) return out;
+  if (below_[a] == kNoLevel || above_[a] == kNoLevel) return out;
   // The parabola y = y1 + p s + c s² (s = τ − x1) through the greedy level and its two
   // neighbours; y1 is the largest of the three, so a concave one peaks within [x0, x2].
   const double x1 = actions_[a][0], y1 = q[a];

@@ -347,9 +347,8 @@ void readActions(FieldReader a, const TrainConfig& base, TrainConfig& c) {
   if (c.knee_levels.empty()) a.fail("knee", "needs at least one torque level (0: passive)");
   if (c.ankle_levels.size() * c.knee_levels.size() > 1024)
     a.fail("ankle", "more than 1024 actions");
-  const std::string readout = a.string("readout", base.parabolic_readout ? "parabolic" : "greedy");
-  if (readout != "greedy" && readout != "parabolic") a.fail("readout", "expected greedy or parabolic");
-  c.parabolic_readout = readout == "parabolic";
+  c.parabolic_readout =
+      a.choice("readout", {"greedy", "parabolic"}, base.parabolic_readout ? "parabolic" : "greedy") == "parabolic";
   a.finish();
   if (c.previous_command_edges.size() == 1 && std::isnan(c.previous_command_edges[0])) {
     // previous_command: levels: one bin per ankle level, cut midway between them.

@@ -161,8 +161,7 @@ EpisodeStats Trainer::learnEpisode(Rng& rng, float alpha, double epsilon) {
       r = stepReward(rw, x, command[0], prev, rateFactor(ep_->toldMassAt(x)));
       grid.features(observe(o.x, o.trunk_mass), o.trunk_mass, command[0], f2);
       a2 = select(f2, rng, epsilon, &exploratory2, qv);
-      // = maxValue(f2), read once; a table that commands refined torques backs up their value
-      target = static_cast<float>(r) + gamma * (config_.parabolic_readout ? table_.refinedMaxOf(qv) : table_.maxOf(qv));
+      target = static_cast<float>(r) + gamma * table_.backupOf(qv, config_.parabolic_readout);  // qv: f2's values, read once
     }
     update(f, a, target - table_.value(f, a), alpha, exploratory2);
     st.ret += r;

@@ -58,6 +58,8 @@ class QTable {
   // The value at that vertex (the largest value a refined command reaches), from the
   // values q of every action: the backup of a table that commands refined torques.
   float refinedMaxOf(const float* q) const;
+  // The value a backup takes from q: refinedMaxOf (parabolic) or maxOf.
+  float backupOf(const float* q, bool parabolic) const { return parabolic ? refinedMaxOf(q) : maxOf(q); }
 
  private:
   // The greedy action a's ankle torque refined by the parabola through its neighbours'
@@ -72,7 +74,8 @@ class QTable {
   StateGrid grid_;
   std::vector<Torque2> actions_;
   std::vector<size_t> preference_;  // action indices by increasing |torque|
-  std::vector<size_t> below_, above_;  // the next lower / higher ankle level at the same knee torque (npos: none)
+  static constexpr size_t kNoLevel = static_cast<size_t>(-1);
+  std::vector<size_t> below_, above_;  // the next lower / higher ankle level at the same knee torque (kNoLevel: none)
   std::vector<float> values_;
 };
 
