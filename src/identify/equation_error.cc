@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "biped/core/error.h"
+#include "identify/bounded_solve.h"
 
 namespace biped::identify {
 namespace {
@@ -311,11 +312,10 @@ class EquationFit {
     so.parameter_tolerance = 1e-10;
     so.gradient_tolerance = 1e-12;
     so.minimizer_progress_to_stdout = options_.verbose;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    res_.summary += std::string("== equation error, ") + (robust ? "Huber" : "least squares") + " stage ==\n" +
-                    summary.FullReport() + "\n";
-    return summary;
+    BoundedSolve b = solveBounded(problem, x_.data(), ps_, so,
+                                  std::string("== equation error, ") + (robust ? "Huber" : "least squares") + " stage");
+    res_.summary += b.report;
+    return b.summary;
   }
 
   // Each equation's scale: the robust spread of its residuals at the first fit.

@@ -139,6 +139,45 @@ BENCHMARK_CAPTURE(BM_SimbodyStep, dp5_1e-5, std::string("dp5"), 1e-5, 0.0)->Unit
 BENCHMARK_CAPTURE(BM_SimbodyStep, dp5_1e-6, std::string("dp5"), 1e-6, 0.0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_SimbodyStep, dp5_3e-5, std::string("dp5"), 3e-5, 0.0)->Unit(benchmark::kMicrosecond);
 
+// A real robot with friction: DFKI's double pendulum (models/dfki_c1.yaml: smoothed
+// Coulomb friction of 0.25 / 0.19 N m over 0.016 rad/s, viscous damping, the knee rotor),
+// LQR-balanced from a push-sized start, one control step at `dt`, against the paper
+// model's row above (vern7_1e-5, 20 ms). At rest the friction's slope makes the leg's
+// fastest mode about -1100 /s: one vern7 step spans it at the model's own 2 ms, not at
+// 20 ms. Counters: evaluations per step; the largest angle error over 10 s against
+// Simbody's RKM at 1e-12, each plant in its own closed loop.
+void BM_FrictionStep(benchmark::State& st, std::string model_file, double dt) {
+  const BipedModel m = loadModel(std::string(BIPED_SOURCE_DIR) + "/models/" + model_file);
+  const double mass = m.initialTrunkMass();
+  LqrController lqr = LqrController::design(m, mass, dt);
+  SimbodyPlant p(m, options("vern7", 1e-5));
+  const State4 x0(0.1, -0.05, 0.5, -0.5);
+  const long steps = std::lround(10.0 / dt);
+  p.reset(0, x0);
+  long k = 0;
+  const long evals0 = p.evaluations();
+  for (auto _ : st) {
+    if (++k % steps == 0) p.reset(0, x0);
+    p.step(lqr.act({p.time(), p.state(), p.trunkMass()}), dt);
+    benchmark::DoNotOptimize(p.state());
+  }
+  st.counters["evals_per_step"] = double(p.evaluations() - evals0) / k;
+  SimbodyPlant ref(m, referenceOptions());
+  p.reset(0, x0);
+  ref.reset(0, x0);
+  double worst = 0;
+  for (long i = 0; i < steps; ++i) {
+    p.step(lqr.act({p.time(), p.state(), p.trunkMass()}), dt);
+    ref.step(lqr.act({ref.time(), ref.state(), ref.trunkMass()}), dt);
+    worst = std::max(worst, (p.state().head<2>() - ref.state().head<2>()).cwiseAbs().maxCoeff());
+  }
+  st.counters["err_rad_10s"] = worst;
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK_CAPTURE(BM_FrictionStep, dfki_c1_2ms, std::string("dfki_c1.yaml"), 0.002)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FrictionStep, dfki_c1_20ms, std::string("dfki_c1.yaml"), 0.02)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FrictionStep, paper_20ms, std::string("paper_biped.yaml"), 0.02)->Unit(benchmark::kMicrosecond);
+
 // One control step under the default policy (8.5 kg, 10 s episodes from the
 // evaluation's random starts): the step `evaluate` pays.
 void BM_PolicyStep(benchmark::State& st, std::string kind, std::string integrator, double accuracy,

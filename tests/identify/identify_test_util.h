@@ -6,6 +6,7 @@
 
 #include "biped/control/trajectory.h"
 #include "biped/identify/prepared_log.h"
+#include "biped/identify/recorder.h"
 #include "cli/identify_options.h"
 #include "biped/model/model_yaml.h"
 
@@ -13,6 +14,18 @@ namespace biped::identify::testing {
 
 inline BipedModel paper(const std::vector<std::string>& sets = {}) {
   return loadModel(std::string(BIPED_SOURCE_DIR) + "/models/paper_biped.yaml", sets);
+}
+
+// A recording of the paper model under its LQR (designed at 6.25 kg), as `biped record
+// --duration D --log-rate 200 --noise N --seed S` makes it.
+inline RecordOptions recording(double duration_s, double noise, uint64_t seed) {
+  RecordOptions o;
+  o.duration_s = duration_s;
+  o.rate_hz = 200;
+  o.noise = noise;
+  o.seed = seed;
+  o.lqr_mass = 6.25;  // cli::defaultLqrMass of the paper model
+  return o;
 }
 
 // A recorder trajectory as the log `biped record` writes. `rates`: keep the velocity
