@@ -8,7 +8,9 @@
 # prior centred on the model's value with sigma 10 % of it (--prior-sigma links=0.1,
 # chosen after the held-out scores of the procedure without it had been seen).
 # Usage: calibration/dfki_procedure.sh FITLOG1 FITLOG2 [FITLOG...] OUTDIR   (needs build/biped;
-# THREADS=N fits at once, default 2: the result does not depend on it)
+# THREADS=N fits at once, default 2: the result does not depend on it). For the ablation
+# (dfki_ablation.sh) FIT_SETS="SET;SET..." and LOG_OFFSETS=none|per_log|auto replace the
+# candidates; the procedure is the defaults.
 set -euo pipefail
 [ $# -ge 3 ] || { echo "usage: $0 FITLOG1 FITLOG2 [FITLOG...] OUTDIR" >&2; exit 2; }
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -18,9 +20,10 @@ LOGS=()
 for f in "${@:1:$#-1}"; do LOGS+=(--log "$f"); done
 mkdir -p "$OUT"
 FRICTION=ankle.damping,ankle.coulomb,knee.damping,knee.coulomb
+LINKS=shank.com,shank.inertia,trunk.com,trunk.inertia
+IFS=';' read -r -a SETS <<< "${FIT_SETS:-$FRICTION;$FRICTION,ankle.delay,knee.delay;$FRICTION,$LINKS}"
 "$B" identify --model "$ROOT/models/dfki_c1.yaml" --columns "$ROOT/calibration/dfki_c1_columns.yaml" \
   "${LOGS[@]}" --method equation --settings auto --score both --threads "${THREADS:-2}" \
-  --fit "$FRICTION" --prior-sigma links=0.1 \
-  --fit-candidates "$FRICTION" "$FRICTION,ankle.delay,knee.delay" \
-                   "$FRICTION,shank.com,shank.inertia,trunk.com,trunk.inertia" \
+  --fit "$FRICTION" --prior-sigma links=0.1 --log-offsets "${LOG_OFFSETS:-none}" \
+  --fit-candidates "${SETS[@]}" \
   --out "$OUT/calibrated.yaml" --report "$OUT/report"

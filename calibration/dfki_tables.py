@@ -1,6 +1,7 @@
 """The tables of dfki_split.sh and dfki_leave_one_out.sh from their score directories
 (dfki_score.sh): held-out torque RMSE of our fit and of their four parameter files.
 Usage: dfki_tables.py split OUT "FIRST RUNS" "SECOND RUNS" | dfki_tables.py loo OUT "RUNS"
+       | dfki_tables.py ablation OUT ROWS "RUNS" (dfki_ablation.sh: OUT/rowK, OUT/rowK.name)
 """
 import json
 import sys
@@ -61,8 +62,29 @@ def loo(out, runs):
               f" | **{means[0] / min(means[1:]):.3f}** | below every file on {wins} of {len(runs)} |")
 
 
+def ablation(out, rows, runs):
+    print("| variant | biped: ours | dfki: ours | ours / model_1.0 (biped, dfki) | below every file | chosen (window, filter) per fold |")
+    print("|---|---|---|---|---|---|")
+    for k in range(rows):
+        d = f"{out}/row{k}"
+        name = open(f"{d}.name").read().strip()
+        mean, ref, wins, chosen = {}, {}, 0, []
+        for sc in ("biped", "dfki"):
+            vals = [rmses(f"{d}/heldout_{h}/score/identify.json", sc) for h in runs]
+            mean[sc] = sum(v[0] for v in vals) / len(runs)
+            ref[sc] = min(sum(v[i] for v in vals) / len(runs) for i in range(1, len(NAMES)))
+            wins += sum(v[0] < min(v[1:]) for v in vals)
+        for h in runs:
+            s = json.load(open(f"{d}/heldout_{h}/report/identify.json"))["settings"]
+            chosen.append(f"{s['window']:g}/{s['filter']:g}")
+        print(f"| {name} | {mean['biped']:.4f} | {mean['dfki']:.4f} | {mean['biped'] / ref['biped']:.3f}, "
+              f"{mean['dfki'] / ref['dfki']:.3f} | {wins} of {2 * len(runs)} | {' '.join(chosen)} |")
+
+
 if __name__ == "__main__":
     if sys.argv[1] == "split":
         split(sys.argv[2], sys.argv[3].split(), sys.argv[4].split())
+    elif sys.argv[1] == "ablation":
+        ablation(sys.argv[2], int(sys.argv[3]), sys.argv[4].split())
     else:
         loo(sys.argv[2], sys.argv[3].split())

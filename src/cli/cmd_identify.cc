@@ -31,6 +31,7 @@ struct Args {
   std::string settings = "given";
   int threads = 2;
   std::vector<std::string> fit_candidates;
+  std::string log_offsets = "none";  // none, per_log, or auto (--settings auto chooses)
   std::string oe_covariance = "sandwich";  // output error's covariance (OutputErrorOptions::sandwich)
   // The typed options' text, parsed into `opt` (identify_options.h).
   std::string fit = fitListText(identify::IdentifyOptions().fit);
@@ -63,25 +64,30 @@ identify::ResultSettings chooseSettings(const Args& a, const BipedModel& model, 
   for (const auto& f : a.fit_candidates) fits.push_back(parseFitList(f, "--fit-candidates"));
   if (fits.empty()) fits.push_back(opt.fit);
   if (raw.size() < 2) throw InputError("--settings auto: needs at least two --log files to cross-validate on");
-  const auto choice =
-      identify::chooseSettings(model, raw, opt, identify::defaultCandidates(fits), parseScorer(a.score), a.threads);
+  const std::vector<bool> offsets = a.log_offsets == "auto" ? std::vector<bool>{false, true}
+                                                             : std::vector<bool>{opt.equation.log_offsets};
+  const auto choice = identify::chooseSettings(model, raw, opt, identify::defaultCandidates(fits, offsets),
+                                               parseScorer(a.score), a.threads);
   std::printf("settings by cross-validation inside the %zu fit logs (each left out in turn), score %s "
               "(held-out RMSE relative to the prior's):\n", raw.size(), a.score.c_str());
   identify::ResultSettings out;
   for (const auto& t : choice.trials) {
     const std::string fit = fitListText(t.candidate.fit);
-    std::printf("  window %.3g s, filter %.3g s, fit %s: %.4f\n", t.candidate.window_s, t.candidate.filter_s,
-                fit.c_str(), t.score);
-    out.trials.push_back({t.candidate.window_s, t.candidate.filter_s, fit, t.score});
+    std::printf("  window %.3g s, filter %.3g s, fit %s%s: %.4f\n", t.candidate.window_s, t.candidate.filter_s,
+                fit.c_str(), t.candidate.log_offsets ? ", log offsets" : "", t.score);
+    out.trials.push_back({t.candidate.window_s, t.candidate.filter_s, fit, t.candidate.log_offsets, t.score});
   }
   opt.fit = choice.best.fit;
+  opt.equation.log_offsets = choice.best.log_offsets;
+  out.log_offsets = choice.best.log_offsets;
   opt.differentiator.half_window_s = choice.best.window_s;
   opt.differentiator.filter_s = choice.best.filter_s;
   out.score = a.score;
   out.window = choice.best.window_s;
   out.filter = choice.best.filter_s;
   out.fit = fitListText(choice.best.fit);
-  std::printf("chosen: window %.3g s, filter %.3g s, fit %s\n", out.window, out.filter, out.fit.c_str());
+  std::printf("chosen: window %.3g s, filter %.3g s, fit %s%s\n", out.window, out.filter, out.fit.c_str(),
+              out.log_offsets ? ", log offsets" : "");
   return out;
 }
 
@@ -194,6 +200,12 @@ void addLogOptions(CLI::App* cmd, const std::shared_ptr<Args>& args) {
       ->check(CLI::IsMember({"biped", "dfki", "both"}))
       ->capture_default_str();
   addThreadsOption(cmd, args->threads, "Fits of --settings auto run at once");
+  cmd->add_option("--log-offsets", args->log_offsets,
+                  "Equation error: none, per_log (each log's torques may carry their own constant offset per "
+                  "joint, a sensor zero that changes between runs: left out of the fit, not put in the model) "
+                  "or auto (--settings auto tries both)")
+      ->check(CLI::IsMember({"none", "per_log", "auto"}))
+      ->capture_default_str();
   cmd->add_option("--fit-candidates", args->fit_candidates,
                   "--settings auto: alternative parameter sets to choose among (repeatable; default: --fit)")
       ->take_all();
@@ -273,6 +285,11 @@ void setup(CLI::App& root) {
     opt.method = parseFitMethod(args->method);
     opt.prior_sigma = parsePriorSigmas(args->prior_sigma);
     opt.differentiator.use_rates = parseRateUse(args->rates);
+    if (args->log_offsets == "auto" && args->settings != "auto")
+      throw InputError("--log-offsets auto: needs --settings auto (the cross-validation chooses)");
+    opt.equation.log_offsets = args->log_offsets == "per_log";
+    if (args->log_offsets != "none" && opt.method != identify::FitMethod::kEquation)
+      throw InputError("--log-offsets " + args->log_offsets + ": an equation-error term, needs --method equation");
     run(*args);
   });
 }

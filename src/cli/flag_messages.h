@@ -16,6 +16,7 @@ inline std::string flagMessage(std::string msg) {
       {"IdentifyOptions::output.segment_s", "--segment"},
       {"IdentifyOptions::output.max_substep_s", "--substep"},
       {"IdentifyOptions::equation.huber", "--huber"},
+      {"IdentifyOptions::equation.log_offsets", "--log-offsets"},
       {"DifferentiatorOptions::half_window_s", "--window"},
       {"DifferentiatorOptions::degree", "--degree"},
       {"RecordOptions::duration_s", "--duration"},

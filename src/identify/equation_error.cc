@@ -35,8 +35,8 @@ void rawResidual(ModelT<T>& mt, bool fit_m2, const PreparedLog& L, size_t i, con
 // torques are recomputed for it, with their derivative in the delay.
 class RawResiduals {
  public:
-  RawResiduals(const BipedModel& m, const ParameterSet& ps, const PreparedLog& L)
-      : model_(m), ps_(ps), L_(L), p_(ps.size()) {
+  RawResiduals(const BipedModel& m, const ParameterSet& ps, const PreparedLog& L, bool demean)
+      : model_(m), ps_(ps), L_(L), p_(ps.size()), demean_(demean) {
     const size_t n = L.log.size();
     e_.assign(2 * n, 0.0);
     J_.assign(2 * n * p_, 0.0);
@@ -69,21 +69,52 @@ class RawResiduals {
         const double tau[2] = {tau_[0][i], tau_[1][i]};
         rawResidual(mt, fit_m2, L_, i, tau, &e_[2 * i]);
       }
-      return;
+    } else {
+      switch (p_) {  // Jets of exactly the parameters' dimension
+        case 1: jacobian<1>(par); break;
+        case 2: jacobian<2>(par); break;
+        case 3: jacobian<3>(par); break;
+        case 4: jacobian<4>(par); break;
+        case 5: jacobian<5>(par); break;
+        case 6: jacobian<6>(par); break;
+        case 7: jacobian<7>(par); break;
+        case 8: jacobian<8>(par); break;
+        case 9: jacobian<9>(par); break;
+        case 10: jacobian<10>(par); break;
+        case 11: jacobian<11>(par); break;
+        default: jacobian<12>(par); break;
+      }
     }
-    switch (p_) {  // Jets of exactly the parameters' dimension
-      case 1: return jacobian<1>(par);
-      case 2: return jacobian<2>(par);
-      case 3: return jacobian<3>(par);
-      case 4: return jacobian<4>(par);
-      case 5: return jacobian<5>(par);
-      case 6: return jacobian<6>(par);
-      case 7: return jacobian<7>(par);
-      case 8: return jacobian<8>(par);
-      case 9: return jacobian<9>(par);
-      case 10: return jacobian<10>(par);
-      case 11: return jacobian<11>(par);
-      default: return jacobian<12>(par);
+    if (demean_) removeMeans(jac);
+  }
+  // FitOptions::log_offsets: each equation's mean over the usable rows taken out of its
+  // residuals (and Jacobian). The filter's weights sum to one, so a filtered residual
+  // loses the same mean: the log's own constant offset, fitted and eliminated.
+  void removeMeans(bool jac) {
+    size_t n = 0;
+    double mean[2] = {0, 0};
+    std::vector<double> dmean(2 * p_, 0.0);
+    for (size_t i = 0; i < L_.log.size(); ++i) {
+      if (!L_.usable[i]) continue;
+      ++n;
+      for (int j = 0; j < 2; ++j) {
+        mean[j] += e_[2 * i + j];
+        if (jac)
+          for (size_t q = 0; q < p_; ++q) dmean[j * p_ + q] += J_[(2 * i + j) * p_ + q];
+      }
+    }
+    if (n == 0) return;
+    for (int j = 0; j < 2; ++j) {
+      mean[j] /= static_cast<double>(n);
+      for (size_t q = 0; q < p_; ++q) dmean[j * p_ + q] /= static_cast<double>(n);
+    }
+    for (size_t i = 0; i < L_.log.size(); ++i) {
+      if (!L_.usable[i]) continue;
+      for (int j = 0; j < 2; ++j) {
+        e_[2 * i + j] -= mean[j];
+        if (jac)
+          for (size_t q = 0; q < p_; ++q) J_[(2 * i + j) * p_ + q] -= dmean[j * p_ + q];
+      }
     }
   }
   template <int N>
@@ -115,6 +146,7 @@ class RawResiduals {
   const ParameterSet& ps_;
   const PreparedLog& L_;
   size_t p_;
+  bool demean_;
   std::vector<double> last_;
   bool have_jac_ = false;
   std::vector<double> e_, J_;
@@ -283,7 +315,7 @@ class EquationFit {
     const double inv[2] = {1.0 / sigma_[0], 1.0 / sigma_[1]};
     for (const auto& L : logs_) {
       ordered_.emplace_back();
-      raws_.push_back(std::make_unique<RawResiduals>(model_, ps_, L));
+      raws_.push_back(std::make_unique<RawResiduals>(model_, ps_, L, options_.log_offsets));
       const bool known[2] = {L.log.tau1_known && use_[0], L.log.tau2_known && use_[1]};
       if (!known[0] && !known[1]) continue;
       for (size_t b = 0; b < L.outputs.size(); b += kRowsPerBlock) {
@@ -326,9 +358,16 @@ class EquationFit {
     for (const auto& L : logs_) {
       const TorquePrediction tp = predictTorques(m, L);
       const bool known[2] = {L.log.tau1_known, L.log.tau2_known};
-      for (int j = 0; j < 2; ++j)
-        if (known[j])
-          for (size_t i = 0; i < tp.t.size(); ++i) r[j].push_back(std::fabs(tp.measured[j][i] - tp.predicted[j][i]));
+      for (int j = 0; j < 2; ++j) {
+        if (!known[j] || tp.t.empty()) continue;
+        double offset = 0;  // the log's own offset, when the fit leaves it out
+        if (options_.log_offsets) {
+          for (size_t i = 0; i < tp.t.size(); ++i) offset += tp.measured[j][i] - tp.predicted[j][i];
+          offset /= static_cast<double>(tp.t.size());
+        }
+        for (size_t i = 0; i < tp.t.size(); ++i)
+          r[j].push_back(std::fabs(tp.measured[j][i] - tp.predicted[j][i] - offset));
+      }
     }
     for (int j = 0; j < 2; ++j)
       if (use_[j]) sigma_[j] = std::max(1.4826 * median(r[j]), 1e-9 * scale_[j]);

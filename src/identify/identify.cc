@@ -80,6 +80,9 @@ void IdentifyOptions::validate() const {
   if (!(output.segment_s > 0)) throw InputError("IdentifyOptions::output.segment_s must be > 0 s");
   if (!(output.max_substep_s > 0)) throw InputError("IdentifyOptions::output.max_substep_s must be > 0 s");
   if (!(equation.huber > 0)) throw InputError("IdentifyOptions::equation.huber must be > 0");
+  if (equation.log_offsets && method != FitMethod::kEquation)
+    throw InputError("IdentifyOptions::equation.log_offsets: the logs' torque offsets are an equation-error "
+                     "term (method equation); output error takes the torque as the plant's input");
 }
 
 namespace {

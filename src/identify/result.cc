@@ -110,6 +110,7 @@ io::Json settingsJson(const ResultSettings& s) {
     x.set("window", t.window);
     x.set("filter", t.filter);
     x.set("fit", t.fit);
+    x.set("log_offsets", t.log_offsets);
     x.set("score", t.score);
     trials.push(x);
   }
@@ -119,6 +120,7 @@ io::Json settingsJson(const ResultSettings& s) {
   j.set("window", s.window);
   j.set("filter", s.filter);
   j.set("fit", s.fit);
+  j.set("log_offsets", s.log_offsets);
   j.set("trials", trials);
   return j;
 }

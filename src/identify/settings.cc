@@ -7,11 +7,13 @@
 
 namespace biped::identify {
 
-std::vector<SettingsCandidate> defaultCandidates(const std::vector<std::vector<Target>>& fits) {
+std::vector<SettingsCandidate> defaultCandidates(const std::vector<std::vector<Target>>& fits,
+                                                 const std::vector<bool>& log_offsets) {
   std::vector<SettingsCandidate> c;
-  for (const auto& fit : fits)
-    for (double w : {0.03, 0.05, 0.08})
-      for (double f : {0.05, 0.1, 0.15}) c.push_back({w, f, fit});
+  for (const bool offsets : log_offsets)
+    for (const auto& fit : fits)
+      for (double w : {0.03, 0.05, 0.08})
+        for (double f : {0.05, 0.1, 0.15}) c.push_back({w, f, fit, offsets});
   return c;
 }
 
@@ -74,6 +76,7 @@ SettingsChoice chooseSettings(const BipedModel& model, const std::vector<MotionL
     o.fit = candidates[c].fit;
     o.differentiator.half_window_s = candidates[c].window_s;
     o.differentiator.filter_s = candidates[c].filter_s;
+    o.equation.log_offsets = candidates[c].log_offsets;
     o.validate_model = false;
     const std::vector<PreparedLog>& all = prepared[prepared_of[c]].logs;
     std::vector<PreparedLog> train;

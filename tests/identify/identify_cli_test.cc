@@ -109,6 +109,17 @@ TEST(IdentifyCli, BadLogGivesOneLineNamingFileRowColumn) {
   EXPECT_NE(r.status, 0);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find("--prior-sigma 'links=x'"), std::string::npos) << r.err;
+
+  // Per-log torque offsets are an equation-error term: refused with output error, and
+  // `auto` only where the cross-validation chooses.
+  r = run("identify --model " + kModel + " --log " + bad + " --log-offsets per_log --out " + out);
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("--log-offsets per_log: an equation-error term, needs --method equation"), std::string::npos)
+      << r.err;
+  r = run("identify --model " + kModel + " --log " + bad + " --method equation --log-offsets auto --out " + out);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--log-offsets auto: needs --settings auto"), std::string::npos) << r.err;
 }
 
 TEST(IdentifyCli, RecordFailsLoudlyWhenTheRobotFalls) {

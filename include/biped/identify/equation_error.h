@@ -21,6 +21,11 @@ struct FitOptions {
   double huber = 2.5;      // robust loss width, in residual standard deviations
   int max_iterations = 100;
   bool verbose = false;    // Ceres progress to stdout
+  // Each log's torque columns may carry their own constant offset per joint (a torque
+  // sensor whose zero changes between runs): the fit leaves each log's mean residual
+  // of each equation out, so no offset biases the model's terms. The offsets are not
+  // part of the model (a new log has its own).
+  bool log_offsets = false;
 };
 
 // One method's result.

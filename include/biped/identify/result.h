@@ -45,11 +45,13 @@ struct ResultSettings {
   struct Trial {
     double window = 0.0, filter = 0.0;
     std::string fit;  // "a.b,c.d"
+    bool log_offsets = false;
     double score = 0.0;
   };
   std::string score;  // the scorer: biped, dfki or both
   double window = 0.0, filter = 0.0;
   std::string fit;
+  bool log_offsets = false;  // FitOptions::log_offsets of the one chosen
   std::vector<Trial> trials;
 };
 

@@ -18,6 +18,7 @@ struct SettingsCandidate {
   double window_s = 0.05;  // differentiator half window
   double filter_s = 0.1;   // equation-error residual filter half window
   std::vector<Target> fit; // parameters fitted
+  bool log_offsets = false; // FitOptions::log_offsets
 };
 
 // Which held-out score ranks the candidates: the project's, DFKI's, or both.
@@ -35,8 +36,10 @@ struct SettingsChoice {
   std::vector<SettingsTrial> trials;  // in candidate order
 };
 
-// The default grid: windows {0.03, 0.05, 0.08} s × filters {0.05, 0.1, 0.15} s × `fits`.
-std::vector<SettingsCandidate> defaultCandidates(const std::vector<std::vector<Target>>& fits);
+// The default grid: windows {0.03, 0.05, 0.08} s × filters {0.05, 0.1, 0.15} s × `fits`
+// × `log_offsets` (each value in turn; default: without).
+std::vector<SettingsCandidate> defaultCandidates(const std::vector<std::vector<Target>>& fits,
+                                                 const std::vector<bool>& log_offsets = {false});
 
 // Needs at least two logs and a candidate (InputError otherwise). `base` gives
 // everything but the candidate's fields. The fits run on up to `threads` threads; the
