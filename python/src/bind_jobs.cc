@@ -394,7 +394,7 @@ std::string columnsCsv(const py::dict& d, const std::string& source) {
 PyIdentifyResult identifyLogs(py::sequence logs, py::handle model_h, py::object fit_h,
                               const std::string& method, py::object columns_h, bool validate, double window,
                               double filter, const std::string& prior_sigma, bool delay_grid,
-                              const std::string& oe_covariance) {
+                              const std::string& oe_covariance, bool log_offsets) {
   const Model model = asModel(model_h);
   identify::IdentifyOptions opt;
   if (!fit_h.is_none()) {
@@ -413,6 +413,7 @@ PyIdentifyResult identifyLogs(py::sequence logs, py::handle model_h, py::object 
   if (oe_covariance != "sandwich" && oe_covariance != "plain")
     throw InputError("oe_covariance '" + oe_covariance + "': expected sandwich or plain");
   opt.output.sandwich = oe_covariance == "sandwich";
+  opt.equation.log_offsets = log_offsets;  // --log-offsets per_log; validate() refuses it with output error
   if (window > 0) opt.differentiator.half_window_s = window;
   if (filter >= 0) opt.differentiator.filter_s = filter;
   opt.validate();
@@ -593,7 +594,7 @@ void bindJobs(py::module_& m) {
   m.def("identify", &identifyLogs, py::arg("logs"), py::arg("model"), py::arg("fit") = py::none(),
         py::arg("method") = "both", py::arg("columns") = py::none(), py::arg("validate") = true,
         py::arg("window") = 0.0, py::arg("filter") = -1.0, py::arg("prior_sigma") = "", py::arg("delay_grid") = true,
-        py::arg("oe_covariance") = "sandwich",
+        py::arg("oe_covariance") = "sandwich", py::arg("log_offsets") = false,
         "biped identify: fit parameters to logs (files, or dicts of columns as record() returns)");
   m.def("data_file", &dataFile, py::arg("rel"), "A file the package ships (models/...), found from any directory");
   m.def("robustness_categories", [] { return scenario::robustnessCategories(); });

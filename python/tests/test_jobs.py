@@ -108,6 +108,13 @@ def test_record_and_identify_equal_cli(tmp_path):
     assert (tmp_path / "py_report" / "torque_fit.svg").exists()
     assert r.calibrated["ankle.damping"] == pytest.approx(read_json(report / "identify.json")["parameters"]
                                                           ["ankle.damping"]["value"])
+    # Per-log torque offsets, as --log-offsets per_log; refused with output error.
+    cli("identify", "--model", PAPER, "--log", str(log), "--fit", fit, "--method", "equation",
+        "--log-offsets", "per_log", "--out", str(tmp_path / "cal3.yaml"), "--report", str(tmp_path / "report3"))
+    off = biped.identify([str(log)], PAPER, fit=fit, method="equation", log_offsets=True)
+    assert without_timings(off.json()) == without_timings(read_json(tmp_path / "report3" / "identify.json"))
+    with pytest.raises(biped.InputError, match="log_offsets"):
+        biped.identify([str(log)], PAPER, fit=fit, log_offsets=True)
 
 
 def test_train_gives_the_cli_policy_bytes(tmp_path):
