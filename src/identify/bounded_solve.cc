@@ -14,7 +14,7 @@ struct Box {
   explicit Box(const ParameterSet& ps) {
     for (const auto& q : ps.params()) {
       lower.push_back(q.lower);
-      upper.push_back(q.upper > q.lower ? q.upper : std::numeric_limits<double>::infinity());
+      upper.push_back(q.hasUpper() ? q.upper : std::numeric_limits<double>::infinity());
     }
   }
   bool onBound(size_t i, double v) const { return v == lower[i] || v == upper[i]; }

@@ -100,7 +100,7 @@ std::vector<double> ParameterSet::clamp(std::vector<double> v) const {
     const bool delay = params_[i].target == Target::kAnkleDelay || params_[i].target == Target::kKneeDelay;
     if (delay && std::fabs(v[i]) < 1e-9) v[i] = 1e-4;
     v[i] = std::max(v[i], params_[i].lower);
-    if (params_[i].upper > params_[i].lower) v[i] = std::min(v[i], params_[i].upper);
+    if (params_[i].hasUpper()) v[i] = std::min(v[i], params_[i].upper);
   }
   return v;
 }

@@ -54,22 +54,29 @@ PlantOptions options(const std::string& integrator, double accuracy, double subs
 // The reference: Simbody's RKM at accuracy 1e-12 (as in the table before vern7).
 PlantOptions referenceOptions() { return options("rkm", 1e-12); }
 
-// Max |θ| error over 10 s of LQR-balanced motion (a push-sized start) against the
-// reference, each plant in its own closed loop (the loop is stable, so differences
-// measure integration error rather than the open-loop instability).
-double errorOver10s(Plant& p) {
-  static LqrController lqr = LqrController::design(paper(), 6.25, 0.02);
-  SimbodyPlant ref(paper(), referenceOptions());
+// Max |θ| error over 10 s of LQR-balanced motion of `m` at control period dt (a
+// push-sized start) against the reference, each plant in its own closed loop (the loop
+// is stable, so differences measure integration error rather than the open-loop
+// instability).
+double errorOver10s(Plant& p, const BipedModel& m, const LqrController& lqr, double dt) {
+  SimbodyPlant ref(m, referenceOptions());
   const State4 x0(0.1, -0.05, 0.5, -0.5);
   p.reset(0, x0);
   ref.reset(0, x0);
+  LqrController c = lqr;  // stateless: one law for both loops
   double worst = 0;
-  for (int k = 0; k < 500; ++k) {
-    p.step(lqr.act({p.time(), p.state(), p.trunkMass()}), 0.02);
-    ref.step(lqr.act({ref.time(), ref.state(), ref.trunkMass()}), 0.02);
+  for (long k = 0, steps = std::lround(10.0 / dt); k < steps; ++k) {
+    p.step(c.act({p.time(), p.state(), p.trunkMass()}), dt);
+    ref.step(c.act({ref.time(), ref.state(), ref.trunkMass()}), dt);
     worst = std::max(worst, (p.state().head<2>() - ref.state().head<2>()).cwiseAbs().maxCoeff());
   }
   return worst;
+}
+
+// The paper model's row: LQR designed at 6.25 kg, 20 ms.
+double errorOver10s(Plant& p) {
+  static const LqrController lqr = LqrController::design(paper(), 6.25, 0.02);
+  return errorOver10s(p, paper(), lqr, 0.02);
 }
 
 // The local error of one control step under the default policy at 8.5 kg: the plant
@@ -162,16 +169,7 @@ void BM_FrictionStep(benchmark::State& st, std::string model_file, double dt) {
     benchmark::DoNotOptimize(p.state());
   }
   st.counters["evals_per_step"] = double(p.evaluations() - evals0) / k;
-  SimbodyPlant ref(m, referenceOptions());
-  p.reset(0, x0);
-  ref.reset(0, x0);
-  double worst = 0;
-  for (long i = 0; i < steps; ++i) {
-    p.step(lqr.act({p.time(), p.state(), p.trunkMass()}), dt);
-    ref.step(lqr.act({ref.time(), ref.state(), ref.trunkMass()}), dt);
-    worst = std::max(worst, (p.state().head<2>() - ref.state().head<2>()).cwiseAbs().maxCoeff());
-  }
-  st.counters["err_rad_10s"] = worst;
+  st.counters["err_rad_10s"] = errorOver10s(p, m, lqr, dt);
   st.SetItemsProcessed(st.iterations());
 }
 BENCHMARK_CAPTURE(BM_FrictionStep, dfki_c1_2ms, std::string("dfki_c1.yaml"), 0.002)->Unit(benchmark::kMicrosecond);

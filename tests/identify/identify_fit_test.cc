@@ -24,15 +24,8 @@ const std::vector<std::string> kTruth = {"ankle.stiffness=2.5", "ankle.damping=0
                                          "knee.damping=0.03"};
 
 
-RecordOptions mustShowRecording(uint64_t seed) {
-  RecordOptions o;
-  o.duration_s = 30;
-  o.rate_hz = 200;
-  o.noise = 0.002;
-  o.seed = seed;
-  o.lqr_mass = 6.25;  // cli::defaultLqrMass of the paper model
-  return o;
-}
+// The accuracy targets' logs: 30 s at 200 Hz, 0.002 rad noise.
+RecordOptions mustShowRecording(uint64_t seed) { return testing::recording(30, 0.002, seed); }
 
 void expectWithin3PercentAndCovered(const IdentifyResult& r, const std::string& what) {
   const double truth[3] = {2.5, 0.15, 0.03};

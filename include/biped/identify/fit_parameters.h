@@ -38,6 +38,7 @@ struct FitParameter {
   Target target;
   double lower = 0.0;  // physical lower bound
   double upper = 0.0;  // upper bound, or 0 for none
+  bool hasUpper() const { return upper > lower; }
   std::string unit;    // for the table
   // Standard deviation of a Gaussian prior centred on the model's value, in the
   // parameter's units (0: none, a flat prior within the bounds).
@@ -66,7 +67,7 @@ class ParameterSet {
   void setBounds(Problem& problem, double* x) const {
     for (size_t i = 0; i < params_.size(); ++i) {
       problem.SetParameterLowerBound(x, static_cast<int>(i), params_[i].lower);
-      if (params_[i].upper > params_[i].lower)
+      if (params_[i].hasUpper())
         problem.SetParameterUpperBound(x, static_cast<int>(i), params_[i].upper);
     }
   }
