@@ -22,7 +22,9 @@ mkdir -p "$OUT"
 FRICTION=ankle.damping,ankle.coulomb,knee.damping,knee.coulomb
 LINKS=shank.com,shank.inertia,trunk.com,trunk.inertia
 IFS=';' read -r -a SETS <<< "${FIT_SETS:-$FRICTION;$FRICTION,ankle.delay,knee.delay;$FRICTION,$LINKS}"
-"$B" identify --model "$ROOT/models/dfki_c1.yaml" --columns "$ROOT/calibration/dfki_c1_columns.yaml" \
+# The prior's path as seen from here: it is written into calibrated.yaml's header.
+MODEL="$(realpath --relative-to=. "$ROOT/models/dfki_c1.yaml")"
+"$B" identify --model "$MODEL" --columns "$ROOT/calibration/dfki_c1_columns.yaml" \
   "${LOGS[@]}" --method equation --settings auto --score both --threads "${THREADS:-2}" \
   --fit "$FRICTION" --prior-sigma links=0.1 --log-offsets "${LOG_OFFSETS:-none}" \
   --fit-candidates "${SETS[@]}" \

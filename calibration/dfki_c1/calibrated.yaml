@@ -1,4 +1,4 @@
-# calibrated by biped identify (method equation, fit ankle.damping,ankle.coulomb,knee.damping,knee.coulomb) from /work/shared/data/dfki-double-pendulum/c1_sysid_20230629-143339.csv /work/shared/data/dfki-double-pendulum/c1_sysid_20230629-143524.csv; prior /work/wt/identify/models/dfki_c1.yaml
+# calibrated by biped identify (method equation, fit ankle.damping,ankle.coulomb,knee.damping,knee.coulomb) from ../shared/data/dfki-double-pendulum/c1_sysid_20230629-143339.csv ../shared/data/dfki-double-pendulum/c1_sysid_20230629-143524.csv; prior models/dfki_c1.yaml
 gravity: 9.81        # m/s^2
 control_dt: 0.002     # s, default control period
 shank:                 # link 1, ankle to knee
@@ -13,15 +13,15 @@ trunk:                 # link 2, knee to the body mass
   inertia: 0.009593662456030341    # kg m^2 about the centre of mass
 ankle:                 # joint 1, angle theta1
   stiffness: 0   # N m/rad
-  damping: 0.006952493173988502     # N m s/rad
-  coulomb: 0.19548900796632976     # N m
+  damping: 0.004666739004415193     # N m s/rad
+  coulomb: 0.20253089656001558     # N m
   coulomb_velocity: 0.015707963267948967  # rad/s, tanh smoothing
   armature: 0.0027034977040124313    # kg m^2
   torque_limit: 10  # N m, 0 = unactuated
 knee:                 # joint 2, relative angle theta2 - theta1
   stiffness: 0   # N m/rad
-  damping: 0.007783957734851729     # N m s/rad
-  coulomb: 0.14726749088651883     # N m
+  damping: 0.007612758370441776     # N m s/rad
+  coulomb: 0.14846850517415824     # N m
   coulomb_velocity: 0.015707963267948967  # rad/s, tanh smoothing
   armature: 0.002640625664384235    # kg m^2
   torque_limit: 10  # N m, 0 = unactuated
