@@ -58,7 +58,14 @@ void planningSweep(QTable& table, Episode& ep, const EpisodeSpec& nominal, Episo
   const float gamma = static_cast<float>(config.gamma);
   const float failure = static_cast<float>(config.reward.failure);
   std::vector<float> qn(na);
-  const bool sampled = config.planning.states == PlanningStates::kSampled;
+  const bool averaged = config.planning.states == PlanningStates::kAveraged;
+  const bool sampled = config.planning.states == PlanningStates::kSampled || averaged;
+  // The averaged update's sums: Σ w·target per (row, action) and Σ w per row.
+  std::vector<double> target_sum, weight_sum;
+  if (averaged) {
+    target_sum.assign(grid.cells() * na, 0.0);
+    weight_sum.assign(grid.cells(), 0.0);
+  }
   Features f1, f2;
   EpisodeDraw row_draw = draw;
   Torque2 held = Torque2::Zero();
@@ -104,16 +111,38 @@ void planningSweep(QTable& table, Episode& ep, const EpisodeSpec& nominal, Episo
         if (a == 0) ep.reset(scratch, x, noise);
         else ep.reset(x, noise);  // the row's spec, as the first action's
         if (actuated) ep.holdBefore(held);
-        const bool failed = ep.step(actions[a]).failed();
+        bool failed = ep.step(actions[a]).failed();
         if (!failed) {
-          const State4 x2 = ep.state();
-          const double r = stepReward(config.reward, x2, actions[a][0], prev, rate_factor);
-          grid.features(x2, ep.toldMassAt(x2), actions[a][0], f2);
-          table.values(f2, qn.data());
-          target = static_cast<float>(r) + gamma * table.backupOf(qn.data(), config.parabolic_readout);
+          State4 x2 = ep.state();
+          double ret = stepReward(config.reward, x2, actions[a][0], prev, rate_factor);
+          double last = actions[a][0], discount = 1.0;
+          grid.features(x2, ep.toldMassAt(x2), last, f2);
+          // The table's own command for the rest of the horizon (averaged: the table is
+          // not written during the sweep, so every rollout reads the same values).
+          for (long k = 1; averaged && k < config.planning.horizon; ++k) {
+            const Torque2 u = table.command(f2, config.parabolic_readout);
+            discount *= gamma;
+            if (ep.step(u).failed()) {
+              failed = true;
+              ret += discount * failure;
+              break;
+            }
+            x2 = ep.state();
+            ret += discount * stepReward(config.reward, x2, u[0], last, rate_factor);
+            last = u[0];
+            grid.features(x2, ep.toldMassAt(x2), last, f2);
+          }
+          if (failed) {
+            target = static_cast<float>(ret);
+          } else {
+            table.values(f2, qn.data());
+            target = static_cast<float>(ret + discount * gamma * table.backupOf(qn.data(), config.parabolic_readout));
+          }
         }
       }
-      if (sampled) {
+      if (averaged) {
+        for (int c = 0; c < f1.count; ++c) target_sum[f1.row[c] * na + a] += static_cast<double>(f1.weight[c]) * target;
+      } else if (sampled) {
         // The episodes' update: the error at x spread over the rows x reads.
         const float delta = target - table.value(f1, a);
         for (int c = 0; c < f1.count; ++c) table.row(f1.row[c])[a] += alpha * delta * f1.weight[c];
@@ -121,6 +150,16 @@ void planningSweep(QTable& table, Episode& ep, const EpisodeSpec& nominal, Episo
         q[a] += alpha * (target - q[a]);
       }
     }
+    if (averaged)
+      for (int c = 0; c < f1.count; ++c) weight_sum[f1.row[c]] += f1.weight[c];
+  }
+  if (!averaged) return;
+  for (size_t row = 0; row < grid.cells(); ++row) {
+    if (!(weight_sum[row] > 0.0)) continue;  // no sample read it: unchanged
+    float* q = table.row(row);
+    const double* t = target_sum.data() + row * na;
+    for (size_t a = 0; a < na; ++a)
+      q[a] += alpha * (static_cast<float>(t[a] / weight_sum[row]) - q[a]);
   }
 }
 

@@ -12,7 +12,10 @@ namespace biped::learn {
 // One sweep over every row of `table` in order: the row's state (its node or box
 // centre, at a trunk mass drawn from `rng` within the row's mass bin and the training
 // range), one control step of each action on `ep` with `draw` on top of `nominal`, then
-// Q ← Q + α (r + γ max Q(x') − Q) (through x's features when sampled), or α (failure − Q) when the step fails. Rows whose
+// Q ← Q + α (r + γ max Q(x') − Q) (through x's features when sampled), or α (failure − Q)
+// when the step fails. Averaged: every target read from the table before the sweep (over
+// `planning.horizon` steps of the table's own command), and each row moved toward their
+// mean weighted by how much each sample reads it, after the last row. Rows whose
 // state is already outside the failure bounds take the failure reward. `rate_factors`:
 // the reward's rate-cost factor per mass bin (one without a mass axis).
 // `scratch` holds each row's episode spec (its storage reused).

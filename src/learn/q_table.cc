@@ -180,7 +180,8 @@ std::string headerYaml(const Policy& p) {
     }
     e << YAML::EndSeq;
   }
-  if (g.interpolates()) e << YAML::Key << "interpolation" << YAML::Value << "multilinear";
+  if (g.interpolates())
+    e << YAML::Key << "interpolation" << YAML::Value << (g.quadratic() ? "quadratic" : "multilinear");
   if (g.hasPreviousCommand()) {
     e << YAML::Key << "previous_command" << YAML::Value;
     emitList(e, g.options().previous_command_edges);
@@ -292,8 +293,11 @@ StateGrid readPolicyGrid(io::FieldReader& r, uint32_t version) {
   GridOptions options;
   if (version >= 2) {
     if (r.has("interpolation")) {
-      if (r.string("interpolation") != "multilinear") r.fail("interpolation", "expected 'multilinear'");
+      const std::string kind = r.string("interpolation");
+      if (kind != "multilinear" && kind != "quadratic")
+        r.fail("interpolation", "expected 'multilinear' or 'quadratic'");
       options.interpolate = true;
+      if (kind == "quadratic") options.interpolation = Interpolation::kQuadratic;
     }
     options.previous_command_edges = r.numbers("previous_command", std::vector<double>{});
   }

@@ -203,21 +203,22 @@ void StateGrid::features(const State4& x, double trunk_mass, double previous_tau
   size_t base = 0;
   if (!edges_[4].empty()) base += stride_[4] * massBin(trunk_mass);
   if (hasPreviousCommand()) base += stride_[5] * previousBin(previous_tau);
+  if (options_.interpolation == Interpolation::kQuadratic) {
+    quadraticFeatures(c, base, f);
+    return;
+  }
   // Per axis: the lower node and the weight of the upper one.
-  size_t lower[4];
   double w_up[4];
   int axes[4], k = 0;
   for (int i = 0; i < 4; ++i) {
     const auto& p = edges_[i];
     if (p.size() < 2) {
-      lower[i] = 0;
       w_up[i] = 0.0;
       continue;
     }
     const double v = std::clamp(c[i], p.front(), p.back());
     size_t j = static_cast<size_t>(std::upper_bound(p.begin(), p.end(), v) - p.begin());
     j = std::clamp<size_t>(j, 1, p.size() - 1) - 1;
-    lower[i] = j;
     w_up[i] = (v - p[j]) / (p[j + 1] - p[j]);
     base += stride_[i] * j;
     axes[k++] = i;
@@ -242,7 +243,66 @@ void StateGrid::features(const State4& x, double trunk_mass, double previous_tau
     f.row[m] = static_cast<uint32_t>(rows[m]);
     f.weight[m] = static_cast<float>(w[m]);
   }
-  (void)lower;
+}
+
+int quadraticAxisWeights(const std::vector<double>& p, double v, size_t* node, double* w) {
+  const size_t n = p.size();
+  if (n < 2) {
+    node[0] = 0;
+    w[0] = 1.0;
+    return 1;
+  }
+  v = std::clamp(v, p.front(), p.back());
+  // Knot t(k), k = -1..n+1: the midpoints between nodes, continued past both ends by
+  // the outermost spacing; node j's interval is [t(j), t(j+1)].
+  auto t = [&](long k) {
+    if (k <= 0) return p[0] - (p[1] - p[0]) * (0.5 - static_cast<double>(k));
+    if (k >= static_cast<long>(n)) return p[n - 1] + (p[n - 1] - p[n - 2]) * (0.5 + static_cast<double>(k) - static_cast<double>(n));
+    return 0.5 * (p[k - 1] + p[k]);
+  };
+  // The node whose interval holds v.
+  size_t j = static_cast<size_t>(std::upper_bound(p.begin(), p.end(), v) - p.begin());
+  if (j == n) j = n - 1;
+  else if (j > 0 && v - p[j - 1] <= p[j] - v) j = j - 1;
+  const long i = static_cast<long>(j);
+  const double t0 = t(i - 1), t1 = t(i), t2 = t(i + 1), t3 = t(i + 2);
+  // Cox–de Boor on the interval [t1, t2]: degree 1, then degree 2.
+  const double a = (v - t1) / (t2 - t1);
+  const double n1_lo = 1.0 - a, n1_hi = a;
+  const double b_prev = (t2 - v) / (t2 - t0) * n1_lo;
+  const double b_next = (v - t1) / (t3 - t1) * n1_hi;
+  const double b_mid = 1.0 - b_prev - b_next;
+  // Nodes j-1, j, j+1; a basis function past an end node is folded into that node
+  // (the value beyond it held, as the clamp does).
+  int m = 0;
+  if (j > 0) { node[m] = j - 1; w[m++] = b_prev; }
+  node[m] = j;
+  w[m++] = b_mid + (j == 0 ? b_prev : 0.0) + (j + 1 == n ? b_next : 0.0);
+  if (j + 1 < n) { node[m] = j + 1; w[m++] = b_next; }
+  return m;
+}
+
+void StateGrid::quadraticFeatures(const std::array<double, 4>& c, size_t base, Features& f) const {
+  f.count = 1;
+  f.row[0] = static_cast<uint32_t>(base);
+  double w[Features::kMax];
+  w[0] = 1.0;
+  for (int i = 0; i < 4; ++i) {
+    size_t node[3];
+    double wa[3];
+    const int m = quadraticAxisWeights(edges_[i], c[i], node, wa);
+    // Each existing entry times the axis's m weights (the axis's first node in place).
+    const int count = f.count;
+    for (int e = count - 1; e >= 0; --e) {
+      for (int k = m - 1; k >= 0; --k) {
+        const int at = e * m + k;
+        f.row[at] = static_cast<uint32_t>(f.row[e] + stride_[i] * node[k]);
+        w[at] = w[e] * wa[k];
+      }
+    }
+    f.count = count * m;
+  }
+  for (int e = 0; e < f.count; ++e) f.weight[e] = static_cast<float>(w[e]);
 }
 
 namespace {
@@ -332,7 +392,8 @@ std::string StateGrid::shape() const {
   for (int i = 0; i < 4; ++i) s += (i ? "x" : "") + std::to_string(binsOf(i));
   if (hasMassAxis()) s += " x" + std::to_string(binsOf(4)) + " mass";
   if (hasPreviousCommand()) s += " x" + std::to_string(extent_[5]) + " previous command";
-  if (options_.interpolate) s += " (multilinear, " + std::to_string(cells_) + " rows)";
+  if (options_.interpolate)
+    s += std::string(quadratic() ? " (quadratic, " : " (multilinear, ") + std::to_string(cells_) + " rows)";
   return s;
 }
 

@@ -78,6 +78,8 @@ void TrainConfig::validate(const std::string& source) const {
   if (planning.every < 0) fail("learning.planning.every", "must be >= 0");
   if (planning.sweeps < 1) fail("learning.planning.sweeps", "must be >= 1");
   if (!(planning.push >= 0 && planning.push <= 1)) fail("learning.planning.push", "must be in [0, 1]");
+  if (planning.horizon > 1 && planning.states != PlanningStates::kAveraged)
+    fail("learning.planning.horizon", "more than 1 step needs states: averaged (the other updates write the table during the sweep)");
   if (!(planning.alpha.start > 0 && planning.alpha.start <= 1)) fail("learning.planning.alpha.start", "must be in (0, 1]");
   if (!(planning.alpha.end >= 0 && planning.alpha.end <= 1)) fail("learning.planning.alpha.end", "must be in [0, 1]");
   if (!(planning.alpha.over > 0 && planning.alpha.over <= 1)) fail("learning.planning.alpha.over", "must be in (0, 1]");
@@ -327,8 +329,13 @@ void readState(FieldReader s, const std::string& source, const TrainConfig& base
     c.axes[i] = readAxis(s.child(names[i], true), base.axes[i]);
   }
   readMassAxis(s, source, base, c);
-  c.interpolate = s.choice("interpolation", {"none", "multilinear"},
-                           base.interpolate ? "multilinear" : "none") == "multilinear";
+  {
+    const std::string was = !base.interpolate ? "none"
+                            : base.interpolation == Interpolation::kQuadratic ? "quadratic" : "multilinear";
+    const std::string kind = s.choice("interpolation", {"none", "multilinear", "quadratic"}, was);
+    c.interpolate = kind != "none";
+    c.interpolation = kind == "quadratic" ? Interpolation::kQuadratic : Interpolation::kMultilinear;
+  }
   readPreviousCommand(s, base, c);
   c.eigen_masses = s.numbers("eigen_masses", base.eigen_masses);
   for (double m : c.eigen_masses)
@@ -370,10 +377,14 @@ PlanningSpec readPlanning(FieldReader pl, const PlanningSpec& base) {
     pl.fail("alpha", "alpha.start must be in (0, 1] and alpha.end <= 1");
   p.actuation = pl.boolean("actuation", base.actuation);
   p.push = pl.number("push", base.push, 0.0, 1.0);
-  p.states = pl.choice("states", {"nodes", "sampled"},
-                       base.states == PlanningStates::kNodes ? "nodes" : "sampled") == "nodes"
-                 ? PlanningStates::kNodes
-                 : PlanningStates::kSampled;
+  p.horizon = pl.integer("horizon", base.horizon, 1, 1000L);
+  const char* was = base.states == PlanningStates::kNodes     ? "nodes"
+                    : base.states == PlanningStates::kAveraged ? "averaged"
+                                                               : "sampled";
+  const std::string states = pl.choice("states", {"nodes", "sampled", "averaged"}, was);
+  p.states = states == "nodes"      ? PlanningStates::kNodes
+             : states == "averaged" ? PlanningStates::kAveraged
+                                    : PlanningStates::kSampled;
   pl.finish();
   return p;
 }

@@ -37,6 +37,7 @@ StateGrid gridOf(const TrainConfig& c, const BipedModel& model) {
   }
   GridOptions options;
   options.interpolate = c.interpolate;
+  options.interpolation = c.interpolation;
   options.previous_command_edges = c.previous_command_edges;
   try {
     return StateGrid(c.coordinates, edges, c.mass_axis.resolve(), transforms, options);

@@ -1,6 +1,8 @@
 // The output layer of biped train (report/train_output.h).
 #include "biped/report/train_output.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "biped/io/atomic_file.h"
@@ -61,6 +63,25 @@ io::Json checkJson(const learn::CheckRow& row, const learn::TrainConfig& c) {
   return j;
 }
 
+// The written table's smallest and largest value, and the largest any value can truly
+// be: every reward is at most max(step, failure), and costs only subtract.
+struct ValueRange {
+  float lo = 0.0f, hi = 0.0f;
+  double bound = 0.0;
+  bool runaway() const { return hi > bound + 1e-6 * std::max(1.0, std::fabs(bound)); }
+};
+ValueRange valueRange(const learn::QTable& table, const learn::TrainConfig& c) {
+  ValueRange r;
+  const auto& v = table.values();
+  if (!v.empty()) {
+    const auto mm = std::minmax_element(v.begin(), v.end());
+    r.lo = *mm.first;
+    r.hi = *mm.second;
+  }
+  r.bound = std::max({0.0, c.reward.step, c.reward.failure}) / (1.0 - c.gamma);
+  return r;
+}
+
 }  // namespace
 
 void writeTrainerFiles(const learn::Trainer& t, const std::string& dir) {
@@ -118,6 +139,9 @@ io::Json trainSummaryJson(const std::vector<std::unique_ptr<learn::Trainer>>& tr
                             ? ((t.episode() + c.planning.every - 1) / c.planning.every) * c.planning.sweeps
                             : 0;
     s.set("planning_sweeps", sweeps);
+    const ValueRange vr = valueRange(policy.table, c);
+    s.set("value_range", io::Json::arrayOf(std::vector<double>{vr.lo, vr.hi}));
+    s.set("value_bound", vr.bound);
     s.set("planning_updates", sweeps * static_cast<long>(t.table().cells() * t.table().actionCount()));
   }
   s.set("randomized", c.randomize.active());
@@ -218,6 +242,15 @@ std::string trainSummaryText(const std::vector<std::unique_ptr<learn::Trainer>>&
       s += b;
       s += chosen->episode == 0 ? "; training did not improve on the starting table\n" : "\n";
     }
+  }
+  const ValueRange vr = valueRange(t.policy().table, c);
+  if (vr.runaway()) {
+    std::snprintf(b, sizeof b,
+                  "WARNING: the table's largest value %.4g is above %.4g, the most any return can be: its values "
+                  "have run away and only their differences steer (learning.planning.states=averaged keeps "
+                  "them within the rewards' bounds)\n",
+                  vr.hi, vr.bound);
+    s += b;
   }
   s += "wrote " + io::joinPath(out, "{policy.qtable, progress.csv, config.yaml, summary.json}") + "\n";
   return s;

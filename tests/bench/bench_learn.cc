@@ -100,12 +100,16 @@ void BM_PlanningSweep(benchmark::State& st) {
   cfg.episodes = 1000000;
   cfg.planning.every = 1;
   cfg.max_steps = 1;  // the episodes between the sweeps as short as they go
+  // 1: the quadratic read (up to 81 rows per state instead of 16); 2: the averaged update.
+  if (st.range(0) == 1) cfg.interpolation = learn::Interpolation::kQuadratic;
+  if (st.range(0) == 2) cfg.planning.states = learn::PlanningStates::kAveraged;
   learn::Trainer t(cfg, paper());
   for (auto _ : st) benchmark::DoNotOptimize(t.step());
   const double updates = static_cast<double>(t.table().cells() * t.table().actionCount());
   st.counters["updates_per_s"] = benchmark::Counter(updates * st.iterations(), benchmark::Counter::kIsRate);
-  st.SetLabel(t.table().grid().shape() + " x " + std::to_string(t.table().actionCount()) + " actions");
+  st.SetLabel(t.table().grid().shape() + " x " + std::to_string(t.table().actionCount()) + " actions" +
+             (st.range(0) == 2 ? ", averaged" : ""));
 }
-BENCHMARK(BM_PlanningSweep)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
+BENCHMARK(BM_PlanningSweep)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
 
 }  // namespace

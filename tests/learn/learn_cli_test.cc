@@ -62,6 +62,29 @@ TEST(TrainCli, SameSeedSameBytesAndAllOutputs) {
   EXPECT_NE(slurp(dir + "/c/config.yaml").find("gamma: 0.9\n"), std::string::npos);
 }
 
+TEST(TrainCli, ValuesAboveTheRewardsBoundAreWarnedAboutAndAveragedSweepsStayBelow) {
+  // summary.json's value_range against value_bound; the warning exactly when above.
+  const std::string dir = testing::tempDir("learn-bound");
+  const std::string cfg = tinyConfig(dir);
+  for (const std::string& states : {"sampled", "averaged"}) {
+    // A 16 x 16 x 4 x 4 table at one trunk mass, 60 sweeps from no prior.
+    auto r = runBiped(train(cfg, dir + "/" + states,
+                            "--set learning.prior=none --set actions.readout=greedy --set episodes=60 "
+                            "--set state.mode1.bins=16 --set state.mode2.bins=16 --set state.mode3.bins=4 "
+                            "--set state.mode4.bins=4 --set trunk_mass.random=false --set state.mass=none "
+                            "--set adapt_to_model=false --set learning.planning.states=" + states));
+    ASSERT_EQ(r.code, 0) << r.out;
+    const io::Json s = io::Json::parse(slurp(dir + "/" + states + "/summary.json"), "summary.json");
+    const double hi = s["value_range"][1].number(), bound = s["value_bound"].number();
+    EXPECT_LE(s["value_range"][0].number(), hi);
+    EXPECT_EQ(bound, 0.0);  // no step reward, failure -1
+    const bool warned = r.out.find("WARNING: the table's largest value") != std::string::npos;
+    EXPECT_EQ(warned, hi > bound) << states << ": largest value " << hi;
+    if (states == "averaged") EXPECT_LE(hi, bound);
+    else EXPECT_GT(hi, bound) << "the tiny table's sampled sweeps no longer run away";
+  }
+}
+
 TEST(TrainCli, StopThenResumeGivesTheUninterruptedBytes) {
   const std::string dir = testing::tempDir("learn-resume");
   const std::string cfg = tinyConfig(dir);

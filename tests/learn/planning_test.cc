@@ -90,6 +90,73 @@ TEST(Planning, FromNoPriorASmallTableLearnsToBalanceWhereEpisodesAloneDoNot) {
   for (const CheckRow& r : episodes_only.checks()) EXPECT_LT(r.success[0], 0.5) << "episode " << r.episode;
 }
 
+TEST(Planning, AveragedSweepsKeepEveryValueWithinTheRewardsBounds) {
+  // Every reward is <= 0 (no step bonus) and >= the failure reward, so every true value
+  // lies in [failure / (1 - gamma), 0]. The averaged sweep takes each value toward a
+  // weighted mean of targets, so no value leaves that interval; the sampled
+  // (semi-gradient) sweep of the same table from the same states has no such bound.
+  const BipedModel m = paperModel();
+  TrainConfig c = smallConfig();
+  c.parabolic_readout = false;
+  c.episodes = 60;
+  c.check.every = 0;
+  c.check.keep_best = false;
+  c.planning.states = PlanningStates::kAveraged;
+  Trainer averaged(c, m);
+  averaged.run(c.episodes);
+  const double lowest = c.reward.failure / (1.0 - c.gamma);
+  float lo = 0.0f, hi = lowest;
+  for (float v : averaged.table().values()) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  EXPECT_LE(hi, 0.0f);
+  EXPECT_GE(lo, lowest);
+  c.planning.states = PlanningStates::kSampled;
+  Trainer sampled(c, m);
+  sampled.run(c.episodes);
+  float hi_sampled = lowest;
+  for (float v : sampled.table().values()) hi_sampled = std::max(hi_sampled, v);
+  EXPECT_GT(hi_sampled, 0.0f);
+}
+
+TEST(Planning, AHorizonBackupIsTheDiscountedReturnOfTheTablesOwnCommands) {
+  // One box holding every state: the row's sample is upright itself. From an empty
+  // table (which commands its gentlest level, 0 N m), one averaged sweep with alpha 1
+  // and a horizon of 3 leaves Q(0, a) = r(a) + γ r(0) + γ² r(0) + γ³ · 0, each r the
+  // reward of the twin's step, computed here apart from the trainer.
+  const BipedModel m = paperModel();
+  TrainConfig c = nodeBackupConfig();
+  for (auto& axis : c.axes) axis = {1, 1.0, 1.0, {}};  // one bin: no edges
+  c.interpolate = false;
+  c.gamma = 0.9;
+  c.planning.states = PlanningStates::kAveraged;
+  c.planning.horizon = 3;
+  c.parabolic_readout = false;
+  Trainer t(c, m);
+  t.run(1);
+  const QTable& q = t.table();
+  ASSERT_EQ(q.cells(), 1u);
+  AnalyticPlant twin(m);
+  const double dt = m.control_dt;
+  for (size_t a = 0; a < q.actionCount(); ++a) {
+    double ret = 0.0, discount = 1.0;
+    State4 x = State4::Zero();
+    bool failed = false;
+    for (int k = 0; k < 3 && !failed; ++k) {
+      const Torque2 u = k == 0 ? q.actions()[a] : Torque2::Zero();
+      const double r = oneStepReward(c, twin, x, u, dt);
+      twin.reset(0.0, x);
+      twin.step(u, dt);
+      x = twin.state();
+      failed = c.failure.violated(x);
+      ret += discount * r;
+      discount *= c.gamma;
+    }
+    EXPECT_NEAR(q.row(0)[a], ret, 1e-6 * std::max(1.0, std::fabs(ret))) << "action " << a;
+  }
+}
+
 TEST(Planning, NodeUpdateIsTheRewardOfTheModelsOwnStep) {
   // gamma 0 and alpha 1: one sweep leaves every (node, action) at the reward of one
   // control step of the twin from that node, computed here independently.

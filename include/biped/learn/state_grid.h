@@ -63,13 +63,20 @@ struct MassAxisSpec {
 Eigen::Matrix4d eigenTransform(const BipedModel& model, double trunk_mass,
                                std::vector<double>* eigenvalues = nullptr);
 
-// The table rows a state reads, with their weights: one row of weight 1 for a box
-// grid, the 2^k corners of the surrounding grid box with multilinear weights (summing
-// to 1) when interpolating.
+// The table rows a state reads, with their weights (summing to 1): one row of weight 1
+// for a box grid, the 2^k corners of the surrounding grid box with multilinear weights,
+// or up to 3^k nodes with quadratic B-spline weights.
 struct Features {
-  std::array<uint32_t, 16> row{};
-  std::array<float, 16> weight{};
+  static constexpr int kMax = 81;
+  std::array<uint32_t, kMax> row{};
+  std::array<float, kMax> weight{};
   int count = 0;
+};
+
+// How an interpolating grid reads between its nodes.
+enum class Interpolation {
+  kMultilinear,  // the 2^4 surrounding nodes: values continuous, gradients jump at nodes
+  kQuadratic,    // a quadratic B-spline over the nodes (3 per axis): gradients continuous too
 };
 
 // Optional parts of a grid beyond the four box axes and the mass axis.
@@ -79,10 +86,21 @@ struct GridOptions {
   // state reads the 2^4 nodes around it. Outside the outermost nodes the value is
   // held (clamped).
   bool interpolate = false;
+  // The read between the nodes. Quadratic: each axis's knots are the midpoints between
+  // its nodes, so node j's basis function peaks at node j and reaches the two
+  // neighbouring nodes' half-cells; its gradient is continuous, so a command read from
+  // it near upright is a smooth feedback rather than the multilinear secant slopes'
+  // staircase. Beyond the outermost nodes the state is clamped as for multilinear.
+  Interpolation interpolation = Interpolation::kMultilinear;
   // A table dimension for the previous ankle command (N m): bins cut at these edges
   // (empty: none). With an actuation delay the plant is Markov in (x, u_prev).
   std::vector<double> previous_command_edges;
 };
+
+// One axis of the quadratic read: the nodes (up to 3) and weights at coordinate v of
+// an axis whose nodes are p (v clamped to them; fewer than 2 nodes: node 0, weight 1).
+// Returns the count.
+int quadraticAxisWeights(const std::vector<double>& p, double v, size_t* node, double* w);
 
 class StateGrid {
  public:
@@ -106,6 +124,7 @@ class StateGrid {
   // interpolating.
   size_t cells() const { return cells_; }
   bool interpolates() const { return options_.interpolate; }
+  bool quadratic() const { return options_.interpolate && options_.interpolation == Interpolation::kQuadratic; }
   bool hasPreviousCommand() const { return !options_.previous_command_edges.empty(); }
   const GridOptions& options() const { return options_; }
   // The grid coordinates at the centre of a row (box grids: the box centre, outer
@@ -135,6 +154,7 @@ class StateGrid {
   size_t cells_ = 1;
   std::vector<Eigen::Matrix4d> transforms_;  // eigen only
   std::vector<Eigen::Matrix4d> inverses_;    // eigen only
+  void quadraticFeatures(const std::array<double, 4>& c, size_t base, Features& f) const;
  public:
   size_t massBin(double trunk_mass) const;
   size_t previousBin(double previous_tau) const;

@@ -83,6 +83,14 @@ struct CheckSpec {
 enum class PlanningStates {
   kNodes,    // the row's own node (box centre), the update on that row alone
   kSampled,  // a state drawn uniformly in the row's cell, the update through its features
+  // A state drawn as for kSampled, but each row's update is toward the average of the
+  // sweep's targets weighted by how much each sample reads the row, every target taken
+  // from the table as it was before the sweep: an averager (each new value a weighted
+  // mean of targets), so the sweep cannot push a value above the largest target. The
+  // sampled update is semi-gradient: off the policy's own state distribution its
+  // values can run away (they do on the default grid: upright's value grows to 10^5
+  // where every reward is <= 0, and only the values' differences still balance).
+  kAveraged,
 };
 struct PlanningSpec {
   PlanningStates states = PlanningStates::kSampled;
@@ -99,6 +107,11 @@ struct PlanningSpec {
   // of ±(an impulse drawn from randomize.push.impulse) / randomize.push.duration, so the
   // values learn that a push may still be acting (0: none).
   double push = 0.0;
+  // Control steps per backup (averaged only): after the action, the table's own command
+  // (as read before the sweep) for horizon − 1 more steps, their discounted rewards, then
+  // γ^horizon times the value read there. One read of the grid per `horizon` steps of
+  // motion instead of one per step.
+  long horizon = 1;
   bool active() const { return every > 0 && sweeps > 0; }
 };
 
@@ -112,7 +125,8 @@ struct TrainConfig {
 
   Coordinates coordinates = Coordinates::kModal;
   std::array<GridAxisSpec, 4> axes;
-  bool interpolate = false;  // multilinear Q between the grid's nodes (state_grid.h)
+  bool interpolate = false;  // Q between the grid's nodes (state_grid.h)
+  Interpolation interpolation = Interpolation::kMultilinear;  // how, when interpolating
   // Previous ankle command as a table dimension: bins cut at these torques (N m);
   // empty: none. `previous_command: levels` in YAML cuts midway between the levels.
   std::vector<double> previous_command_edges;
