@@ -181,7 +181,7 @@ std::string headerYaml(const Policy& p) {
     e << YAML::EndSeq;
   }
   if (g.interpolates())
-    e << YAML::Key << "interpolation" << YAML::Value << (g.quadratic() ? "quadratic" : "multilinear");
+    e << YAML::Key << "interpolation" << YAML::Value << interpolationName(g.options().interpolation);
   if (g.hasPreviousCommand()) {
     e << YAML::Key << "previous_command" << YAML::Value;
     emitList(e, g.options().previous_command_edges);
@@ -293,11 +293,12 @@ StateGrid readPolicyGrid(io::FieldReader& r, uint32_t version) {
   GridOptions options;
   if (version >= 2) {
     if (r.has("interpolation")) {
-      const std::string kind = r.string("interpolation");
-      if (kind != "multilinear" && kind != "quadratic")
+      try {
+        options.interpolation = parseInterpolation(r.string("interpolation"));
+      } catch (const std::invalid_argument&) {
         r.fail("interpolation", "expected 'multilinear' or 'quadratic'");
+      }
       options.interpolate = true;
-      if (kind == "quadratic") options.interpolation = Interpolation::kQuadratic;
     }
     options.previous_command_edges = r.numbers("previous_command", std::vector<double>{});
   }

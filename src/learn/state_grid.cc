@@ -31,6 +31,16 @@ Coordinates parseCoordinates(const std::string& s) {
   throw std::invalid_argument("unknown coordinates '" + s + "' (expected angles, modal or eigen)");
 }
 
+const char* interpolationName(Interpolation i) {
+  return i == Interpolation::kQuadratic ? "quadratic" : "multilinear";
+}
+
+Interpolation parseInterpolation(const std::string& s) {
+  if (s == "multilinear") return Interpolation::kMultilinear;
+  if (s == "quadratic") return Interpolation::kQuadratic;
+  throw std::invalid_argument("unknown interpolation '" + s + "' (expected multilinear or quadratic)");
+}
+
 const std::array<std::string, 4>& axisNames(Coordinates c) {
   static const std::array<std::string, 4> angles = {"theta1", "theta2", "omega1", "omega2"};
   static const std::array<std::string, 4> modal = {"s", "f", "s_rate", "f_rate"};
@@ -393,7 +403,7 @@ std::string StateGrid::shape() const {
   if (hasMassAxis()) s += " x" + std::to_string(binsOf(4)) + " mass";
   if (hasPreviousCommand()) s += " x" + std::to_string(extent_[5]) + " previous command";
   if (options_.interpolate)
-    s += std::string(quadratic() ? " (quadratic, " : " (multilinear, ") + std::to_string(cells_) + " rows)";
+    s += std::string(" (") + interpolationName(options_.interpolation) + ", " + std::to_string(cells_) + " rows)";
   return s;
 }
 

@@ -24,6 +24,7 @@ const std::vector<std::string> kPlantNames = {"analytic", "simbody"};
 const std::vector<std::string> kPriorNames = {"none", "lqr"};
 const std::vector<std::string> kPriorGainNames = {"per_bin", "lag_margin", "mid_mass"};
 const std::vector<std::string> kEstimatorNames = {"none", "kalman"};
+const std::vector<std::string> kPlanningStatesNames = {"nodes", "sampled", "averaged"};
 
 // The enum of `key`'s word among `names` (absent: `base`).
 template <class E>
@@ -36,6 +37,7 @@ E readEnum(FieldReader& r, const std::string& key, const std::vector<std::string
 const char* shapeName(ScheduleShape s) { return kShapeNames[static_cast<size_t>(s)].c_str(); }
 const char* priorName(Prior p) { return kPriorNames[static_cast<size_t>(p)].c_str(); }
 const char* priorGainName(PriorGain g) { return kPriorGainNames[static_cast<size_t>(g)].c_str(); }
+const char* planningStatesName(PlanningStates s) { return kPlanningStatesNames[static_cast<size_t>(s)].c_str(); }
 
 double Schedule::at(double progress) const {
   if (shape == ScheduleShape::kConstant) return start;
@@ -329,13 +331,10 @@ void readState(FieldReader s, const std::string& source, const TrainConfig& base
     c.axes[i] = readAxis(s.child(names[i], true), base.axes[i]);
   }
   readMassAxis(s, source, base, c);
-  {
-    const std::string was = !base.interpolate ? "none"
-                            : base.interpolation == Interpolation::kQuadratic ? "quadratic" : "multilinear";
-    const std::string kind = s.choice("interpolation", {"none", "multilinear", "quadratic"}, was);
-    c.interpolate = kind != "none";
-    c.interpolation = kind == "quadratic" ? Interpolation::kQuadratic : Interpolation::kMultilinear;
-  }
+  const std::string kind = s.choice("interpolation", {"none", "multilinear", "quadratic"},
+                                    base.interpolate ? interpolationName(base.interpolation) : "none");
+  c.interpolate = kind != "none";
+  c.interpolation = c.interpolate ? parseInterpolation(kind) : Interpolation::kMultilinear;
   readPreviousCommand(s, base, c);
   c.eigen_masses = s.numbers("eigen_masses", base.eigen_masses);
   for (double m : c.eigen_masses)
@@ -378,13 +377,7 @@ PlanningSpec readPlanning(FieldReader pl, const PlanningSpec& base) {
   p.actuation = pl.boolean("actuation", base.actuation);
   p.push = pl.number("push", base.push, 0.0, 1.0);
   p.horizon = pl.integer("horizon", base.horizon, 1, 1000L);
-  const char* was = base.states == PlanningStates::kNodes     ? "nodes"
-                    : base.states == PlanningStates::kAveraged ? "averaged"
-                                                               : "sampled";
-  const std::string states = pl.choice("states", {"nodes", "sampled", "averaged"}, was);
-  p.states = states == "nodes"      ? PlanningStates::kNodes
-             : states == "averaged" ? PlanningStates::kAveraged
-                                    : PlanningStates::kSampled;
+  p.states = readEnum(pl, "states", kPlanningStatesNames, base.states);
   pl.finish();
   return p;
 }

@@ -43,7 +43,7 @@ void writeState(std::ostream& o, const TrainConfig& c) {
     o << "  mass: none            # none | {bins, min, max} | {edges} (kg)\n";
   if (!c.eigen_masses.empty()) o << "  eigen_masses: " << list(c.eigen_masses) << "   # kg\n";
   o << "  interpolation: "
-    << (!c.interpolate ? "none" : c.interpolation == Interpolation::kQuadratic ? "quadratic" : "multilinear")
+    << (c.interpolate ? interpolationName(c.interpolation) : "none")
     << "   # none | multilinear | quadratic\n";
   if (c.previous_command_edges.empty())
     o << "  previous_command: none\n";
@@ -73,10 +73,7 @@ void writeLearning(std::ostream& o, const TrainConfig& c) {
   o << "  planning: {every: " << c.planning.every << ", sweeps: " << c.planning.sweeps
     << ", alpha: {start: " << f(c.planning.alpha.start) << ", end: " << f(c.planning.alpha.end)
     << ", shape: " << shapeName(c.planning.alpha.shape) << ", over: " << f(c.planning.alpha.over) << "}"
-    << ", states: "
-    << (c.planning.states == PlanningStates::kNodes      ? "nodes"
-        : c.planning.states == PlanningStates::kAveraged ? "averaged"
-                                                         : "sampled")
+    << ", states: " << planningStatesName(c.planning.states)
     << ", actuation: " << (c.planning.actuation ? "true" : "false") << ", push: " << f(c.planning.push)
     << ", horizon: " << c.planning.horizon
     << "}   # sweeps on the model: episodes between (0: none), sweeps each, step size, states, delay and lag, share of rows pushed\n";

@@ -78,6 +78,8 @@ enum class Interpolation {
   kMultilinear,  // the 2^4 surrounding nodes: values continuous, gradients jump at nodes
   kQuadratic,    // a quadratic B-spline over the nodes (3 per axis): gradients continuous too
 };
+const char* interpolationName(Interpolation i);           // multilinear | quadratic
+Interpolation parseInterpolation(const std::string& s);  // throws std::invalid_argument
 
 // Optional parts of a grid beyond the four box axes and the mass axis.
 struct GridOptions {

@@ -92,6 +92,7 @@ enum class PlanningStates {
   // where every reward is <= 0, and only the values' differences still balance).
   kAveraged,
 };
+const char* planningStatesName(PlanningStates s);  // nodes | sampled | averaged
 struct PlanningSpec {
   PlanningStates states = PlanningStates::kSampled;
   long every = 0;       // episodes between sweeps, the first before episode 0; 0: none
