@@ -136,7 +136,9 @@ void planningSweep(QTable& table, Episode& ep, const EpisodeSpec& nominal, Episo
             target = static_cast<float>(ret);
           } else {
             table.values(f2, qn.data());
-            target = static_cast<float>(ret + discount * gamma * table.backupOf(qn.data(), config.parabolic_readout));
+            // In float as the one-step update always was (discount 1: the same bytes).
+            target = static_cast<float>(ret) +
+                     static_cast<float>(discount) * gamma * table.backupOf(qn.data(), config.parabolic_readout);
           }
         }
       }
