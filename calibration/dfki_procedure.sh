@@ -5,12 +5,12 @@
 # left out in turn, scored by both scorers relative to the prior), then fitted on all of
 # them. No other log is looked at. Writes OUTDIR/calibrated.yaml and OUTDIR/report/ (identify.json with the
 # trials under "settings"). The links' inertial terms, where fitted, carry a Gaussian
-# prior centred on the model's value with sigma 10 % of it (--prior-sigma links=0.1,
-# chosen after the held-out scores of the procedure without it had been seen).
+# prior centred on the model's value, its sigma 3 %, 10 % or 30 % of it, chosen by the
+# same cross-validation (--prior-sigma-candidates).
 # Usage: calibration/dfki_procedure.sh FITLOG1 FITLOG2 [FITLOG...] OUTDIR   (needs build/biped;
 # THREADS=N fits at once, default 2: the result does not depend on it). For the ablation
-# (dfki_ablation.sh) FIT_SETS="SET;SET..." and LOG_OFFSETS=none|per_log|auto replace the
-# candidates; the procedure is the defaults.
+# (dfki_ablation.sh) FIT_SETS="SET;SET...", PRIORS="links=REL ..." and
+# LOG_OFFSETS=none|per_log|auto replace the candidates; the procedure is the defaults.
 set -euo pipefail
 [ $# -ge 3 ] || { echo "usage: $0 FITLOG1 FITLOG2 [FITLOG...] OUTDIR" >&2; exit 2; }
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -26,6 +26,7 @@ IFS=';' read -r -a SETS <<< "${FIT_SETS:-$FRICTION;$FRICTION,ankle.delay,knee.de
 MODEL="$(realpath --relative-to=. "$ROOT/models/dfki_c1.yaml")"
 "$B" identify --model "$MODEL" --columns "$ROOT/calibration/dfki_c1_columns.yaml" \
   "${LOGS[@]}" --method equation --settings auto --score both --threads "${THREADS:-2}" \
-  --fit "$FRICTION" --prior-sigma links=0.1 --log-offsets "${LOG_OFFSETS:-none}" \
+  --fit "$FRICTION" --prior-sigma-candidates ${PRIORS:-links=0.03 links=0.1 links=0.3} \
+  --log-offsets "${LOG_OFFSETS:-none}" \
   --fit-candidates "${SETS[@]}" \
   --out "$OUT/calibrated.yaml" --report "$OUT/report"

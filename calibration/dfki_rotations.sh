@@ -37,5 +37,6 @@ for held in ("143339", "143524", "143704"):
         ok = ok and a < b and a < c
         cells.append(f"{a:.4f} / {b:.4f} / {c:.4f}")
     fit = s["fit"].replace("ankle.damping,ankle.coulomb,knee.damping,knee.coulomb", "friction")
-    print(f"| {held} | window {s['window']:g} s, filter {s['filter']:g} s, {fit} | {cells[0]} | {cells[1]} | {'yes' if ok else 'NO'} |")
+    prior = f", prior {s['prior_sigma']}" if s.get("prior_sigma") else ""
+    print(f"| {held} | window {s['window']:g} s, filter {s['filter']:g} s, {fit}{prior} | {cells[0]} | {cells[1]} | {'yes' if ok else 'NO'} |")
 PY

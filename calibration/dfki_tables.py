@@ -23,6 +23,13 @@ def rmses(score_json, scorer):
     return out
 
 
+def chosen(s):
+    """identify.json's settings as a table cell: window, filter, fitted set, prior."""
+    fit = s["fit"].replace("ankle.damping,ankle.coulomb,knee.damping,knee.coulomb", "friction")
+    prior = f", prior {s['prior_sigma']}" if s.get("prior_sigma") else ""
+    return f"window {s['window']:g} s, filter {s['filter']:g} s, {fit}{prior}"
+
+
 def header(extra):
     print("| " + " | ".join(extra[:-1]) + " | " + " | ".join(n for n, _ in NAMES) + " | " + extra[-1] + " |")
     print("|" + "---|" * (len(extra) + len(NAMES)))
@@ -54,21 +61,20 @@ def loo(out, runs):
             s = json.load(open(f"{d}/report/identify.json"))["settings"]
             sums = [a + b for a, b in zip(sums, vals)]
             wins += vals[0] < min(vals[1:])
-            fit = s["fit"].replace("ankle.damping,ankle.coulomb,knee.damping,knee.coulomb", "friction")
             print(f"| {h} | {sc} | " + " | ".join(f"{v:.4f}" for v in vals) +
-                  f" | {vals[0] / min(vals[1:]):.3f} | window {s['window']:g} s, filter {s['filter']:g} s, {fit} |")
+                  f" | {vals[0] / min(vals[1:]):.3f} | {chosen(s)} |")
         means = [x / len(runs) for x in sums]
         print(f"| **mean** | {sc} | " + " | ".join(f"**{v:.4f}**" for v in means) +
               f" | **{means[0] / min(means[1:]):.3f}** | below every file on {wins} of {len(runs)} |")
 
 
 def ablation(out, rows, runs):
-    print("| variant | biped: ours | dfki: ours | ours / model_1.0 (biped, dfki) | below every file | chosen (window, filter) per fold |")
+    print("| variant | biped: ours | dfki: ours | ours / model_1.0 (biped, dfki) | below every file | chosen (window/filter s, link prior) per fold |")
     print("|---|---|---|---|---|---|")
     for k in range(rows):
         d = f"{out}/row{k}"
         name = open(f"{d}.name").read().strip()
-        mean, ref, wins, chosen = {}, {}, 0, []
+        mean, ref, wins, picks = {}, {}, 0, []
         for sc in ("biped", "dfki"):
             vals = [rmses(f"{d}/heldout_{h}/score/identify.json", sc) for h in runs]
             mean[sc] = sum(v[0] for v in vals) / len(runs)
@@ -76,9 +82,10 @@ def ablation(out, rows, runs):
             wins += sum(v[0] < min(v[1:]) for v in vals)
         for h in runs:
             s = json.load(open(f"{d}/heldout_{h}/report/identify.json"))["settings"]
-            chosen.append(f"{s['window']:g}/{s['filter']:g}")
+            prior = s.get("prior_sigma", "").replace("links=", "")
+            picks.append(f"{s['window']:g}/{s['filter']:g}" + (f" ({prior})" if prior else ""))
         print(f"| {name} | {mean['biped']:.4f} | {mean['dfki']:.4f} | {mean['biped'] / ref['biped']:.3f}, "
-              f"{mean['dfki'] / ref['dfki']:.3f} | {wins} of {2 * len(runs)} | {' '.join(chosen)} |")
+              f"{mean['dfki'] / ref['dfki']:.3f} | {wins} of {2 * len(runs)} | {' '.join(picks)} |")
 
 
 if __name__ == "__main__":

@@ -31,6 +31,7 @@ struct Args {
   std::string settings = "given";
   int threads = 2;
   std::vector<std::string> fit_candidates;
+  std::vector<std::string> prior_sigma_candidates;  // each a --prior-sigma spec
   std::string log_offsets = "none";  // none, per_log, or auto (--settings auto chooses)
   std::string oe_covariance = "sandwich";  // output error's covariance (OutputErrorOptions::sandwich)
   // The typed options' text, parsed into `opt` (identify_options.h).
@@ -63,22 +64,28 @@ identify::ResultSettings chooseSettings(const Args& a, const BipedModel& model, 
   std::vector<std::vector<identify::Target>> fits;
   for (const auto& f : a.fit_candidates) fits.push_back(parseFitList(f, "--fit-candidates"));
   if (fits.empty()) fits.push_back(opt.fit);
+  std::vector<std::vector<identify::PriorSigma>> priors;
+  for (const auto& p : a.prior_sigma_candidates) priors.push_back(parsePriorSigmas(p));
+  if (priors.empty()) priors.push_back(opt.prior_sigma);
   if (raw.size() < 2) throw InputError("--settings auto: needs at least two --log files to cross-validate on");
   const std::vector<bool> offsets = a.log_offsets == "auto" ? std::vector<bool>{false, true}
                                                              : std::vector<bool>{opt.equation.log_offsets};
-  const auto choice = identify::chooseSettings(model, raw, opt, identify::defaultCandidates(fits, offsets),
+  const auto choice = identify::chooseSettings(model, raw, opt, identify::defaultCandidates(fits, offsets, priors),
                                                parseScorer(a.score), a.threads);
   std::printf("settings by cross-validation inside the %zu fit logs (each left out in turn), score %s "
               "(held-out RMSE relative to the prior's):\n", raw.size(), a.score.c_str());
   identify::ResultSettings out;
   for (const auto& t : choice.trials) {
-    const std::string fit = fitListText(t.candidate.fit);
-    std::printf("  window %.3g s, filter %.3g s, fit %s%s: %.4f\n", t.candidate.window_s, t.candidate.filter_s,
-                fit.c_str(), t.candidate.log_offsets ? ", log offsets" : "", t.score);
-    out.trials.push_back({t.candidate.window_s, t.candidate.filter_s, fit, t.candidate.log_offsets, t.score});
+    const std::string fit = fitListText(t.candidate.fit), prior = priorSigmaText(t.candidate.prior_sigma);
+    std::printf("  window %.3g s, filter %.3g s, fit %s%s%s%s: %.4f\n", t.candidate.window_s, t.candidate.filter_s,
+                fit.c_str(), prior.empty() ? "" : ", prior ", prior.c_str(),
+                t.candidate.log_offsets ? ", log offsets" : "", t.score);
+    out.trials.push_back({t.candidate.window_s, t.candidate.filter_s, fit, t.candidate.log_offsets, prior, t.score});
   }
   opt.fit = choice.best.fit;
   opt.equation.log_offsets = choice.best.log_offsets;
+  opt.prior_sigma = choice.best.prior_sigma;
+  out.prior_sigma = priorSigmaText(opt.prior_sigma);
   out.log_offsets = choice.best.log_offsets;
   opt.differentiator.half_window_s = choice.best.window_s;
   opt.differentiator.filter_s = choice.best.filter_s;
@@ -86,8 +93,8 @@ identify::ResultSettings chooseSettings(const Args& a, const BipedModel& model, 
   out.window = choice.best.window_s;
   out.filter = choice.best.filter_s;
   out.fit = fitListText(choice.best.fit);
-  std::printf("chosen: window %.3g s, filter %.3g s, fit %s%s\n", out.window, out.filter, out.fit.c_str(),
-              out.log_offsets ? ", log offsets" : "");
+  std::printf("chosen: window %.3g s, filter %.3g s, fit %s%s%s%s\n", out.window, out.filter, out.fit.c_str(),
+              out.prior_sigma.empty() ? "" : ", prior ", out.prior_sigma.c_str(), out.log_offsets ? ", log offsets" : "");
   return out;
 }
 
@@ -136,6 +143,9 @@ void run(const Args& a) {
   const BipedModel model = a.model.load();
   // A bad --prior-sigma entry fails before any log is read.
   identify::ParameterSet::of(a.opt.fit).setPriors(a.opt.prior_sigma, model);
+  for (const auto& p : a.prior_sigma_candidates)
+    for (const auto& f : a.fit_candidates.empty() ? std::vector<std::string>{a.fit} : a.fit_candidates)
+      identify::ParameterSet::of(parseFitList(f, "--fit-candidates")).setPriors(parsePriorSigmas(p), model);
   const identify::ColumnMap map = columnMap(a);
   identify::IdentifyOptions opt = a.opt;
   identify::ResultSettings settings;
@@ -208,6 +218,10 @@ void addLogOptions(CLI::App* cmd, const std::shared_ptr<Args>& args) {
       ->capture_default_str();
   cmd->add_option("--fit-candidates", args->fit_candidates,
                   "--settings auto: alternative parameter sets to choose among (repeatable; default: --fit)")
+      ->take_all();
+  cmd->add_option("--prior-sigma-candidates", args->prior_sigma_candidates,
+                  "--settings auto: alternative --prior-sigma specs to choose among, each with every fitted set "
+                  "it changes (default: --prior-sigma)")
       ->take_all();
 }
 
@@ -285,6 +299,8 @@ void setup(CLI::App& root) {
     opt.method = parseFitMethod(args->method);
     opt.prior_sigma = parsePriorSigmas(args->prior_sigma);
     opt.differentiator.use_rates = parseRateUse(args->rates);
+    if (!args->prior_sigma_candidates.empty() && args->settings != "auto")
+      throw InputError("--prior-sigma-candidates: needs --settings auto (the cross-validation chooses)");
     if (args->log_offsets == "auto" && args->settings != "auto")
       throw InputError("--log-offsets auto: needs --settings auto (the cross-validation chooses)");
     opt.equation.log_offsets = args->log_offsets == "per_log";

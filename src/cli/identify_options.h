@@ -15,6 +15,7 @@
 #include "biped/identify/recorder.h"
 #include "biped/identify/settings.h"
 #include "biped/core/error.h"
+#include "biped/io/csv.h"
 #include "cli/flag_messages.h"
 
 namespace biped::cli {
@@ -57,6 +58,15 @@ inline std::vector<identify::Target> parseFitList(const std::string& list, const
 inline std::string fitListText(const std::vector<identify::Target>& fit) {
   std::string s;
   for (auto t : fit) s += (s.empty() ? "" : ",") + identify::pathOf(t);
+  return s;
+}
+
+// A prior list as --prior-sigma writes it: "links=0.1,ankle.damping=0.5" ("" none).
+inline std::string priorSigmaText(const std::vector<identify::PriorSigma>& priors) {
+  std::string s;
+  for (const auto& p : priors)
+    s += (s.empty() ? "" : ",") + (p.links ? std::string("links") : identify::pathOf(p.target)) + "=" +
+         io::formatDouble(p.rel);
   return s;
 }
 

@@ -115,12 +115,10 @@ void ParameterSet::apply(BipedModel& m, const std::vector<double>& v) const {
   for (size_t i = 0; i < params_.size(); ++i) *findField(m, params_[i].path) = v[i];
 }
 
-namespace {
 bool isLinkTerm(Target t) {
   return t == Target::kShankMass || t == Target::kShankCom || t == Target::kShankInertia ||
          t == Target::kTrunkMass || t == Target::kTrunkCom || t == Target::kTrunkInertia;
 }
-}  // namespace
 
 void ParameterSet::setPriors(const std::vector<PriorSigma>& priors, const BipedModel& m) {
   for (auto& p : params_) p.prior_sigma = 0.0;

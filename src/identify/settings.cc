@@ -1,5 +1,6 @@
 #include "biped/identify/settings.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "biped/core/error.h"
@@ -7,13 +8,29 @@
 
 namespace biped::identify {
 
+std::vector<double> relativePriorSigmas(const std::vector<Target>& fit, const std::vector<PriorSigma>& priors) {
+  std::vector<double> rel(fit.size(), 0.0);
+  for (const PriorSigma& q : priors)
+    for (size_t i = 0; i < fit.size(); ++i)
+      if (q.links ? isLinkTerm(fit[i]) : fit[i] == q.target) rel[i] = q.rel;
+  return rel;
+}
+
 std::vector<SettingsCandidate> defaultCandidates(const std::vector<std::vector<Target>>& fits,
-                                                 const std::vector<bool>& log_offsets) {
+                                                 const std::vector<bool>& log_offsets,
+                                                 const std::vector<std::vector<PriorSigma>>& priors) {
   std::vector<SettingsCandidate> c;
   for (const bool offsets : log_offsets)
-    for (const auto& fit : fits)
-      for (double w : {0.03, 0.05, 0.08})
-        for (double f : {0.05, 0.1, 0.15}) c.push_back({w, f, fit, offsets});
+    for (const auto& fit : fits) {
+      std::vector<std::vector<double>> seen;  // the σ per parameter each prior list gave this set
+      for (const auto& prior : priors) {
+        const std::vector<double> rel = relativePriorSigmas(fit, prior);
+        if (std::find(seen.begin(), seen.end(), rel) != seen.end()) continue;
+        seen.push_back(rel);
+        for (double w : {0.03, 0.05, 0.08})
+          for (double f : {0.05, 0.1, 0.15}) c.push_back({w, f, fit, offsets, prior});
+      }
+    }
   return c;
 }
 
@@ -77,6 +94,7 @@ SettingsChoice chooseSettings(const BipedModel& model, const std::vector<MotionL
     o.differentiator.half_window_s = candidates[c].window_s;
     o.differentiator.filter_s = candidates[c].filter_s;
     o.equation.log_offsets = candidates[c].log_offsets;
+    o.prior_sigma = candidates[c].prior_sigma;
     o.validate_model = false;
     const std::vector<PreparedLog>& all = prepared[prepared_of[c]].logs;
     std::vector<PreparedLog> train;

@@ -82,6 +82,24 @@ TEST_F(Settings, TheChoiceIsTheSameOnAnyNumberOfThreads) {
   EXPECT_EQ(one.best.filter_s, two.best.filter_s);
 }
 
+// The prior on the ankle spring (0.01 N m/rad in the prior, 2.5 in the truth) held tight
+// or left loose: the cross-validation prefers the loose one, and a set without the spring
+// is tried once whatever the prior lists say.
+TEST_F(Settings, ThePriorsWidthIsChosenAmongTheCandidates) {
+  const auto damping = cli::parseFitList("ankle.damping");
+  const auto both = cli::parseFitList("ankle.stiffness,ankle.damping");
+  const auto tight = cli::parsePriorSigmas("ankle.stiffness=0.001"), loose = cli::parsePriorSigmas("ankle.stiffness=1000");
+  const auto grid = defaultCandidates({damping, both}, {false}, {tight, loose});
+  ASSERT_EQ(grid.size(), 27u);  // 9 windows x filters for the damping, 18 for the pair
+  EXPECT_EQ(relativePriorSigmas(both, tight), (std::vector<double>{0.001, 0.0}));
+  EXPECT_EQ(relativePriorSigmas(damping, loose), (std::vector<double>{0.0}));
+  std::vector<SettingsCandidate> pair = {{0.05, 0.1, both, false, tight}, {0.05, 0.1, both, false, loose}};
+  const SettingsChoice c = chooseSettings(paper(), *logs_, equationError(), pair, Scorer::kBoth, 2);
+  EXPECT_LT(c.trials[1].score, c.trials[0].score);
+  ASSERT_EQ(c.best.prior_sigma.size(), 1u);
+  EXPECT_EQ(c.best.prior_sigma[0].rel, 1000.0);
+}
+
 TEST_F(Settings, OneLogOrNoCandidateIsRefused) {
   const std::vector<MotionLog>& logs = *logs_;
   const IdentifyOptions base = equationError();

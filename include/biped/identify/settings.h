@@ -1,6 +1,7 @@
 #pragma once
 // Settings chosen by cross-validation inside the fit logs (`biped identify --settings
-// auto`): every candidate (differentiator window, residual filter, the fitted set) is
+// auto`): every candidate (differentiator window, residual filter, the fitted set, the
+// width of its Gaussian priors) is
 // fitted on all fit logs but one and scored on the one left out, in turn; the candidate
 // with the best pooled held-out score wins and is then fitted on all of them. Nothing
 // outside the fit logs is looked at, so a log held out from the whole run stays held
@@ -19,6 +20,7 @@ struct SettingsCandidate {
   double filter_s = 0.1;   // equation-error residual filter half window
   std::vector<Target> fit; // parameters fitted
   bool log_offsets = false; // FitOptions::log_offsets
+  std::vector<PriorSigma> prior_sigma;  // IdentifyOptions::prior_sigma (empty: none)
 };
 
 // Which held-out score ranks the candidates: the project's, DFKI's, or both.
@@ -37,9 +39,16 @@ struct SettingsChoice {
 };
 
 // The default grid: windows {0.03, 0.05, 0.08} s × filters {0.05, 0.1, 0.15} s × `fits`
-// × `log_offsets` (each value in turn; default: without).
+// × `log_offsets` (each value in turn; default: without) × `priors` (each a whole
+// prior_sigma list; default: none). A prior list that gives a fitted set the same σ per
+// parameter as an earlier one (e.g. a set with no link terms under two link widths) is
+// not tried again for that set.
 std::vector<SettingsCandidate> defaultCandidates(const std::vector<std::vector<Target>>& fits,
-                                                 const std::vector<bool>& log_offsets = {false});
+                                                 const std::vector<bool>& log_offsets = {false},
+                                                 const std::vector<std::vector<PriorSigma>>& priors = {{}});
+// The relative σ (0: none) each of `fit` gets from `priors` (setPriors' rule: the last
+// entry that names a parameter wins).
+std::vector<double> relativePriorSigmas(const std::vector<Target>& fit, const std::vector<PriorSigma>& priors);
 
 // Needs at least two logs and a candidate (InputError otherwise). `base` gives
 // everything but the candidate's fields. The fits run on up to `threads` threads; the
