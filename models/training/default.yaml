@@ -1,22 +1,23 @@
 # The project's default training config (docs/learn.md). `biped train` without --config
 # uses exactly these values (a test keeps this file and the built-in defaults equal).
 #   biped train --model models/paper_biped.yaml --seed 1 --out runs/default
-#   biped train --model models/paper_biped.yaml --seed 1 --set learning.prior=none --out runs/learned
+#   biped train --model models/paper_biped.yaml --seed 1 --set learning.prior=lqr --out runs/from_lqr
 plant: analytic              # train on the closed-form twin (about 50x cheaper than Simbody)
 plant_options: {substep: 0.02}       # s, largest step of the twin (vern7: error-controlled, at least dt/substep substeps)
 dt: 0                        # s; 0: the model's control_dt (0.02)
-episodes: 400                # each after one planning sweep (learning.planning)
+episodes: 60                 # each after one planning sweep (learning.planning)
 max_steps: 500               # 10 s episodes; reaching the end is a truncation, not a failure
 state:
   # Eigen coordinates: z = V^-1 x, the modes of the plant linearized at upright (at the
   # middle of the trunk-mass range, 6.25 kg). mode1 is the knee folding (pole ~36 1/s),
   # mode2 the whole leg leaning (~5 1/s), mode3 and mode4 their stable partners.
-  # Fine where the decision is made, coarse where the state decays by itself.
+  # Fine near 0 on every mode: coarse stable-mode cells carry the failure value of the
+  # outer nodes into upright's.
   coordinates: eigen
-  mode1: {bins: 40, range: 0.1, ratio: 1.12}   # rad; geometric: fine near 0
-  mode2: {bins: 40, range: 0.05, ratio: 1.12}
-  mode3: {bins: 4, range: 0.06, ratio: 1}
-  mode4: {bins: 4, range: 0.1, ratio: 1}
+  mode1: {bins: 24, range: 0.1, ratio: 1.25}   # rad; geometric: fine near 0
+  mode2: {bins: 24, range: 0.05, ratio: 1.25}
+  mode3: {bins: 8, range: 0.06, ratio: 1.5}
+  mode4: {bins: 8, range: 0.1, ratio: 1.5}
   mass: {bins: 3, min: 3.25, max: 9.25}        # kg, a trunk-mass axis (eigen coordinates per bin)
   interpolation: multilinear  # Q between the grid's nodes: smooth torque, small residual cycle
   previous_command: none
@@ -35,11 +36,13 @@ learning:
   gamma: 0.99
   lambda: 0                  # one-step Q-learning, the paper's update
   q_init: 0
-  prior: lqr                 # initial values: the discounted LQR of the reward's quadratic costs
-  prior_gain: lag_margin     # each mass bin's prior gain keeps the mid-mass design's linear lag margin at the bin's mass (its rate cost raised)
-  # Planning sweeps on the twin: before every episode, the Q-learning update on one
-  # simulated control step from a state drawn in every row's cell, for every action.
-  planning: {every: 1, sweeps: 1, alpha: {start: 0.5, end: 0.1, shape: linear, over: 1}, states: sampled, actuation: false, push: 0}
+  prior: none                # learned from nothing; lqr: start from the discounted LQR of the reward's quadratic costs
+  prior_gain: lag_margin     # with prior lqr: each mass bin's prior gain keeps the mid-mass design's linear lag margin at the bin's mass (its rate cost raised)
+  # Planning sweeps on the twin: before every episode, for every row and action, a state
+  # drawn in the row's cell, the action, then the table's own command for 9 more steps
+  # (horizon 10) and the discounted value there; each row moves toward the mean of the
+  # targets of the samples that read it (averaged: no value leaves the rewards' bounds).
+  planning: {every: 1, sweeps: 1, alpha: {start: 0.5, end: 0.1, shape: linear, over: 1}, states: averaged, actuation: false, push: 0, horizon: 10}
 reward: {failure: -1, step: 0, angle_cost: 0.01, rate_cost: 0.0001, torque_cost: 0.0001, torque_rate_cost: 0}
 failure: {theta1: 0.209, theta2: 0.1046}                       # rad, the paper's bounds
 initial: {theta1: 0.05, theta2: 0.05, omega1: 0.05, omega2: 0.05}  # uniform in +-

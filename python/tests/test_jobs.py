@@ -14,7 +14,8 @@ import biped
 from conftest import CALIBRATED, IDENTIFY_JSON, PAPER, POLICY, cli, read_json
 
 TRAIN_SET = ["episodes=300", "progress_every=100", "checkpoint_every=0", "check.every=150",
-             "check.episodes=10", "learning.planning.every=100"]  # 3 planning sweeps
+             "check.episodes=10", "learning.planning.every=100",
+             "learning.planning.horizon=1"]  # 3 one-step planning sweeps
 
 
 def read_csv_columns(path):

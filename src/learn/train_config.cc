@@ -121,19 +121,21 @@ TrainConfig TrainConfig::defaults() {
   TrainConfig c;
   c.plant = PlantKind::kAnalytic;
   c.plant_options.substep = 0.02;  // vern7: one substep per 20 ms step where that meets its tolerance
-  c.episodes = 400;  // each after one planning sweep
+  c.episodes = 60;  // each after one planning sweep
   c.max_steps = 500;
   c.coordinates = Coordinates::kEigen;
-  // The ingredients (docs/learn.md, the ablation): multilinear Q between the nodes of a
-  // fine eigen grid, a trunk-mass axis, 27 torque levels (fine near 0), planning sweeps
-  // on the twin (the values are learned there), values initialised from the discounted
-  // LQR of the reward's own quadratic costs (learning.prior=none: from nothing), a
-  // Kalman filter in front of the table, and greedy checks on nominal and randomized
-  // plants that prefer the smaller residual limit cycle. The recipe follows the model.
-  c.axes[0] = {40, 0.1, 1.12, {}};   // fast unstable mode (knee folding), rad
-  c.axes[1] = {40, 0.05, 1.12, {}};  // slow unstable mode (leaning), rad
-  c.axes[2] = {4, 0.06, 1.0, {}};    // slow stable mode
-  c.axes[3] = {4, 0.1, 1.0, {}};     // fast stable mode
+  // The ingredients (docs/learn.md, the ablation): multilinear Q between the nodes of an
+  // eigen grid, fine near 0 on every mode, a trunk-mass axis, 27 torque levels (fine
+  // near 0), planning sweeps on the twin that learn the values from nothing (bounded,
+  // averaged updates over 10-step backups), a Kalman filter in front of the table, and
+  // greedy checks on nominal and randomized plants that prefer the smaller residual
+  // limit cycle. The recipe follows the model.
+  c.axes[0] = {24, 0.1, 1.25, {}};   // fast unstable mode (knee folding), rad
+  c.axes[1] = {24, 0.05, 1.25, {}};  // slow unstable mode (leaning), rad
+  // Stable modes fine near 0 too: coarse cells there carry the failure value of the
+  // outer nodes into upright's (docs/learn.md, what the sweeps' values are).
+  c.axes[2] = {8, 0.06, 1.5, {}};    // slow stable mode
+  c.axes[3] = {8, 0.1, 1.5, {}};     // fast stable mode
   c.interpolate = true;
   c.mass_axis.bins = 3;
   c.mass_axis.min = 3.25;
@@ -150,11 +152,12 @@ TrainConfig TrainConfig::defaults() {
   c.planning.every = 1;
   c.planning.sweeps = 1;
   c.planning.alpha = {0.5, 0.1, ScheduleShape::kLinear, 1.0};
-  c.planning.states = PlanningStates::kSampled;
+  c.planning.states = PlanningStates::kAveraged;  // each value a mean of targets: bounded
+  c.planning.horizon = 10;  // 10 control steps of motion per read of the grid
   c.adapt_to_model = true;
-  c.prior = Prior::kLqr;
-  // Each mass bin's prior with at least the mid-mass design's linear lag margin at the
-  // bin's mass (the heavy bin's rate cost x 11; docs/learn.md, the linear margins).
+  c.prior = Prior::kNone;  // the table is learned from nothing (learning.prior=lqr: a start table)
+  // With learning.prior=lqr: each mass bin's prior with at least the mid-mass design's
+  // linear lag margin at the bin's mass (docs/learn.md, the linear margins).
   c.prior_gain = PriorGain::kLagMargin;
   c.reward = {-1.0, 0.0, 0.01, 1e-4, 1e-4};
   c.initial = State4(0.05, 0.05, 0.05, 0.05);
@@ -164,7 +167,7 @@ TrainConfig TrainConfig::defaults() {
   c.check = {20, 100, {4.0, 8.5}, true};
   c.check.randomized = 100;  // plants drawn like training's, from validation streams
   c.check.amplitude_weight = 1.0;
-  c.check.initial = true;  // the prior itself competes in keep-best
+  c.check.initial = true;  // the start table itself competes in keep-best
   c.randomize.push.probability = 0.3;
   c.randomize.push.impulse = {0.0, 0.8};
   c.randomize.push.duration = 0.1;

@@ -89,8 +89,10 @@ void BM_TrainDefaultConfig(benchmark::State& st) {
 }
 BENCHMARK(BM_TrainDefaultConfig)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
-// One planning sweep of the default config (every row of the 40x40x4x4 x3 table, each of
-// the 27 actions: one twin step and one Q-learning update each), from no prior.
+// One planning sweep of the default config's table (every row of the 24x24x8x8 x3 table,
+// each of the 27 actions), from no prior: 0 the one-step sampled update, 1 the same with
+// the quadratic read (up to 81 rows per state instead of 16), 2 the one-step averaged
+// update, 3 the default (averaged, 10 steps per backup).
 void BM_PlanningSweep(benchmark::State& st) {
   learn::TrainConfig cfg = learn::TrainConfig::defaults();
   cfg.seed = 1;
@@ -100,16 +102,17 @@ void BM_PlanningSweep(benchmark::State& st) {
   cfg.episodes = 1000000;
   cfg.planning.every = 1;
   cfg.max_steps = 1;  // the episodes between the sweeps as short as they go
-  // 1: the quadratic read (up to 81 rows per state instead of 16); 2: the averaged update.
-  if (st.range(0) == 1) cfg.interpolation = learn::Interpolation::kQuadratic;
-  if (st.range(0) == 2) cfg.planning.states = learn::PlanningStates::kAveraged;
+  const long variant = st.range(0);
+  cfg.planning.states = variant >= 2 ? learn::PlanningStates::kAveraged : learn::PlanningStates::kSampled;
+  cfg.planning.horizon = variant == 3 ? 10 : 1;
+  if (variant == 1) cfg.interpolation = learn::Interpolation::kQuadratic;
   learn::Trainer t(cfg, paper());
   for (auto _ : st) benchmark::DoNotOptimize(t.step());
   const double updates = static_cast<double>(t.table().cells() * t.table().actionCount());
   st.counters["updates_per_s"] = benchmark::Counter(updates * st.iterations(), benchmark::Counter::kIsRate);
-  st.SetLabel(t.table().grid().shape() + " x " + std::to_string(t.table().actionCount()) + " actions" +
-             (st.range(0) == 2 ? ", averaged" : ""));
+  const char* kind[] = {", sampled", ", sampled, quadratic read", ", averaged", ", averaged, 10 steps"};
+  st.SetLabel(t.table().grid().shape() + " x " + std::to_string(t.table().actionCount()) + " actions" + kind[variant]);
 }
-BENCHMARK(BM_PlanningSweep)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
+BENCHMARK(BM_PlanningSweep)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
 
 }  // namespace

@@ -22,6 +22,7 @@ state:
   mode3: {bins: 3, range: 0.06, ratio: 1}
   mode4: {bins: 3, range: 0.1, ratio: 1}
 check: {every: 50, episodes: 2}
+learning: {planning: {horizon: 1}}
 progress_every: 25
 checkpoint_every: 50
 )";

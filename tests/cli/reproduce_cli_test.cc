@@ -14,7 +14,8 @@ namespace {
 TEST(ReproduceCli, WritesItsOutputsAndThePaperRowsFailWithinTwoSteps) {
   const std::string d = tempDir("reproduce");
   const auto r = runBiped("reproduce-paper --out " + d +
-                          " --episodes 300 --seeds 2 --working-episodes 20 --eval-episodes 4 --quick");
+                          " --episodes 300 --seeds 2 --working-episodes 20 --eval-episodes 4 --quick"
+                          " --set learning.planning.horizon=1");  // one-step sweeps: seconds, not minutes
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* f : {"results.csv", "results.md", "README.md", "fig_m4_theta1.svg", "fig_m8.5_theta2.svg",
                         "phase/lqr_m4_theta1.svg", "policies/working_seed1.qtable"})

@@ -24,6 +24,7 @@ state:
   mode3: {bins: 3, range: 0.06, ratio: 1}
   mode4: {bins: 3, range: 0.1, ratio: 1}
 check: {every: 200, episodes: 5}
+learning: {planning: {horizon: 1}}
 progress_every: 50
 checkpoint_every: 100
 )";

@@ -28,6 +28,10 @@ TrainConfig smallConfig() {
   c.max_steps = 250;
   c.axes[0] = {16, 0.1, 1.2, {}};
   c.axes[1] = {16, 0.05, 1.2, {}};
+  c.axes[2] = {4, 0.06, 1.0, {}};
+  c.axes[3] = {4, 0.1, 1.0, {}};
+  c.planning.states = PlanningStates::kSampled;  // the one-step sweep these tests were written on
+  c.planning.horizon = 1;
   c.mass_axis = MassAxisSpec{};
   c.random_mass = false;
   c.ankle_levels = {-10, -4, -1.5, -0.5, -0.1, 0, 0.1, 0.5, 1.5, 4, 10};

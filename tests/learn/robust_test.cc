@@ -523,6 +523,7 @@ TEST(Estimator, GateOpensOnAPushAndRarelyOtherwise) {
 // for falling, failure 0 against −0.05 per step survived, learned with α 1).
 TEST(Trainer, KeepBestKeepsTheStartingTableWhenTrainingSpoilsIt) {
   TrainConfig c = TrainConfig::defaults();
+  c.prior = Prior::kLqr;  // a starting table that balances
   c.planning = PlanningSpec{};  // the episodes' own mechanism, without planning sweeps
   c.alpha = {0.2, 0.05, ScheduleShape::kExponential, 1.0};  // the episodes learning
   c.check.every = 10000;

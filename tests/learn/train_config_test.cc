@@ -30,6 +30,12 @@ TEST(TrainConfigValidate, ShippedConfigsPass) {
   EXPECT_NO_THROW(TrainConfig::defaults().validate());
   EXPECT_NO_THROW(TrainConfig::paper().validate());
   EXPECT_NO_THROW(loadTrainConfig(std::string(BIPED_SOURCE_DIR) + "/models/training/paper.yaml").validate());
+  const TrainConfig sampled = loadTrainConfig(std::string(BIPED_SOURCE_DIR) + "/models/training/sampled.yaml");
+  EXPECT_NO_THROW(sampled.validate());
+  EXPECT_EQ(sampled.planning.states, PlanningStates::kSampled);
+  EXPECT_EQ(sampled.planning.horizon, 1);
+  EXPECT_EQ(sampled.prior, Prior::kLqr);
+  EXPECT_EQ(sampled.axes[0].bins, 40);
 }
 
 TEST(TrainConfigValidate, NamesTheFieldAtFault) {
