@@ -20,9 +20,11 @@ for k in 0 1 2; do
     --holdout "$D/c1_sysid_20230629-$held.csv" \
     --compare "$dir/calibrated.yaml" --compare "$ROOT/models/dfki_c1_model2.yaml" --report "$dir/score" > "$dir/score.log" 2>&1
 done
-python3 - "$OUT" <<'PY'
+python3 - "$OUT" "$ROOT/calibration" <<'PY'
 import json, sys
 out = sys.argv[1]
+sys.path.insert(0, sys.argv[2])
+from dfki_tables import chosen  # the settings cell, as the split and LOO tables print it
 print("| held out | settings chosen (inside the two fit logs) | biped: ours / model_1.0 / model_2.0 | dfki: ours / model_1.0 / model_2.0 | better than both |")
 print("|---|---|---|---|---|")
 for held in ("143339", "143524", "143704"):
@@ -36,7 +38,5 @@ for held in ("143339", "143524", "143704"):
         a, b, c = ours[sc]["rmse"], m1[sc]["rmse"], m2[sc]["rmse"]
         ok = ok and a < b and a < c
         cells.append(f"{a:.4f} / {b:.4f} / {c:.4f}")
-    fit = s["fit"].replace("ankle.damping,ankle.coulomb,knee.damping,knee.coulomb", "friction")
-    prior = f", prior {s['prior_sigma']}" if s.get("prior_sigma") else ""
-    print(f"| {held} | window {s['window']:g} s, filter {s['filter']:g} s, {fit}{prior} | {cells[0]} | {cells[1]} | {'yes' if ok else 'NO'} |")
+    print(f"| {held} | {chosen(s)} | {cells[0]} | {cells[1]} | {'yes' if ok else 'NO'} |")
 PY

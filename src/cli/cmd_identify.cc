@@ -2,6 +2,7 @@
 // logs; writes the calibrated model, and identify.json, plots and the Ceres summary
 // in the report folder (report/identify_output.h).
 #include <cstdio>
+#include <string>
 
 #include "biped/identify/identify.h"
 #include "biped/identify/score.h"
@@ -55,18 +56,29 @@ identify::ColumnMap columnMap(const Args& a) {
   return map;
 }
 
-// --settings auto: the window, filter and fitted set by cross-validation inside the
-// fit logs (settings.h); prints the trials and returns them for identify.json.
+// A candidate as the trials and the choice print it.
+std::string candidateText(const identify::SettingsCandidate& c) {
+  char head[64];
+  std::snprintf(head, sizeof head, "window %.3g s, filter %.3g s, fit ", c.window_s, c.filter_s);
+  const std::string prior = priorSigmaText(c.prior_sigma);
+  return head + fitListText(c.fit) + (prior.empty() ? "" : ", prior " + prior) + (c.log_offsets ? ", log offsets" : "");
+}
+
+// --settings auto: the window, filter, fitted set and priors by cross-validation inside
+// the fit logs (settings.h); prints the trials and returns them for identify.json.
 identify::ResultSettings chooseSettings(const Args& a, const BipedModel& model, const identify::ColumnMap& map,
                                         identify::IdentifyOptions& opt) {
-  std::vector<identify::MotionLog> raw;
-  for (const auto& path : a.logs) raw.push_back(identify::readMotionLog(path, map));
   std::vector<std::vector<identify::Target>> fits;
   for (const auto& f : a.fit_candidates) fits.push_back(parseFitList(f, "--fit-candidates"));
   if (fits.empty()) fits.push_back(opt.fit);
   std::vector<std::vector<identify::PriorSigma>> priors;
   for (const auto& p : a.prior_sigma_candidates) priors.push_back(parsePriorSigmas(p));
   if (priors.empty()) priors.push_back(opt.prior_sigma);
+  // A candidate prior the model cannot take (a value of 0) fails before any log is read.
+  for (const auto& p : priors)
+    for (const auto& f : fits) identify::ParameterSet::of(f).setPriors(p, model);
+  std::vector<identify::MotionLog> raw;
+  for (const auto& path : a.logs) raw.push_back(identify::readMotionLog(path, map));
   if (raw.size() < 2) throw InputError("--settings auto: needs at least two --log files to cross-validate on");
   const std::vector<bool> offsets = a.log_offsets == "auto" ? std::vector<bool>{false, true}
                                                              : std::vector<bool>{opt.equation.log_offsets};
@@ -76,11 +88,9 @@ identify::ResultSettings chooseSettings(const Args& a, const BipedModel& model, 
               "(held-out RMSE relative to the prior's):\n", raw.size(), a.score.c_str());
   identify::ResultSettings out;
   for (const auto& t : choice.trials) {
-    const std::string fit = fitListText(t.candidate.fit), prior = priorSigmaText(t.candidate.prior_sigma);
-    std::printf("  window %.3g s, filter %.3g s, fit %s%s%s%s: %.4f\n", t.candidate.window_s, t.candidate.filter_s,
-                fit.c_str(), prior.empty() ? "" : ", prior ", prior.c_str(),
-                t.candidate.log_offsets ? ", log offsets" : "", t.score);
-    out.trials.push_back({t.candidate.window_s, t.candidate.filter_s, fit, t.candidate.log_offsets, prior, t.score});
+    std::printf("  %s: %.4f\n", candidateText(t.candidate).c_str(), t.score);
+    out.trials.push_back({t.candidate.window_s, t.candidate.filter_s, fitListText(t.candidate.fit),
+                          t.candidate.log_offsets, priorSigmaText(t.candidate.prior_sigma), t.score});
   }
   opt.fit = choice.best.fit;
   opt.equation.log_offsets = choice.best.log_offsets;
@@ -93,8 +103,7 @@ identify::ResultSettings chooseSettings(const Args& a, const BipedModel& model, 
   out.window = choice.best.window_s;
   out.filter = choice.best.filter_s;
   out.fit = fitListText(choice.best.fit);
-  std::printf("chosen: window %.3g s, filter %.3g s, fit %s%s%s%s\n", out.window, out.filter, out.fit.c_str(),
-              out.prior_sigma.empty() ? "" : ", prior ", out.prior_sigma.c_str(), out.log_offsets ? ", log offsets" : "");
+  std::printf("chosen: %s\n", candidateText(choice.best).c_str());
   return out;
 }
 
@@ -143,9 +152,6 @@ void run(const Args& a) {
   const BipedModel model = a.model.load();
   // A bad --prior-sigma entry fails before any log is read.
   identify::ParameterSet::of(a.opt.fit).setPriors(a.opt.prior_sigma, model);
-  for (const auto& p : a.prior_sigma_candidates)
-    for (const auto& f : a.fit_candidates.empty() ? std::vector<std::string>{a.fit} : a.fit_candidates)
-      identify::ParameterSet::of(parseFitList(f, "--fit-candidates")).setPriors(parsePriorSigmas(p), model);
   const identify::ColumnMap map = columnMap(a);
   identify::IdentifyOptions opt = a.opt;
   identify::ResultSettings settings;

@@ -115,10 +115,14 @@ void ParameterSet::apply(BipedModel& m, const std::vector<double>& v) const {
   for (size_t i = 0; i < params_.size(); ++i) *findField(m, params_[i].path) = v[i];
 }
 
+namespace {
 bool isLinkTerm(Target t) {
   return t == Target::kShankMass || t == Target::kShankCom || t == Target::kShankInertia ||
          t == Target::kTrunkMass || t == Target::kTrunkCom || t == Target::kTrunkInertia;
 }
+}  // namespace
+
+bool PriorSigma::names(Target t) const { return links ? isLinkTerm(t) : t == target; }
 
 void ParameterSet::setPriors(const std::vector<PriorSigma>& priors, const BipedModel& m) {
   for (auto& p : params_) p.prior_sigma = 0.0;
@@ -127,7 +131,7 @@ void ParameterSet::setPriors(const std::vector<PriorSigma>& priors, const BipedM
     if (!(q.rel > 0) || !std::isfinite(q.rel))
       throw InputError("IdentifyOptions::prior_sigma '" + entry + "': the relative sigma must be a number > 0");
     for (auto& p : params_) {
-      if (!(q.links ? isLinkTerm(p.target) : p.target == q.target)) continue;
+      if (!q.names(p.target)) continue;
       const double v = fieldValue(m, p.path);
       if (!(std::fabs(v) > 0))
         throw InputError("IdentifyOptions::prior_sigma '" + entry + "': the model's " + p.path +

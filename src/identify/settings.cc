@@ -12,7 +12,7 @@ std::vector<double> relativePriorSigmas(const std::vector<Target>& fit, const st
   std::vector<double> rel(fit.size(), 0.0);
   for (const PriorSigma& q : priors)
     for (size_t i = 0; i < fit.size(); ++i)
-      if (q.links ? isLinkTerm(fit[i]) : fit[i] == q.target) rel[i] = q.rel;
+      if (q.names(fit[i])) rel[i] = q.rel;
   return rel;
 }
 

@@ -23,9 +23,6 @@ enum class Target {
 // (nullopt: not fittable).
 const std::string& pathOf(Target t);
 std::optional<Target> targetOf(const std::string& path);
-// A link's inertial term ({shank,trunk}.{mass,com,inertia}): what `links=REL` names.
-bool isLinkTerm(Target t);
-
 // A Gaussian prior on fitted parameters: the standard deviation `rel` relative to the
 // model's value of `target`, or of every fitted link term ({shank,trunk}.{mass,com,
 // inertia}) when `links`.
@@ -33,6 +30,7 @@ struct PriorSigma {
   bool links = false;
   Target target = Target::kAnkleStiffness;
   double rel = 0.0;
+  bool names(Target t) const;  // whether this entry sets t's prior
 };
 
 struct FitParameter {
