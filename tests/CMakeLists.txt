@@ -38,6 +38,7 @@ if(benchmark_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench)
   file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cc)
   add_executable(biped_bench ${bench_srcs})
   target_link_libraries(biped_bench PRIVATE biped_all benchmark::benchmark Threads::Threads)
+  target_include_directories(biped_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the integrators' A/B rows
   target_compile_definitions(biped_bench PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(biped_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

@@ -53,4 +53,49 @@ bool integrate(S& stepper, double* y, double dt, double tol, int* n, int min_n, 
   }
 }
 
+// Integrates y (N values) over `dt` in substeps of the stepper S whose sizes follow the
+// error estimate (the textbook controller: h × 0.9 r^(-1/(p+1)), within ×0.2 .. ×4), the
+// last one cut to land exactly on dt. For a model whose stiff spot is local (a Coulomb
+// crossing: a few milliseconds of the 20 ms step), where integrate() would halve the
+// whole step for it. The first substep is dt / max(`n`, min_n); `n` is left at the
+// number of substeps of the size the controller proposed last, for the next call.
+// Returns false if more than max_n substeps (rejected ones included) would be taken (y
+// is then left unchanged). S as for integrate(); S::kOrder is the order of its estimate.
+template <int N, class S>
+bool integrateAdaptive(S& stepper, double* y, double dt, double tol, int* n, int min_n,
+                       int max_n, long* evaluations) {
+  double ys[N], next[N], err[N];
+  for (int i = 0; i < N; ++i) ys[i] = y[i];
+  *evaluations += stepper.start(ys);
+  if (*n < min_n) *n = min_n;
+  double h = dt / *n, t = 0;
+  for (int taken = 0; t < dt;) {
+    if (++taken > max_n) return false;
+    const double left = dt - t;
+    const bool last = h >= left * (1 - 1e-9);
+    const double hs = last ? left : h;
+    stepper.restart();
+    *evaluations += stepper.step(ys, hs, next, err);
+    double sum = 0;
+    for (int i = 0; i < N; ++i) {
+      const double sc = tol * (1.0 + std::max(std::fabs(ys[i]), std::fabs(next[i])));
+      sum += (err[i] / sc) * (err[i] / sc);
+    }
+    const double r = std::sqrt(sum / N);
+    if (!(r == r)) return false;  // NaN: the state is lost
+    const double factor = r > 0 ? 0.9 * std::pow(r, -1.0 / (S::kOrder + 1)) : 4.0;
+    if (r <= 1.0) {
+      for (int i = 0; i < N; ++i) ys[i] = next[i];
+      t = last ? dt : t + hs;
+      h = hs * std::min(4.0, std::max(0.2, factor));
+    } else {
+      h = hs * std::max(0.2, std::min(0.9, factor));
+    }
+  }
+  for (int i = 0; i < N; ++i) y[i] = ys[i];
+  const double m = std::ceil(dt / h - 1e-9);
+  *n = m < min_n ? min_n : m > max_n ? max_n : static_cast<int>(m);
+  return true;
+}
+
 }  // namespace biped::rk

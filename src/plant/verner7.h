@@ -85,6 +85,7 @@ template <int N, class F>
 struct Stepper {
   F& f;
   static constexpr double kHalving = 128.0;
+  static constexpr int kOrder = 6;  // of the error estimate
   int start(const double*) { return 0; }
   void restart() {}
   int step(const double* ys, double h, double* next, double* err) {
@@ -103,6 +104,14 @@ bool integrate(F&& f, double* y, double dt, double tol, int* n, int min_n, int m
                long* evaluations) {
   Stepper<N, F> stepper{f};
   return rk::integrate<N>(stepper, y, dt, tol, n, min_n, max_n, evaluations);
+}
+
+// The same with substeps of unequal size (rk::integrateAdaptive, equal_substeps.h).
+template <int N, class F>
+bool integrateAdaptive(F&& f, double* y, double dt, double tol, int* n, int min_n, int max_n,
+                       long* evaluations) {
+  Stepper<N, F> stepper{f};
+  return rk::integrateAdaptive<N>(stepper, y, dt, tol, n, min_n, max_n, evaluations);
 }
 
 }  // namespace biped::verner7

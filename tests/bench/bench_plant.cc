@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "biped/control/lqr.h"
+#include "biped/core/random.h"
 #include "biped/learn/evaluator.h"
 #include "biped/learn/q_policy.h"
 #include "biped/learn/q_table.h"
@@ -22,6 +23,7 @@
 #include "biped/plant/simbody_plant.h"
 #include "biped/scenario/runner.h"
 #include "biped/scenario/scenario_spec.h"
+#include "plant/verner7.h"
 
 namespace {
 
@@ -175,6 +177,76 @@ void BM_FrictionStep(benchmark::State& st, std::string model_file, double dt) {
 BENCHMARK_CAPTURE(BM_FrictionStep, dfki_c1_2ms, std::string("dfki_c1.yaml"), 0.002)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_FrictionStep, dfki_c1_20ms, std::string("dfki_c1.yaml"), 0.02)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_FrictionStep, paper_20ms, std::string("paper_biped.yaml"), 0.02)->Unit(benchmark::kMicrosecond);
+
+// The twin's control steps on a friction model as a planning sweep meets them: 200
+// rollouts of 10 steps from states drawn over the failure box (|θ1| < 0.2, |θ2| < 0.1,
+// |ω| < 1) under ankle torques drawn in ±2 N m, each step from the state a tight
+// reference reached (the same inputs for every variant). vern7 at 1e-5 in equal
+// substeps (`equal`, the twin's way on smooth models) or unequal ones (`unequal`, its way
+// where the model has Coulomb friction). Counters: evaluations per step, and the max and
+// RMS over the steps of a step's error against vern7 at 1e-12.
+void BM_TwinSweepSteps(benchmark::State& st, std::string model_file, bool unequal) {
+  const BipedModel m = loadModel(std::string(BIPED_SOURCE_DIR) + "/models/" + model_file);
+  const AnalyticPlant p(m);
+  struct Input {
+    State4 x, reference;
+    Torque2 tau;
+    bool first;  // a rollout's first step: the substep memory starts at 1
+  };
+  std::vector<Input> in;
+  Rng rng(7);
+  for (int r = 0; r < 200; ++r) {
+    State4 x;  // drawn one by one: the order of a constructor's arguments is unspecified
+    x[0] = rng.uniform(-0.2, 0.2);
+    x[1] = rng.uniform(-0.1, 0.1);
+    x[2] = rng.uniform(-1, 1);
+    x[3] = rng.uniform(-1, 1);
+    int n = 1;
+    for (int k = 0; k < 10; ++k) {
+      const Torque2 tau(rng.uniform(-2, 2), 0.0);
+      auto f = [&](const double* y, double* d) {
+        const State4 r4 = p.derivative(State4(y[0], y[1], y[2], y[3]), tau);
+        for (int i = 0; i < 4; ++i) d[i] = r4[i];
+      };
+      State4 y = x;
+      long ev = 0;
+      verner7::integrate<4>(f, y.data(), 0.02, 1e-12, &n, 1, 1 << 16, &ev);
+      in.push_back({x, y, tau, k == 0});
+      x = y;
+    }
+  }
+  long evaluations = 0;
+  double worst = 0, sum2 = 0;
+  for (auto _ : st) {
+    int n = 1;
+    worst = sum2 = 0;
+    for (const Input& s : in) {
+      if (s.first) n = 1;
+      auto f = [&](const double* y, double* d) {
+        const State4 r4 = p.derivative(State4(y[0], y[1], y[2], y[3]), s.tau);
+        for (int i = 0; i < 4; ++i) d[i] = r4[i];
+      };
+      State4 y = s.x;
+      const bool ok = unequal ? verner7::integrateAdaptive<4>(f, y.data(), 0.02, 1e-5, &n, 1, 4096, &evaluations)
+                              : verner7::integrate<4>(f, y.data(), 0.02, 1e-5, &n, 1, 4096, &evaluations);
+      if (!ok) st.SkipWithError("the integrator gave up");
+      const double e = (y.head<2>() - s.reference.head<2>()).cwiseAbs().maxCoeff();
+      worst = std::max(worst, e);
+      sum2 += e * e;
+    }
+    benchmark::DoNotOptimize(worst);
+  }
+  st.counters["evals_per_step"] = double(evaluations) / (double(st.iterations()) * in.size());
+  st.counters["err_max_rad"] = worst;
+  st.counters["err_rms_rad"] = std::sqrt(sum2 / in.size());
+  st.SetItemsProcessed(st.iterations() * in.size());
+}
+BENCHMARK_CAPTURE(BM_TwinSweepSteps, rich_leg_equal, std::string("robots/rich_leg.yaml"), false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TwinSweepSteps, rich_leg_unequal, std::string("robots/rich_leg.yaml"), true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TwinSweepSteps, dfki_c1_equal, std::string("dfki_c1.yaml"), false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TwinSweepSteps, dfki_c1_unequal, std::string("dfki_c1.yaml"), true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TwinSweepSteps, paper_equal, std::string("paper_biped.yaml"), false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TwinSweepSteps, paper_unequal, std::string("paper_biped.yaml"), true)->Unit(benchmark::kMillisecond);
 
 // One control step under the default policy (8.5 kg, 10 s episodes from the
 // evaluation's random starts): the step `evaluate` pays.

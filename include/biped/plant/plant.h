@@ -20,7 +20,8 @@ using Torque2 = Eigen::Matrix<double, 2, 1>;
 
 struct PlantOptions {
   // "vern7" (both plants): Verner's 7(6) Runge–Kutta pair, error-controlled, in equal
-  // substeps per control step (one near upright: 10 derivative evaluations). "dp5"
+  // substeps per control step (one near upright: 10 derivative evaluations; on the twin,
+  // unequal ones where the model has Coulomb friction). "dp5"
   // (both plants): Dormand–Prince 5(4), the same control, 7 evaluations a substep, for
   // smooth models only (its estimate misses the Coulomb friction's steep crossing). Or
   // "rkm" (Runge-Kutta-Merson), "rkf" (Runge-Kutta-Feldberg), "rk3", "rk2": Simbody's
