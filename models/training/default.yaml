@@ -48,7 +48,9 @@ failure: {theta1: 0.209, theta2: 0.1046}                       # rad, the paper'
 initial: {theta1: 0.05, theta2: 0.05, omega1: 0.05, omega2: 0.05}  # uniform in +-
 trunk_mass: {random: true, min: 4, max: 8.5}                   # kg, new draw every episode
 # The trunk-mass range, the mass axis and the check masses become the model's phase
-# masses, and the ankle levels scale with its torque limit (written for 10 N m).
+# masses, the ankle levels scale with its torque limit (written for 10 N m), and each
+# mode's range with how far the failure box reaches along it (written for 0.081 rad,
+# the paper's; left as written within 10 % of that).
 adapt_to_model: true
 check: {every: 20, episodes: 100, masses: [4, 8.5], keep_best: true, randomized: 100, amplitude_weight: 1, initial: true}
 randomize:                   # the training plant only; the table's model stays --model

@@ -92,6 +92,16 @@ Eigen::Matrix4d eigenTransform(const BipedModel& model, double trunk_mass,
   return lu.inverse();
 }
 
+Eigen::Vector4d eigenExtents(const BipedModel& model, double trunk_mass, double theta1_rad,
+                             double theta2_rad) {
+  const Eigen::Matrix4d T = eigenTransform(model, trunk_mass);
+  Eigen::Vector4d e = Eigen::Vector4d::Zero();
+  for (double s1 : {-1.0, 1.0})
+    for (double s2 : {-1.0, 1.0})
+      e = e.cwiseMax((T * Eigen::Vector4d(s1 * theta1_rad, s2 * theta2_rad, 0, 0)).cwiseAbs());
+  return e;
+}
+
 namespace {
 void checkAscending(const std::vector<double>& e) {
   for (size_t i = 0; i < e.size(); ++i) {

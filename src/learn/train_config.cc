@@ -510,6 +510,20 @@ TrainConfig adaptToModel(const TrainConfig& config, const BipedModel& model) {
   const double scale = model.ankle.torque_limit / 10.0;
   if (scale > 0 && scale != 1.0)
     for (double& v : c.ankle_levels) v *= scale;
+  if (c.coordinates == Coordinates::kEigen) {
+    // The modes' ranges are written for a failure box that reaches about 0.081 rad along
+    // every mode (the paper's model: 0.080–0.082 over 4–8.5 kg). Where the model's box
+    // reaches more than 10 % farther or shorter along a mode (at the middle of its phase
+    // masses), that mode's range follows it, so the grid spans the same share of the box.
+    constexpr double kWrittenForExtent = 0.081;  // rad
+    const Eigen::Vector4d e =
+        eigenExtents(model, 0.5 * (lo + hi), c.failure.theta1, c.failure.theta2);
+    for (int k = 0; k < 4; ++k) {
+      GridAxisSpec& axis = c.axes[k];
+      const double r = e[k] / kWrittenForExtent;
+      if (axis.edges.empty() && axis.range > 0 && std::fabs(r - 1.0) > 0.1) axis.range *= r;
+    }
+  }
   return c;
 }
 

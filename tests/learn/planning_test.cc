@@ -264,5 +264,39 @@ TEST(AdaptToModel, TheRecipeFollowsThePhaseMassesAndTheTorqueLimit) {
   EXPECT_EQ(trainConfigToYaml(adaptToModel(d, other)), trainConfigToYaml(d));
 }
 
+// The eigen modes' ranges follow how far the failure box reaches along each mode. The
+// paper's robot is what they were written for: its box reaches 0.081 rad ± 2 % along
+// every mode at any of its masses, and its ranges stay as written. A robot with a longer,
+// heavier trunk, a heavy shank and damped joints (slow unstable modes, a fast stable one)
+// reaches 2.4× as far along the leaning mode: that range grows with it, the fast stable
+// mode's shrinks, and in the grid's units the box's corner sits where the paper's does.
+TEST(AdaptToModel, TheModesRangesFollowTheFailureBox) {
+  TrainConfig d = TrainConfig::defaults();
+  d.adapt_to_model = true;
+  for (double mass : {4.0, 6.25, 8.5}) {
+    const Eigen::Vector4d e = eigenExtents(paperModel(), mass, d.failure.theta1, d.failure.theta2);
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(e[k], 0.081, 0.02 * 0.081) << mass << " kg, mode " << k + 1;
+  }
+  const TrainConfig paper = adaptToModel(d, paperModel());
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(paper.axes[k].range, d.axes[k].range);
+  const BipedModel other = paperModel({"trunk.length=0.26", "trunk.com=0.24", "trunk.mass=7",
+                                       "trunk.inertia=0.02", "shank.mass=1.2", "shank.com=0.13",
+                                       "shank.inertia=0.004", "ankle.damping=0.05",
+                                       "knee.damping=0.03", "ankle.coulomb=0.02",
+                                       "knee.coulomb=0.01", "phase.trunk_mass_double_support=3",
+                                       "phase.trunk_mass_single_support=7"});
+  const TrainConfig o = adaptToModel(d, other);
+  const Eigen::Vector4d e = eigenExtents(other, 5.0, d.failure.theta1, d.failure.theta2);
+  EXPECT_GT(e[1], 2.0 * 0.081);      // the leaning mode
+  EXPECT_LT(e[3], 0.1 * 0.081);      // the fast stable mode
+  for (int k = 0; k < 4; ++k) {
+    const double written = d.axes[k].range / 0.081, adapted = o.axes[k].range / e[k];
+    if (std::fabs(e[k] / 0.081 - 1) > 0.1) EXPECT_NEAR(adapted, written, 1e-12 * written) << "mode " << k + 1;
+    else EXPECT_EQ(o.axes[k].range, d.axes[k].range) << "mode " << k + 1;
+  }
+  EXPECT_GT(o.axes[1].range, 2.0 * d.axes[1].range);
+  EXPECT_LT(o.axes[3].range, 0.1 * d.axes[3].range);
+}
+
 }  // namespace
 }  // namespace biped::learn

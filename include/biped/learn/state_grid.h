@@ -63,6 +63,11 @@ struct MassAxisSpec {
 Eigen::Matrix4d eigenTransform(const BipedModel& model, double trunk_mass,
                                std::vector<double>* eigenvalues = nullptr);
 
+// How far a failure box reaches along each mode of eigenTransform(model, trunk_mass):
+// the largest |z_i| over its corners at rest, (±theta1_rad, ±theta2_rad, 0, 0), in rad.
+Eigen::Vector4d eigenExtents(const BipedModel& model, double trunk_mass, double theta1_rad,
+                             double theta2_rad);
+
 // The table rows a state reads, with their weights (summing to 1): one row of weight 1
 // for a box grid, the 2^k corners of the surrounding grid box with multilinear weights,
 // or up to 3^k nodes with quadratic B-spline weights.
