@@ -6,6 +6,18 @@
 
 namespace biped::rk {
 
+// A substep's error norm, Hairer's RMS of err_i / (tol (1 + max(|y_i|, |y1_i|))): the
+// substep passes when it is at most 1.
+template <int N>
+double errorNorm(const double* y, const double* y1, const double* err, double tol) {
+  double sum = 0;
+  for (int i = 0; i < N; ++i) {
+    const double sc = tol * (1.0 + std::max(std::fabs(y[i]), std::fabs(y1[i])));
+    sum += (err[i] / sc) * (err[i] / sc);
+  }
+  return std::sqrt(sum / N);
+}
+
 // Integrates y (N values) over `dt` in n equal substeps of the stepper S, choosing n:
 // it starts from max(`n`, min_n) (`n` is the caller's memory), doubles it and starts
 // over while any substep's error norm exceeds 1 (Hairer's RMS of e_i / (tol (1 + |y_i|))),
@@ -33,12 +45,7 @@ bool integrate(S& stepper, double* y, double dt, double tol, int* n, int min_n, 
     for (int s = 0; s < steps && ok; ++s) {
       double next[N];
       *evaluations += stepper.step(ys, h, next, err);
-      double sum = 0;
-      for (int i = 0; i < N; ++i) {
-        const double sc = tol * (1.0 + std::max(std::fabs(ys[i]), std::fabs(next[i])));
-        sum += (err[i] / sc) * (err[i] / sc);
-      }
-      const double r = std::sqrt(sum / N);
+      const double r = errorNorm<N>(ys, next, err, tol);
       if (!(r <= worst)) worst = r;  // NaN propagates as a failure
       if (!(worst <= 1.0)) ok = false;
       for (int i = 0; i < N; ++i) ys[i] = next[i];
@@ -76,12 +83,7 @@ bool integrateAdaptive(S& stepper, double* y, double dt, double tol, int* n, int
     const double hs = last ? left : h;
     stepper.restart();
     *evaluations += stepper.step(ys, hs, next, err);
-    double sum = 0;
-    for (int i = 0; i < N; ++i) {
-      const double sc = tol * (1.0 + std::max(std::fabs(ys[i]), std::fabs(next[i])));
-      sum += (err[i] / sc) * (err[i] / sc);
-    }
-    const double r = std::sqrt(sum / N);
+    const double r = errorNorm<N>(ys, next, err, tol);
     if (!(r == r)) return false;  // NaN: the state is lost
     const double factor = r > 0 ? 0.9 * std::pow(r, -1.0 / (S::kOrder + 1)) : 4.0;
     if (r <= 1.0) {

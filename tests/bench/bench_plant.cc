@@ -188,6 +188,13 @@ BENCHMARK_CAPTURE(BM_FrictionStep, paper_20ms, std::string("paper_biped.yaml"), 
 void BM_TwinSweepSteps(benchmark::State& st, std::string model_file, bool unequal) {
   const BipedModel m = loadModel(std::string(BIPED_SOURCE_DIR) + "/models/" + model_file);
   const AnalyticPlant p(m);
+  // The twin's derivative at a held torque, as the integrators take it.
+  auto derivativeAt = [&p](const Torque2& tau) {
+    return [&p, tau](const double* y, double* d) {
+      const State4 r4 = p.derivative(State4(y[0], y[1], y[2], y[3]), tau);
+      for (int i = 0; i < 4; ++i) d[i] = r4[i];
+    };
+  };
   struct Input {
     State4 x, reference;
     Torque2 tau;
@@ -204,10 +211,7 @@ void BM_TwinSweepSteps(benchmark::State& st, std::string model_file, bool unequa
     int n = 1;
     for (int k = 0; k < 10; ++k) {
       const Torque2 tau(rng.uniform(-2, 2), 0.0);
-      auto f = [&](const double* y, double* d) {
-        const State4 r4 = p.derivative(State4(y[0], y[1], y[2], y[3]), tau);
-        for (int i = 0; i < 4; ++i) d[i] = r4[i];
-      };
+      auto f = derivativeAt(tau);
       State4 y = x;
       long ev = 0;
       verner7::integrate<4>(f, y.data(), 0.02, 1e-12, &n, 1, 1 << 16, &ev);
@@ -222,10 +226,7 @@ void BM_TwinSweepSteps(benchmark::State& st, std::string model_file, bool unequa
     worst = sum2 = 0;
     for (const Input& s : in) {
       if (s.first) n = 1;
-      auto f = [&](const double* y, double* d) {
-        const State4 r4 = p.derivative(State4(y[0], y[1], y[2], y[3]), s.tau);
-        for (int i = 0; i < 4; ++i) d[i] = r4[i];
-      };
+      auto f = derivativeAt(s.tau);
       State4 y = s.x;
       const bool ok = unequal ? verner7::integrateAdaptive<4>(f, y.data(), 0.02, 1e-5, &n, 1, 4096, &evaluations)
                               : verner7::integrate<4>(f, y.data(), 0.02, 1e-5, &n, 1, 4096, &evaluations);

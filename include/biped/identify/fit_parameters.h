@@ -23,6 +23,7 @@ enum class Target {
 // (nullopt: not fittable).
 const std::string& pathOf(Target t);
 std::optional<Target> targetOf(const std::string& path);
+
 // A Gaussian prior on fitted parameters: the standard deviation `rel` relative to the
 // model's value of `target`, or of every fitted link term ({shank,trunk}.{mass,com,
 // inertia}) when `links`.

@@ -24,8 +24,6 @@ class AnalyticPlant final : public Plant {
   const BipedModel& model() const override { return model_; }
   std::string name() const override { return "analytic"; }
   void setBodyForce(double fx_N) override { body_force_ = fx_N; }
-  // Derivative evaluations since construction (what a step costs, in units of f).
-  long evaluations() const { return evaluations_; }
 
  private:
   State4 f(const State4& x, const Torque2& tau) const;  // unclamped
@@ -35,7 +33,6 @@ class AnalyticPlant final : public Plant {
   bool own_ = true;       // an error-controlled pair of ours (vern7 or dp5), else RK4 at substep_
   bool dp5_ = false;      // that pair is Dormand–Prince 5(4), not Verner 7(6)
   bool unequal_ = false;  // vern7 in unequal substeps (a model with Coulomb friction)
-  long evaluations_ = 0;
   double tolerance_;      // vern7's / dp5's error tolerance (PlantOptions::accuracy)
   int substeps_ = 1;      // vern7 / dp5: substeps per control step, adapted, reset per episode
   dynamics::Inertial<double> inertial_;
