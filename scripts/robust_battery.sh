@@ -60,9 +60,13 @@ for m in $MASSES; do
   row+=" $(fmt "$(num "$j" success_rate)" 3) / $(fmt "$(num "$j" amplitude_theta1)" 4) |"
 done
 
+# The evaluate columns name the masses they ran at.
+head="| controller | model | vel. noise | torque noise | torque response | delay | push | robustness mean | dsp_to_ssp | ssp_to_dsp | walking_cycle | push_recovery | noisy_sensors | model_mismatch |"
+rule="|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+for m in $MASSES; do head+=" evaluate $m kg: success / limit cycle θ1 [rad] |"; rule+="---|"; done
 {
-  echo "| controller | model | vel. noise | torque noise | torque response | delay | push | robustness mean | dsp_to_ssp | ssp_to_dsp | walking_cycle | push_recovery | noisy_sensors | model_mismatch | evaluate 8.5 kg: success / limit cycle θ1 [rad] | evaluate 4 kg |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "$head"
+  echo "$rule"
   echo "$row"
 } | tee "$OUT/summary.md"
 if [ "$name" = policy ]; then

@@ -9,8 +9,7 @@
 
 #include "biped/io/csv.h"
 #include "biped/core/error.h"
-#include "biped/model/mass_schedule.h"
-#include "biped/plant/analytic_plant.h"
+#include "biped/control/lqr.h"
 #include "biped/plant/linearize.h"
 
 namespace biped::learn {
@@ -50,10 +49,9 @@ const std::array<std::string, 4>& axisNames(Coordinates c) {
 
 Eigen::Matrix4d eigenTransform(const BipedModel& model, double trunk_mass,
                                std::vector<double>* eigenvalues) {
-  AnalyticPlant plant(model);
-  plant.setSchedule(MassSchedule::constant(trunk_mass));
-  plant.reset(0.0, State4::Zero());
-  const LinearModel lin = linearize(plant);
+  // LQR's design model: the smoothed Coulomb slope is no damping beyond ±v_f, and as one
+  // it would turn a friction joint's modes into a locked joint's.
+  const LinearModel lin = designLinearization(model, trunk_mass);
   Eigen::EigenSolver<Eigen::Matrix4d> es(lin.A);
   if (es.info() != Eigen::Success)
     throw InputError("eigen coordinates: no eigen-decomposition of the linearization at " +

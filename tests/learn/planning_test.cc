@@ -266,10 +266,12 @@ TEST(AdaptToModel, TheRecipeFollowsThePhaseMassesAndTheTorqueLimit) {
 
 // The eigen modes' ranges follow how far the failure box reaches along each mode. The
 // paper's robot is what they were written for: its box reaches 0.081 rad ± 2 % along
-// every mode at any of its masses, and its ranges stay as written. A robot with a longer,
-// heavier trunk, a heavy shank and damped joints (slow unstable modes, a fast stable one)
-// reaches 2.4× as far along the leaning mode: that range grows with it, the fast stable
-// mode's shrinks, and in the grid's units the box's corner sits where the paper's does.
+// every mode at any of its masses, and its ranges stay as written. Coulomb friction does
+// not move the modes (its smoothed slope is no damping to design on): a rich leg with
+// friction reaches as far as without, within 10 % of the paper's, and keeps the ranges.
+// (models/robots/rich_leg.yaml). A knee with real viscous damping of 1 N m s/rad nearly locks: the box reaches about
+// twice as far along the folding mode and a tenth as far along the fast stable one,
+// those ranges follow, and in the grid's units the box's corner sits where the paper's does.
 TEST(AdaptToModel, TheModesRangesFollowTheFailureBox) {
   TrainConfig d = TrainConfig::defaults();
   d.adapt_to_model = true;
@@ -279,23 +281,36 @@ TEST(AdaptToModel, TheModesRangesFollowTheFailureBox) {
   }
   const TrainConfig paper = adaptToModel(d, paperModel());
   for (int k = 0; k < 4; ++k) EXPECT_EQ(paper.axes[k].range, d.axes[k].range);
-  const BipedModel other = paperModel({"trunk.length=0.26", "trunk.com=0.24", "trunk.mass=7",
-                                       "trunk.inertia=0.02", "shank.mass=1.2", "shank.com=0.13",
-                                       "shank.inertia=0.004", "ankle.damping=0.05",
-                                       "knee.damping=0.03", "ankle.coulomb=0.02",
-                                       "knee.coulomb=0.01", "phase.trunk_mass_double_support=3",
-                                       "phase.trunk_mass_single_support=7"});
+
+  const std::vector<std::string> rich = {
+      "trunk.length=0.26", "trunk.com=0.24", "trunk.mass=7", "trunk.inertia=0.02",
+      "shank.length=0.22", "shank.mass=1.2", "shank.com=0.13", "shank.inertia=0.004", "ankle.stiffness=0.8",
+      "ankle.damping=0.05", "ankle.armature=0.002", "knee.stiffness=0.5", "knee.damping=0.03",
+      "knee.armature=0.001", "phase.trunk_mass_double_support=3",
+      "phase.trunk_mass_single_support=7"};
+  std::vector<std::string> with_friction = rich;
+  with_friction.insert(with_friction.end(), {"ankle.coulomb=0.02", "knee.coulomb=0.01"});
+  const BipedModel smooth = paperModel(rich), rough = paperModel(with_friction);
+  const Eigen::Vector4d e_rough = eigenExtents(rough, 5.0, d.failure.theta1, d.failure.theta2);
+  EXPECT_EQ(e_rough, eigenExtents(smooth, 5.0, d.failure.theta1, d.failure.theta2));
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(e_rough[k], 0.081, 0.1 * 0.081) << "mode " << k + 1;
+  const TrainConfig r = adaptToModel(d, rough);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(r.axes[k].range, d.axes[k].range) << "mode " << k + 1;
+
+  std::vector<std::string> damped_knee = with_friction;
+  damped_knee.push_back("knee.damping=1");
+  const BipedModel other = paperModel(damped_knee);
   const TrainConfig o = adaptToModel(d, other);
   const Eigen::Vector4d e = eigenExtents(other, 5.0, d.failure.theta1, d.failure.theta2);
-  EXPECT_GT(e[1], 2.0 * 0.081);      // the leaning mode
-  EXPECT_LT(e[3], 0.1 * 0.081);      // the fast stable mode
+  EXPECT_GT(e[0], 1.8 * 0.081);      // the knee folding
+  EXPECT_LT(e[3], 0.15 * 0.081);     // the fast stable mode
   for (int k = 0; k < 4; ++k) {
     const double written = d.axes[k].range / 0.081, adapted = o.axes[k].range / e[k];
     if (std::fabs(e[k] / 0.081 - 1) > 0.1) EXPECT_NEAR(adapted, written, 1e-12 * written) << "mode " << k + 1;
     else EXPECT_EQ(o.axes[k].range, d.axes[k].range) << "mode " << k + 1;
   }
-  EXPECT_GT(o.axes[1].range, 2.0 * d.axes[1].range);
-  EXPECT_LT(o.axes[3].range, 0.1 * d.axes[3].range);
+  EXPECT_GT(o.axes[0].range, 1.8 * d.axes[0].range);
+  EXPECT_LT(o.axes[3].range, 0.15 * d.axes[3].range);
 }
 
 }  // namespace

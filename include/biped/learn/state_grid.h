@@ -55,7 +55,8 @@ struct MassAxisSpec {
 };
 
 // The eigen coordinates of `model` carrying `trunk_mass` kg: T = V⁻¹ where the columns
-// of V are the eigenvectors of the linearization at upright (the closed-form twin),
+// of V are the eigenvectors of LQR's design model (designLinearization: the twin at
+// upright, Coulomb friction left out),
 // ordered by decreasing real part (complex pairs as real and imaginary parts), each
 // scaled so its angle part has max-norm 1: z_i is the amplitude of mode i in rad.
 // Decoupled: near upright ż_i = λ_i z_i + b_i τ. Throws InputError if there is no
