@@ -11,7 +11,8 @@ F=ankle.damping,ankle.coulomb,knee.damping,knee.coulomb
 L=shank.com,shank.inertia,trunk.com,trunk.inertia
 ROWS=("friction|$F|none" "friction + delays|$F,ankle.delay,knee.delay|none"
       "friction + links (prior 10 %)|$F,$L|none" "friction + log offsets|$F|per_log"
-      "friction + links + log offsets|$F,$L|per_log")
+      "friction + links + log offsets|$F,$L|per_log"
+      "friction + links + both links' masses|$F,$L,shank.mass,trunk.mass|none")
 mkdir -p "$OUT"
 for i in "${!ROWS[@]}"; do
   IFS='|' read -r name set offsets <<< "${ROWS[$i]}"

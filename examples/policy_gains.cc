@@ -2,7 +2,8 @@
 // the upright state at one trunk mass, prints the finite-difference gains over three
 // step sizes and the lag margin of the linear loop each gain closes on the model
 // linearized there. A table that reads as one linear law gives the same gains at every
-// step; a table whose values near upright are scattered does not.
+// step; a table whose values near upright are scattered does not. Beside them, LQR's
+// gain (the benchmark's design, at the middle of the model's phase masses) and its margin.
 //   policy_gains POLICY MODEL MASS_KG
 #include <cmath>
 #include <cstdio>
@@ -51,6 +52,11 @@ int main(int argc, char** argv) {
     std::printf("step %.3f rad: K = [%8.2f %8.2f %8.2f %8.2f], lag margin %.1f ms\n", h, K(0, 0), K(0, 1),
                 K(0, 2), K(0, 3), 1e3 * lagMargin(lin, K, policy.info.dt));
   }
+  const double lqr_mass =
+      0.5 * (model.phase.trunk_mass_double_support + model.phase.trunk_mass_single_support);
+  const Eigen::Matrix<double, 2, 4> K_lqr = LqrController::design(model, lqr_mass, policy.info.dt).gain();
+  std::printf("LQR:             K = [%8.2f %8.2f %8.2f %8.2f], lag margin %.1f ms\n", K_lqr(0, 0),
+              K_lqr(0, 1), K_lqr(0, 2), K_lqr(0, 3), 1e3 * lagMargin(lin, K_lqr, policy.info.dt));
   std::printf("one linear law: %s (gains within %.0f %% of each other)\n", spread < 0.05 ? "yes" : "no",
               100.0 * spread);
   return 0;
