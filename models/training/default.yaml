@@ -10,8 +10,9 @@ max_steps: 500               # 10 s episodes; reaching the end is a truncation, 
 state:
   # Eigen coordinates: z = V^-1 x, the modes of the plant linearized at upright (at the
   # middle of the trunk-mass range, 6.25 kg; Coulomb friction left out, as LQR's design
-  # model: its smoothed slope is no damping beyond 0.01 rad/s). mode1 is the knee folding (pole ~36 1/s),
-  # mode2 the whole leg leaning (~5 1/s), mode3 and mode4 their stable partners.
+  # model: its smoothed slope is no damping beyond 0.01 rad/s). mode1 is the knee
+  # folding (pole ~36 1/s), mode2 the whole leg leaning (~5 1/s), mode3 and mode4 their
+  # stable partners.
   # Fine near 0 on every mode: coarse stable-mode cells carry the failure value of the
   # outer nodes into upright's.
   coordinates: eigen

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "biped/control/lqr.h"
 #include "biped/model/mass_schedule.h"
 #include "biped/plant/analytic_plant.h"
 #include "biped/plant/linearize.h"
@@ -78,13 +79,8 @@ const StateEstimator::Gains& StateEstimator::gains(double mass) {
     memo_.gains = &it->second;  // std::map nodes do not move
     return it->second;
   }
-  BipedModel m = model_;
-  m.trunk.mass = key / 100.0;
-  m.phase.schedule = ScheduleKind::kConstant;
-  m.ankle.coulomb = m.knee.coulomb = 0.0;  // as LQR: the smoothed friction is no damping to count on
-  AnalyticPlant p(m);
-  p.reset(0.0, State4::Zero());
-  const LinearModel lin = linearize(p);
+  // LQR's design model: the smoothed friction is no damping to count on.
+  const LinearModel lin = designLinearization(model_, key / 100.0);
   const DiscreteModel d = discretizeZoh(lin, dt_);
   Gains g;
   g.Ad = d.Ad;
@@ -93,8 +89,15 @@ const StateEstimator::Gains& StateEstimator::gains(double mass) {
   // The state increment per step of a unit horizontal force on the trunk, held over the
   // step (from the plant itself: the knee may be passive, so B has no knee column); only
   // a filter with σ_push uses it.
-  const Eigen::Vector4d push =
-      spec_.sigma_push > 0 ? pushResponse(p, lin, dt_) : Eigen::Vector4d::Zero().eval();
+  Eigen::Vector4d push = Eigen::Vector4d::Zero();
+  if (spec_.sigma_push > 0) {
+    BipedModel m = model_;
+    m.trunk.mass = key / 100.0;
+    m.phase.schedule = ScheduleKind::kConstant;
+    AnalyticPlant p(m);
+    p.reset(0.0, State4::Zero());
+    push = pushResponse(p, lin, dt_);
+  }
   const Eigen::Matrix4d W = b * b.transpose() * (spec_.sigma_torque * spec_.sigma_torque) +
                             Eigen::Matrix4d::Identity() * 1e-12;
   const Eigen::Matrix4d Wp = W + push * push.transpose() * (spec_.sigma_push * spec_.sigma_push);

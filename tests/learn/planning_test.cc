@@ -267,11 +267,12 @@ TEST(AdaptToModel, TheRecipeFollowsThePhaseMassesAndTheTorqueLimit) {
 // The eigen modes' ranges follow how far the failure box reaches along each mode. The
 // paper's robot is what they were written for: its box reaches 0.081 rad ± 2 % along
 // every mode at any of its masses, and its ranges stay as written. Coulomb friction does
-// not move the modes (its smoothed slope is no damping to design on): a rich leg with
-// friction reaches as far as without, within 10 % of the paper's, and keeps the ranges.
-// (models/robots/rich_leg.yaml). A knee with real viscous damping of 1 N m s/rad nearly locks: the box reaches about
-// twice as far along the folding mode and a tenth as far along the fast stable one,
-// those ranges follow, and in the grid's units the box's corner sits where the paper's does.
+// not move the modes (its smoothed slope is no damping to design on): a rich leg
+// (models/robots/rich_leg.yaml) with friction reaches as far as without, within 10 % of
+// the paper's, and keeps the ranges. A knee with real viscous damping of 1 N m s/rad
+// nearly locks: the box reaches about twice as far along the folding mode and a tenth as
+// far along the fast stable one, those ranges follow, and in the grid's units the box's
+// corner sits where the paper's does.
 TEST(AdaptToModel, TheModesRangesFollowTheFailureBox) {
   TrainConfig d = TrainConfig::defaults();
   d.adapt_to_model = true;
@@ -283,11 +284,11 @@ TEST(AdaptToModel, TheModesRangesFollowTheFailureBox) {
   for (int k = 0; k < 4; ++k) EXPECT_EQ(paper.axes[k].range, d.axes[k].range);
 
   const std::vector<std::string> rich = {
-      "trunk.length=0.26", "trunk.com=0.24", "trunk.mass=7", "trunk.inertia=0.02",
-      "shank.length=0.22", "shank.mass=1.2", "shank.com=0.13", "shank.inertia=0.004", "ankle.stiffness=0.8",
-      "ankle.damping=0.05", "ankle.armature=0.002", "knee.stiffness=0.5", "knee.damping=0.03",
-      "knee.armature=0.001", "phase.trunk_mass_double_support=3",
-      "phase.trunk_mass_single_support=7"};
+      "trunk.length=0.26",  "trunk.com=0.24",        "trunk.mass=7",        "trunk.inertia=0.02",
+      "shank.length=0.22",  "shank.mass=1.2",        "shank.com=0.13",      "shank.inertia=0.004",
+      "ankle.stiffness=0.8", "ankle.damping=0.05",   "ankle.armature=0.002",
+      "knee.stiffness=0.5", "knee.damping=0.03",     "knee.armature=0.001",
+      "phase.trunk_mass_double_support=3", "phase.trunk_mass_single_support=7"};
   std::vector<std::string> with_friction = rich;
   with_friction.insert(with_friction.end(), {"ankle.coulomb=0.02", "knee.coulomb=0.01"});
   const BipedModel smooth = paperModel(rich), rough = paperModel(with_friction);
