@@ -6,7 +6,9 @@ From the repository root after `make build`:
 
 The environment is the calibrated robot with its error bars: each episode's plant is
 drawn from identify.json, and the scenario file's phase schedule (4 -> 8.5 kg at
-t = 1 s) and the training config's reward, failure bounds and episode length apply.
+t = 1 s) and the training config's reward, failure bounds and episode length apply. The
+training config's lag and delay draws are set to 0: the hand-written gain has no margin
+designed for them (the Q-learning is trained under them).
 """
 import numpy as np
 
@@ -53,7 +55,8 @@ def run(env, agent, episodes, seed):
 
 
 def main():
-    env = biped.gym.BalanceEnv(model=MODEL, uncertainty=IDENTIFY, scenario=SCENARIO)
+    env = biped.gym.BalanceEnv(model=MODEL, uncertainty=IDENTIFY, scenario=SCENARIO,
+                               set=["randomize.lag=[0,0]", "randomize.delay=[0,0]"])
     print(f"episodes of at most {env.max_steps} steps of {env.dt} s; action {env.action_space}")
     for name, agent in [("random", None), ("hand-written", HandWritten())]:
         length, ret = run(env, agent, episodes=20, seed=0)

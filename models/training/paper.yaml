@@ -35,5 +35,5 @@ initial: {theta1: 0.05, theta2: 0.05, omega1: 0.05, omega2: 0.05}
 trunk_mass: {random: false}
 adapt_to_model: false        # the paper's values as they stand
 check: {every: 0, keep_best: false, amplitude_weight: 0, initial: false, randomized: 0}
-randomize: {push: {probability: 0, impulse: [0, 0], window: [0.5, 4]}}   # the nominal plant only
+randomize: {push: {probability: 0, impulse: [0, 0], window: [0.5, 4]}, delay: [0, 0], lag: [0, 0]}   # the nominal plant only
 estimator: {kind: none, sigma_torque: 0.5, sigma_push: 0, gate: 0}                           # the table sees the plant's state

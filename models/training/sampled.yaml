@@ -10,4 +10,7 @@ state:
   mode4: {bins: 4, range: 0.1, ratio: 1}
 learning:
   prior: lqr
-  planning: {states: sampled, horizon: 1}
+  planning: {states: sampled, horizon: 1, actuation: false}
+# Measured with the nominal actuator in training and the smaller torque cost.
+reward: {torque_cost: 0.0001}
+randomize: {delay: [0, 0], lag: [0, 0]}

@@ -91,7 +91,8 @@ def test_seeding_is_reproducible_and_seeds_differ():
 
 
 def test_noise_free_observation_is_the_state_and_the_reward_is_the_configs():
-    env = biped.gym.BalanceEnv(model=PAPER, set=["randomize.push.probability=0", "trunk_mass.random=false"])
+    env = biped.gym.BalanceEnv(model=PAPER, set=["randomize.push.probability=0", "trunk_mass.random=false",
+                                                 "randomize.lag=[0,0]", "randomize.delay=[0,0]"])
     obs, _ = env.reset(seed=1)
     assert np.array_equal(obs[:4], env.state) and np.all(np.abs(obs[:4]) <= 0.05)
     assert obs[4] == 8.5  # the model's constant trunk mass
@@ -100,8 +101,8 @@ def test_noise_free_observation_is_the_state_and_the_reward_is_the_configs():
         obs, r, term, trunc, info = env.step([u])
         x = info["state"]
         assert np.array_equal(obs[:4], x)
-        # default reward: angle_cost 0.01, rate_cost 1e-4, torque_cost 1e-4
-        expected = -0.01 * (x[0] ** 2 + x[1] ** 2) - 1e-4 * (x[2] ** 2 + x[3] ** 2) - 1e-4 * u * u
+        # default reward: angle_cost 0.01, rate_cost 1e-4, torque_cost 1e-3
+        expected = -0.01 * (x[0] ** 2 + x[1] ** 2) - 1e-4 * (x[2] ** 2 + x[3] ** 2) - 1e-3 * u * u
         assert r == pytest.approx(expected, rel=1e-12, abs=1e-15)
         assert info["torque"][0] == u and not term and not trunc
         prev = u
@@ -260,8 +261,10 @@ def test_with_gymnasium_importable_the_env_is_a_gymnasium_env(tmp_path):
 
 def test_the_env_steps_the_scenario_runners_plant():
     # From the scenario's own initial state, the LQR in the environment follows the
-    # trajectory biped.scenario simulates, bit for bit (same plant, phase schedule, actuation).
-    env = biped.gym.BalanceEnv(model=PAPER, scenario=SCENARIO)
+    # trajectory biped.scenario simulates, bit for bit (same plant, phase schedule, actuation),
+    # with the training config's own draws (pushes, lag, delay) off.
+    env = biped.gym.BalanceEnv(model=PAPER, scenario=SCENARIO,
+                               set=["randomize.push.probability=0", "randomize.lag=[0,0]", "randomize.delay=[0,0]"])
     ref = biped.scenario(PAPER, SCENARIO, "lqr", plant="analytic")["trajectory"]
     lqr = biped.lqr(PAPER)
     obs, _ = env.reset(seed=0, options={"x0": [0.03, -0.02, 0.0, 0.0]})

@@ -72,29 +72,52 @@ double closedLoopRadius(const LinearModel& lin, const Eigen::Matrix<double, 2, 4
   return es.eigenvalues().cwiseAbs().maxCoeff();
 }
 
-double lagMargin(const LinearModel& lin, const Eigen::Matrix<double, 2, 4>& K, double dt, double delay,
-                 double max_lag) {
-  auto stable = [&](double lag) {
-    ActuationParams a;
-    a.delay[0] = delay;
-    a.lag = lag;
-    return closedLoopRadius(lin, K, dt, a) < 1.0;
-  };
+namespace {
+
+// The smallest value in (0, max] at which `stable` turns false: a scan in 0.5 ms steps,
+// then bisection to 1e-7 s. 0 when unstable at 0; `max` when still stable there.
+template <class Stable>
+double firstUnstable(const Stable& stable, double max) {
   if (!stable(0.0)) return 0.0;
   double lo = 0.0, hi = -1.0;
-  for (double lag = 5e-4; lag <= max_lag + 1e-12; lag += 5e-4) {
-    if (!stable(lag)) {
-      hi = lag;
+  for (double v = 5e-4; v <= max + 1e-12; v += 5e-4) {
+    if (!stable(v)) {
+      hi = v;
       break;
     }
-    lo = lag;
+    lo = v;
   }
-  if (hi < 0) return max_lag;
+  if (hi < 0) return max;
   while (hi - lo > 1e-7) {
     const double mid = 0.5 * (lo + hi);
     (stable(mid) ? lo : hi) = mid;
   }
   return hi;
+}
+
+}  // namespace
+
+double lagMargin(const LinearModel& lin, const Eigen::Matrix<double, 2, 4>& K, double dt, double delay,
+                 double max_lag) {
+  return firstUnstable(
+      [&](double lag) {
+        ActuationParams a;
+        a.delay[0] = delay;
+        a.lag = lag;
+        return closedLoopRadius(lin, K, dt, a) < 1.0;
+      },
+      max_lag);
+}
+
+double delayMargin(const LinearModel& lin, const Eigen::Matrix<double, 2, 4>& K, double dt,
+                   double max_delay) {
+  return firstUnstable(
+      [&](double delay) {
+        ActuationParams a;
+        a.delay[0] = delay;
+        return closedLoopRadius(lin, K, dt, a) < 1.0;
+      },
+      max_delay);
 }
 
 }  // namespace biped

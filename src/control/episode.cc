@@ -100,9 +100,8 @@ void Episode::reset(const EpisodeSpec& spec, const State4& x0, const NoiseStream
     owned_ = makePlant(spec.plant_kind, spec.model, spec.plant_options);
     plant_ = owned_.get();
   }
-  // A new actuator only when its parameters change (its construction allocates).
-  const ActuationParams &a = spec.disturbances.actuation, &b = act_.params();
-  if (a.delay != b.delay || a.lag != b.lag) act_ = Actuator(a);
+  // New parameters into the same actuator: its buffers stay (an episode draws its own).
+  act_.setParams(spec.disturbances.actuation);
   spec_ = spec;  // copy-assignment: no allocation once the containers have their size
   if (!(spec_.dt_s > 0)) throw InputError("EpisodeSpec::dt_s must be > 0 s");
   plant_->setSchedule(spec_.carried);

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "biped/control/actuation_margin.h"
+#include "biped/control/lqr.h"
 #include "biped/io/csv.h"
 #include "biped/core/error.h"
 #include "io/yaml_fields.h"
@@ -121,7 +123,7 @@ TrainConfig TrainConfig::defaults() {
   TrainConfig c;
   c.plant = PlantKind::kAnalytic;
   c.plant_options.substep = 0.02;  // vern7: one substep per 20 ms step where that meets its tolerance
-  c.episodes = 60;  // each after one planning sweep
+  c.episodes = 50;  // each after one planning sweep
   c.max_steps = 500;
   c.coordinates = Coordinates::kEigen;
   // The ingredients (docs/learn.md, the ablation): multilinear Q between the nodes of an
@@ -154,12 +156,15 @@ TrainConfig TrainConfig::defaults() {
   c.planning.alpha = {0.5, 0.1, ScheduleShape::kLinear, 1.0};
   c.planning.states = PlanningStates::kAveraged;  // each value a mean of targets: bounded
   c.planning.horizon = 10;  // 10 control steps of motion per read of the grid
+  // Each row's transitions under a delay and a lag drawn from randomize (below): a
+  // plant without them rewards a stiffer feedback than the real loop tolerates.
+  c.planning.actuation = true;
   c.adapt_to_model = true;
   c.prior = Prior::kNone;  // the table is learned from nothing (learning.prior=lqr: a start table)
   // With learning.prior=lqr: each mass bin's prior with at least the mid-mass design's
   // linear lag margin at the bin's mass (docs/learn.md, the linear margins).
   c.prior_gain = PriorGain::kLagMargin;
-  c.reward = {-1.0, 0.0, 0.01, 1e-4, 1e-4};
+  c.reward = {-1.0, 0.0, 0.01, 1e-4, 1e-3};
   c.initial = State4(0.05, 0.05, 0.05, 0.05);
   c.random_mass = true;
   c.mass_min = 4.0;
@@ -172,6 +177,10 @@ TrainConfig TrainConfig::defaults() {
   c.randomize.push.impulse = {0.0, 0.8};
   c.randomize.push.duration = 0.1;
   c.randomize.push.window = {0.5, 8.0};
+  // Up to about half the lag margin and a third of the delay margin of the model's LQR
+  // (written for the paper's 10.6 and 8.7 ms; adapt_to_model scales them).
+  c.randomize.lag = {0.0, 0.005};
+  c.randomize.delay = {0.0, 0.003};
   c.estimator.kind = EstimatorKind::kKalman;
   c.estimator.sigma_theta = 0.002;
   c.estimator.sigma_omega = 0.05;
@@ -508,8 +517,13 @@ TrainConfig adaptToModel(const TrainConfig& config, const BipedModel& model) {
     }
   }
   const double scale = model.ankle.torque_limit / 10.0;
-  if (scale > 0 && scale != 1.0)
+  if (scale > 0 && scale != 1.0) {
     for (double& v : c.ankle_levels) v *= scale;
+    // The torque costs are written for that motor too: the same share of its range
+    // costs the same.
+    c.reward.torque_cost /= scale * scale;
+    c.reward.torque_rate_cost /= scale * scale;
+  }
   if (c.coordinates == Coordinates::kEigen) {
     // The modes' ranges are written for a failure box that reaches about 0.081 rad along
     // every mode (the paper's model: 0.080–0.082 over 4–8.5 kg). Where the model's box
@@ -523,6 +537,20 @@ TrainConfig adaptToModel(const TrainConfig& config, const BipedModel& model) {
       const double r = e[k] / kWrittenForExtent;
       if (axis.edges.empty() && axis.range > 0 && std::fabs(r - 1.0) > 0.1) axis.range *= r;
     }
+  }
+  // The lag and delay ranges are written for the paper's LQR margins at its middle
+  // mass; another model's scale by its own (left as written within 10 %).
+  constexpr double kWrittenForLag = 0.0106, kWrittenForDelay = 0.0087;  // s
+  if (c.randomize.lag.active() || c.randomize.delay.active()) {
+    const double mid = 0.5 * (lo + hi), dt = c.dt > 0 ? c.dt : model.control_dt;
+    const LinearModel lin = designLinearization(model, mid);
+    const Eigen::Matrix<double, 2, 4> K = LqrController::design(model, mid, dt).gain();
+    auto scale = [](Interval& iv, double margin, double written) {
+      const double r = margin / written;
+      if (iv.active() && std::fabs(r - 1.0) > 0.1) iv = {iv.lo * r, iv.hi * r};
+    };
+    scale(c.randomize.lag, lagMargin(lin, K, dt), kWrittenForLag);
+    scale(c.randomize.delay, delayMargin(lin, K, dt), kWrittenForDelay);
   }
   return c;
 }

@@ -31,6 +31,12 @@ Actuator::Actuator(const ActuationParams& p) : p_(p) {
   points_.reserve(16);
 }
 
+void Actuator::setParams(const ActuationParams& p) {
+  p.validate("actuator");
+  p_ = p;
+  reset();
+}
+
 void Actuator::reset() {
   history_.clear();
   lag_state_.setZero();

@@ -92,7 +92,8 @@ BENCHMARK(BM_TrainDefaultConfig)->Iterations(1)->Unit(benchmark::kSecond)->UseRe
 // One planning sweep of the default config's table (every row of the 24x24x8x8 x3 table,
 // each of the 27 actions), from no prior: 0 the one-step sampled update, 1 the same with
 // the quadratic read (up to 81 rows per state instead of 16), 2 the one-step averaged
-// update, 3 the default (averaged, 10 steps per backup).
+// update, 3 averaged over 10 steps per backup, 4 the default (3 with a lag and a delay
+// drawn for every row: each step cut where the delayed command switches).
 void BM_PlanningSweep(benchmark::State& st) {
   learn::TrainConfig cfg = learn::TrainConfig::defaults();
   cfg.seed = 1;
@@ -104,15 +105,17 @@ void BM_PlanningSweep(benchmark::State& st) {
   cfg.max_steps = 1;  // the episodes between the sweeps as short as they go
   const long variant = st.range(0);
   cfg.planning.states = variant >= 2 ? learn::PlanningStates::kAveraged : learn::PlanningStates::kSampled;
-  cfg.planning.horizon = variant == 3 ? 10 : 1;
+  cfg.planning.horizon = variant >= 3 ? 10 : 1;
   if (variant == 1) cfg.interpolation = learn::Interpolation::kQuadratic;
+  cfg.planning.actuation = variant == 4;
   learn::Trainer t(cfg, paper());
   for (auto _ : st) benchmark::DoNotOptimize(t.step());
   const double updates = static_cast<double>(t.table().cells() * t.table().actionCount());
   st.counters["updates_per_s"] = benchmark::Counter(updates * st.iterations(), benchmark::Counter::kIsRate);
-  const char* kind[] = {", sampled", ", sampled, quadratic read", ", averaged", ", averaged, 10 steps"};
+  const char* kind[] = {", sampled", ", sampled, quadratic read", ", averaged", ", averaged, 10 steps",
+                        ", averaged, 10 steps, lag and delay (the default)"};
   st.SetLabel(t.table().grid().shape() + " x " + std::to_string(t.table().actionCount()) + " actions" + kind[variant]);
 }
-BENCHMARK(BM_PlanningSweep)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
+BENCHMARK(BM_PlanningSweep)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
 
 }  // namespace

@@ -22,6 +22,13 @@ BipedModel paperModel() {
   return m;
 }
 
+// The twin of `m` linearized at upright.
+LinearModel uprightLinearization(const BipedModel& m) {
+  AnalyticPlant p(m);
+  p.reset(0.0, State4::Zero());
+  return linearize(p);
+}
+
 double radius(const Eigen::MatrixXd& M) {
   Eigen::EigenSolver<Eigen::MatrixXd> es(M, false);
   return es.eigenvalues().cwiseAbs().maxCoeff();
@@ -29,9 +36,7 @@ double radius(const Eigen::MatrixXd& M) {
 
 TEST(ClosedLoopRadius, MatchesTheTextbookMapsWithoutLagAndAtAWholeStepOfDelay) {
   const BipedModel m = paperModel();
-  AnalyticPlant p(m);
-  p.reset(0.0, State4::Zero());
-  const LinearModel lin = linearize(p);
+  const LinearModel lin = uprightLinearization(m);
   const double dt = 0.02;
   const DiscreteModel d = discretizeZoh(lin, dt);
   const auto K = LqrController::design(m, 6.25, dt).gain();
@@ -74,9 +79,7 @@ double tailAmplitude(const BipedModel& m, const Eigen::Matrix<double, 2, 4>& K, 
 
 TEST(ClosedLoopRadius, PredictsWhetherTheTwinBehindTheActuatorDecaysOrGrows) {
   const BipedModel m = paperModel();
-  AnalyticPlant p(m);
-  p.reset(0.0, State4::Zero());
-  const LinearModel lin = linearize(p);
+  const LinearModel lin = uprightLinearization(m);
   const auto K = LqrController::design(m, 6.25, 0.02).gain();
   struct Case { double delay, lag; };
   int stable = 0, unstable = 0;
@@ -122,9 +125,7 @@ TEST(ClosedLoopRadius, AGainDesignedAtTheHeavyMassHasLessLagMarginThanTheMidMass
   BipedModel m = paperModel();
   m.trunk.mass = 8.5;
   m.ankle.coulomb = m.knee.coulomb = 0.0;
-  AnalyticPlant p(m);
-  p.reset(0.0, State4::Zero());
-  const LinearModel lin = linearize(p);
+  const LinearModel lin = uprightLinearization(m);
   const double dt = 0.02;
   const double heavy = lagMargin(lin, LqrController::design(m, 8.25, dt).gain(), dt);
   const double mid = lagMargin(lin, LqrController::design(m, 6.25, dt).gain(), dt);
@@ -138,6 +139,29 @@ TEST(ClosedLoopRadius, AGainDesignedAtTheHeavyMassHasLessLagMarginThanTheMidMass
     EXPECT_GT(lagMargin(lin, K, dt), scanned);
     EXPECT_LE(lagMargin(lin, K, dt), scanned + 1e-4);
   }
+}
+
+// delayMargin (bisected) against a plain scan of the radius in 0.1 ms steps, on the
+// paper's model at its middle mass (8.7 ms), and it shrinks behind a lag.
+TEST(DelayMargin, BracketsAPlainScanOfTheRadius) {
+  const BipedModel m = paperModel();
+  const LinearModel lin = uprightLinearization(m);
+  const double dt = 0.02;
+  const auto K = LqrController::design(m, 6.25, dt).gain();
+  double scanned = 0;
+  for (int i = 1; i <= 400; ++i) {
+    ActuationParams a;
+    a.delay = {i * 1e-4, i * 1e-4};
+    if (closedLoopRadius(lin, K, dt, a) >= 1.0) break;
+    scanned = a.delay[0];
+  }
+  const double margin = delayMargin(lin, K, dt);
+  EXPECT_GT(margin, scanned);
+  EXPECT_LE(margin, scanned + 1e-4);
+  EXPECT_GT(margin, 0.008);
+  EXPECT_LT(margin, 0.0095);
+  // The lag margin behind half that delay is below the lag margin without it.
+  EXPECT_LT(lagMargin(lin, K, dt, 0.5 * margin), lagMargin(lin, K, dt));
 }
 
 }  // namespace

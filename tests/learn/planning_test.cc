@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "biped/control/actuation_margin.h"
+#include "biped/control/lqr.h"
 #include "biped/learn/q_policy.h"
 #include "biped/learn/trainer.h"
 #include "biped/model/model_yaml.h"
@@ -256,6 +258,9 @@ TEST(AdaptToModel, TheRecipeFollowsThePhaseMassesAndTheTorqueLimit) {
   EXPECT_EQ(o.check.masses, (std::vector<double>{12.0, 30.0}));
   ASSERT_EQ(o.ankle_levels.size(), d.ankle_levels.size());
   for (size_t i = 0; i < d.ankle_levels.size(); ++i) EXPECT_DOUBLE_EQ(o.ankle_levels[i], 2.5 * d.ankle_levels[i]);
+  // The torque cost per share of the motor's range stays: / 2.5².
+  EXPECT_DOUBLE_EQ(o.reward.torque_cost, d.reward.torque_cost / 6.25);
+  EXPECT_EQ(paper.reward.torque_cost, d.reward.torque_cost);
   // Resolved, the config reads back as it is (no second scaling).
   EXPECT_EQ(trainConfigToYaml(adaptToModel(parseTrainConfig(trainConfigToYaml(o), "c.yaml"), other)),
             trainConfigToYaml(o));
@@ -312,6 +317,46 @@ TEST(AdaptToModel, TheModesRangesFollowTheFailureBox) {
   }
   EXPECT_GT(o.axes[0].range, 1.8 * d.axes[0].range);
   EXPECT_LT(o.axes[3].range, 0.15 * d.axes[3].range);
+}
+
+// The lag and delay drawn in training are written as shares of the paper's LQR margins
+// at its middle mass (about a half and a third); another robot's follow its own LQR's,
+// and a config without them stays without.
+TEST(AdaptToModel, TheLagAndDelayRangesFollowLqrsMargins) {
+  TrainConfig d = TrainConfig::defaults();
+  d.adapt_to_model = true;
+  ASSERT_TRUE(d.randomize.lag.active() && d.randomize.delay.active());
+  auto margins = [&](const BipedModel& m) {
+    const double mid = 0.5 * (m.phase.trunk_mass_double_support + m.phase.trunk_mass_single_support);
+    const LinearModel lin = designLinearization(m, mid);
+    const auto K = LqrController::design(m, mid, m.control_dt).gain();
+    return std::make_pair(lagMargin(lin, K, m.control_dt), delayMargin(lin, K, m.control_dt));
+  };
+  const auto paper_margins = margins(paperModel());
+  EXPECT_NEAR(paper_margins.first, 0.0106, 0.02 * 0.0106);
+  EXPECT_NEAR(paper_margins.second, 0.0087, 0.02 * 0.0087);
+  const TrainConfig paper = adaptToModel(d, paperModel());
+  EXPECT_EQ(paper.randomize.lag.hi, d.randomize.lag.hi);
+  EXPECT_EQ(paper.randomize.delay.hi, d.randomize.delay.hi);
+
+  // models/robots/rich_leg.yaml: twice the paper's margins and more.
+  const BipedModel rich = loadModel(std::string(BIPED_SOURCE_DIR) + "/models/robots/rich_leg.yaml");
+  const auto m = margins(rich);
+  EXPECT_GT(m.first, 2 * paper_margins.first);
+  EXPECT_GT(m.second, 2 * paper_margins.second);
+  const TrainConfig r = adaptToModel(d, rich);
+  EXPECT_EQ(r.randomize.lag.lo, 0.0);
+  EXPECT_NEAR(r.randomize.lag.hi / m.first, d.randomize.lag.hi / 0.0106, 1e-12);
+  EXPECT_NEAR(r.randomize.delay.hi / m.second, d.randomize.delay.hi / 0.0087, 1e-12);
+  // Shares the model's LQR survives: under half its lag margin, under 0.4 of its delay margin.
+  EXPECT_LT(r.randomize.lag.hi, 0.5 * m.first);
+  EXPECT_LT(r.randomize.delay.hi, 0.4 * m.second);
+
+  d.randomize.lag = {};
+  d.randomize.delay = {};
+  const TrainConfig none = adaptToModel(d, rich);
+  EXPECT_FALSE(none.randomize.lag.active());
+  EXPECT_FALSE(none.randomize.delay.active());
 }
 
 }  // namespace

@@ -26,4 +26,9 @@ double closedLoopRadius(const LinearModel& lin, const Eigen::Matrix<double, 2, 4
 double lagMargin(const LinearModel& lin, const Eigen::Matrix<double, 2, 4>& K, double dt_s,
                  double delay_s = 0.0, double max_lag_s = 0.1);
 
+// The linear delay margin of the same loop without lag: the smallest dead time (s) of
+// the ankle command at which closedLoopRadius reaches 1 (the same scan and bisection).
+double delayMargin(const LinearModel& lin, const Eigen::Matrix<double, 2, 4>& K, double dt_s,
+                   double max_delay_s = 0.1);
+
 }  // namespace biped

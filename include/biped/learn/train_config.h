@@ -181,10 +181,11 @@ struct TrainConfig {
   // The recipe follows the robot (adaptToModel): the trunk-mass range and the check
   // masses become the model's two phase masses, the mass axis that range widened by a
   // sixth of it on each side, the ankle levels (written for a 10 N m motor) scale
-  // with the model's ankle torque limit, and in eigen coordinates each mode's range
-  // (written for a failure box reaching 0.081 rad along it) follows how far the model's
-  // failure box reaches along that mode, where that is more than 10 % off. False: the
-  // values as given.
+  // with the model's ankle torque limit and the torque costs with its inverse square,
+  // in eigen coordinates each mode's range (written for a failure box reaching 0.081
+  // rad along it) follows how far the model's failure box reaches along that mode, and
+  // the drawn lag and delay (written for the paper's LQR margins) follow the model's
+  // LQR margins (these two where that is more than 10 % off). False: the values as given.
   bool adapt_to_model = false;
 
   CheckSpec check;

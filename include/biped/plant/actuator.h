@@ -27,6 +27,8 @@ class Actuator {
  public:
   explicit Actuator(const ActuationParams& p = {});
   const ActuationParams& params() const { return p_; }
+  // New delays and lag, every command forgotten; the buffers are kept (no allocation).
+  void setParams(const ActuationParams& p);
 
   // Forgets every command (zero torque acts until the first one takes effect).
   void reset();
