@@ -495,6 +495,9 @@ TrainConfig readTrainConfig(const YAML::Node& root, const std::string& source,
   return c;
 }
 
+// Whether a model's ratio to what a value was written for moves it: more than 10 % off.
+bool beyondWrittenFor(double ratio) { return std::fabs(ratio - 1.0) > 0.1; }
+
 }  // namespace
 
 TrainConfig adaptToModel(const TrainConfig& config, const BipedModel& model) {
@@ -502,7 +505,7 @@ TrainConfig adaptToModel(const TrainConfig& config, const BipedModel& model) {
   TrainConfig c = config;
   c.adapt_to_model = false;
   const double a = model.phase.trunk_mass_double_support, b = model.phase.trunk_mass_single_support;
-  const double lo = std::min(a, b), hi = std::max(a, b);
+  const double lo = std::min(a, b), hi = std::max(a, b), mid = 0.5 * (lo + hi);
   c.random_mass = true;
   c.mass_min = lo;
   c.mass_max = hi;
@@ -530,27 +533,26 @@ TrainConfig adaptToModel(const TrainConfig& config, const BipedModel& model) {
     // reaches more than 10 % farther or shorter along a mode (at the middle of its phase
     // masses), that mode's range follows it, so the grid spans the same share of the box.
     constexpr double kWrittenForExtent = 0.081;  // rad
-    const Eigen::Vector4d e =
-        eigenExtents(model, 0.5 * (lo + hi), c.failure.theta1, c.failure.theta2);
+    const Eigen::Vector4d e = eigenExtents(model, mid, c.failure.theta1, c.failure.theta2);
     for (int k = 0; k < 4; ++k) {
       GridAxisSpec& axis = c.axes[k];
       const double r = e[k] / kWrittenForExtent;
-      if (axis.edges.empty() && axis.range > 0 && std::fabs(r - 1.0) > 0.1) axis.range *= r;
+      if (axis.edges.empty() && axis.range > 0 && beyondWrittenFor(r)) axis.range *= r;
     }
   }
   // The lag and delay ranges are written for the paper's LQR margins at its middle
   // mass; another model's scale by its own (left as written within 10 %).
   constexpr double kWrittenForLag = 0.0106, kWrittenForDelay = 0.0087;  // s
   if (c.randomize.lag.active() || c.randomize.delay.active()) {
-    const double mid = 0.5 * (lo + hi), dt = c.dt > 0 ? c.dt : model.control_dt;
+    const double dt = c.dt > 0 ? c.dt : model.control_dt;
     const LinearModel lin = designLinearization(model, mid);
     const Eigen::Matrix<double, 2, 4> K = LqrController::design(model, mid, dt).gain();
-    auto scale = [](Interval& iv, double margin, double written) {
+    auto follow = [](Interval& iv, double margin, double written) {
       const double r = margin / written;
-      if (iv.active() && std::fabs(r - 1.0) > 0.1) iv = {iv.lo * r, iv.hi * r};
+      if (iv.active() && beyondWrittenFor(r)) iv = {iv.lo * r, iv.hi * r};
     };
-    scale(c.randomize.lag, lagMargin(lin, K, dt), kWrittenForLag);
-    scale(c.randomize.delay, delayMargin(lin, K, dt), kWrittenForDelay);
+    follow(c.randomize.lag, lagMargin(lin, K, dt), kWrittenForLag);
+    follow(c.randomize.delay, delayMargin(lin, K, dt), kWrittenForDelay);
   }
   return c;
 }
