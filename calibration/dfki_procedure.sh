@@ -10,7 +10,9 @@
 # Usage: calibration/dfki_procedure.sh FITLOG1 FITLOG2 [FITLOG...] OUTDIR   (needs build/biped;
 # THREADS=N fits at once, default 2: the result does not depend on it). For the ablation
 # (dfki_ablation.sh) FIT_SETS="SET;SET...", PRIORS="links=REL ..." and
-# LOG_OFFSETS=none|per_log|auto replace the candidates; the procedure is the defaults.
+# LOG_OFFSETS=none|per_log|auto, JOINT_WEIGHTS=separate|pooled|auto, WINDOWS="S ..." and
+# FILTERS="S ..." replace the candidates;
+# the procedure is the defaults.
 set -euo pipefail
 [ $# -ge 3 ] || { echo "usage: $0 FITLOG1 FITLOG2 [FITLOG...] OUTDIR" >&2; exit 2; }
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -27,6 +29,7 @@ MODEL="$(realpath --relative-to=. "$ROOT/models/dfki_c1.yaml")"
 "$B" identify --model "$MODEL" --columns "$ROOT/calibration/dfki_c1_columns.yaml" \
   "${LOGS[@]}" --method equation --settings auto --score both --threads "${THREADS:-2}" \
   --fit "$FRICTION" --prior-sigma-candidates ${PRIORS:-links=0.03 links=0.1 links=0.3} \
-  --log-offsets "${LOG_OFFSETS:-none}" \
+  --log-offsets "${LOG_OFFSETS:-none}" --joint-weights "${JOINT_WEIGHTS:-separate}" \
+  --window-candidates ${WINDOWS:-0.03 0.05 0.08} --filter-candidates ${FILTERS:-0.05 0.1 0.15} \
   --fit-candidates "${SETS[@]}" \
   --out "$OUT/calibrated.yaml" --report "$OUT/report"

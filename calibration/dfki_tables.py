@@ -27,7 +27,8 @@ def chosen(s):
     """identify.json's settings as a table cell: window, filter, fitted set, prior."""
     fit = s["fit"].replace("ankle.damping,ankle.coulomb,knee.damping,knee.coulomb", "friction")
     prior = f", prior {s['prior_sigma']}" if s.get("prior_sigma") else ""
-    return f"window {s['window']:g} s, filter {s['filter']:g} s, {fit}{prior}"
+    pooled = ", the joints pooled" if s.get("pooled_weights") else ""
+    return f"window {s['window']:g} s, filter {s['filter']:g} s, {fit}{prior}{pooled}"
 
 
 def header(extra):

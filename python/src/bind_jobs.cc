@@ -394,7 +394,7 @@ std::string columnsCsv(const py::dict& d, const std::string& source) {
 PyIdentifyResult identifyLogs(py::sequence logs, py::handle model_h, py::object fit_h,
                               const std::string& method, py::object columns_h, bool validate, double window,
                               double filter, const std::string& prior_sigma, bool delay_grid,
-                              const std::string& oe_covariance, bool log_offsets) {
+                              const std::string& oe_covariance, bool log_offsets, const std::string& joint_weights) {
   const Model model = asModel(model_h);
   identify::IdentifyOptions opt;
   if (!fit_h.is_none()) {
@@ -414,6 +414,9 @@ PyIdentifyResult identifyLogs(py::sequence logs, py::handle model_h, py::object 
     throw InputError("oe_covariance '" + oe_covariance + "': expected sandwich or plain");
   opt.output.sandwich = oe_covariance == "sandwich";
   opt.equation.log_offsets = log_offsets;  // --log-offsets per_log; validate() refuses it with output error
+  if (joint_weights != "separate" && joint_weights != "pooled")
+    throw InputError("joint_weights '" + joint_weights + "': expected separate or pooled");
+  opt.equation.pooled_weights = joint_weights == "pooled";  // --joint-weights; equation error only
   if (window > 0) opt.differentiator.half_window_s = window;
   if (filter >= 0) opt.differentiator.filter_s = filter;
   opt.validate();
@@ -594,7 +597,7 @@ void bindJobs(py::module_& m) {
   m.def("identify", &identifyLogs, py::arg("logs"), py::arg("model"), py::arg("fit") = py::none(),
         py::arg("method") = "both", py::arg("columns") = py::none(), py::arg("validate") = true,
         py::arg("window") = 0.0, py::arg("filter") = -1.0, py::arg("prior_sigma") = "", py::arg("delay_grid") = true,
-        py::arg("oe_covariance") = "sandwich", py::arg("log_offsets") = false,
+        py::arg("oe_covariance") = "sandwich", py::arg("log_offsets") = false, py::arg("joint_weights") = "separate",
         "biped identify: fit parameters to logs (files, or dicts of columns as record() returns)");
   m.def("data_file", &dataFile, py::arg("rel"), "A file the package ships (models/...), found from any directory");
   m.def("robustness_categories", [] { return scenario::robustnessCategories(); });

@@ -116,6 +116,13 @@ def test_record_and_identify_equal_cli(tmp_path):
     assert without_timings(off.json()) == without_timings(read_json(tmp_path / "report3" / "identify.json"))
     with pytest.raises(biped.InputError, match="log_offsets"):
         biped.identify([str(log)], PAPER, fit=fit, log_offsets=True)
+    # Both equations pooled, as --joint-weights pooled; equation error only.
+    cli("identify", "--model", PAPER, "--log", str(log), "--fit", fit, "--method", "equation",
+        "--joint-weights", "pooled", "--out", str(tmp_path / "cal4.yaml"), "--report", str(tmp_path / "report4"))
+    pooled = biped.identify([str(log)], PAPER, fit=fit, method="equation", joint_weights="pooled")
+    assert without_timings(pooled.json()) == without_timings(read_json(tmp_path / "report4" / "identify.json"))
+    with pytest.raises(biped.InputError, match="pooled_weights"):
+        biped.identify([str(log)], PAPER, fit=fit, joint_weights="pooled")
 
 
 def test_train_gives_the_cli_policy_bytes(tmp_path):

@@ -33,6 +33,9 @@ struct Args {
   int threads = 2;
   std::vector<std::string> fit_candidates;
   std::vector<std::string> prior_sigma_candidates;  // each a --prior-sigma spec
+  std::vector<double> window_candidates = identify::CandidateGrid{}.windows;  // s
+  std::vector<double> filter_candidates = identify::CandidateGrid{}.filters;  // s
+  std::string joint_weights = "separate";  // separate, pooled, or auto (--settings auto chooses)
   std::string log_offsets = "none";  // none, per_log, or auto (--settings auto chooses)
   std::string oe_covariance = "sandwich";  // output error's covariance (OutputErrorOptions::sandwich)
   // The typed options' text, parsed into `opt` (identify_options.h).
@@ -61,7 +64,8 @@ std::string candidateText(const identify::SettingsCandidate& c) {
   char head[64];
   std::snprintf(head, sizeof head, "window %.3g s, filter %.3g s, fit ", c.window_s, c.filter_s);
   const std::string prior = priorSigmaText(c.prior_sigma);
-  return head + fitListText(c.fit) + (prior.empty() ? "" : ", prior " + prior) + (c.log_offsets ? ", log offsets" : "");
+  return head + fitListText(c.fit) + (prior.empty() ? "" : ", prior " + prior) + (c.log_offsets ? ", log offsets" : "") +
+         (c.pooled_weights ? ", pooled weights" : "");
 }
 
 // --settings auto: the window, filter, fitted set and priors by cross-validation inside
@@ -80,23 +84,33 @@ identify::ResultSettings chooseSettings(const Args& a, const BipedModel& model, 
   std::vector<identify::MotionLog> raw;
   for (const auto& path : a.logs) raw.push_back(identify::readMotionLog(path, map));
   if (raw.size() < 2) throw InputError("--settings auto: needs at least two --log files to cross-validate on");
-  const std::vector<bool> offsets = a.log_offsets == "auto" ? std::vector<bool>{false, true}
-                                                             : std::vector<bool>{opt.equation.log_offsets};
-  const auto choice = identify::chooseSettings(model, raw, opt, identify::defaultCandidates(fits, offsets, priors),
-                                               parseScorer(a.score), a.threads);
+  identify::CandidateGrid grid;
+  grid.fits = fits;
+  grid.priors = priors;
+  grid.log_offsets = a.log_offsets == "auto" ? std::vector<bool>{false, true}
+                                             : std::vector<bool>{opt.equation.log_offsets};
+  grid.windows = a.window_candidates;
+  grid.filters = a.filter_candidates;
+  grid.pooled_weights = a.joint_weights == "auto" ? std::vector<bool>{false, true}
+                                                  : std::vector<bool>{opt.equation.pooled_weights};
+  const auto candidates = identify::gridCandidates(grid);
+  const auto choice = identify::chooseSettings(model, raw, opt, candidates, parseScorer(a.score), a.threads);
   std::printf("settings by cross-validation inside the %zu fit logs (each left out in turn), score %s "
               "(held-out RMSE relative to the prior's):\n", raw.size(), a.score.c_str());
   identify::ResultSettings out;
   for (const auto& t : choice.trials) {
     std::printf("  %s: %.4f\n", candidateText(t.candidate).c_str(), t.score);
     out.trials.push_back({t.candidate.window_s, t.candidate.filter_s, fitListText(t.candidate.fit),
-                          t.candidate.log_offsets, priorSigmaText(t.candidate.prior_sigma), t.score});
+                          t.candidate.log_offsets, t.candidate.pooled_weights,
+                          priorSigmaText(t.candidate.prior_sigma), t.score});
   }
   opt.fit = choice.best.fit;
   opt.equation.log_offsets = choice.best.log_offsets;
+  opt.equation.pooled_weights = choice.best.pooled_weights;
   opt.prior_sigma = choice.best.prior_sigma;
   out.prior_sigma = priorSigmaText(opt.prior_sigma);
   out.log_offsets = choice.best.log_offsets;
+  out.pooled_weights = choice.best.pooled_weights;
   opt.differentiator.half_window_s = choice.best.window_s;
   opt.differentiator.filter_s = choice.best.filter_s;
   out.score = a.score;
@@ -222,6 +236,12 @@ void addLogOptions(CLI::App* cmd, const std::shared_ptr<Args>& args) {
                   "or auto (--settings auto tries both)")
       ->check(CLI::IsMember({"none", "per_log", "auto"}))
       ->capture_default_str();
+  cmd->add_option("--joint-weights", args->joint_weights,
+                  "Equation error: separate (each joint's equation weighted by its own residual spread), "
+                  "pooled (both by their pooled spread, N m for N m as the scorers pool them) or auto "
+                  "(--settings auto tries both)")
+      ->check(CLI::IsMember({"separate", "pooled", "auto"}))
+      ->capture_default_str();
   cmd->add_option("--fit-candidates", args->fit_candidates,
                   "--settings auto: alternative parameter sets to choose among (repeatable; default: --fit)")
       ->take_all();
@@ -229,13 +249,23 @@ void addLogOptions(CLI::App* cmd, const std::shared_ptr<Args>& args) {
                   "--settings auto: alternative --prior-sigma specs to choose among, each with every fitted set "
                   "it changes (default: --prior-sigma)")
       ->take_all();
+  cmd->add_option("--window-candidates", args->window_candidates,
+                  "--settings auto: differentiator half windows to choose among, s")
+      ->take_all()
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--filter-candidates", args->filter_candidates,
+                  "--settings auto: residual filter half windows to choose among, s (0: off)")
+      ->take_all()
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
 }
 
 // What is fitted, how, and where it goes.
 void addFitOptions(CLI::App* cmd, const std::shared_ptr<Args>& args) {
   cmd->add_option("--fit", args->fit,
                   "Comma-separated model fields to fit: {ankle,knee}.{stiffness,damping,coulomb,"
-                  "armature,delay}, {shank,trunk}.{mass,com,inertia}")
+                  "armature,delay,torque_gain}, {shank,trunk}.{mass,com,inertia}")
       ->capture_default_str();
   cmd->add_option("--prior-sigma", args->prior_sigma,
                   "Gaussian priors centred on the model's values: PATH=REL,... or links=REL (every fitted "
@@ -310,6 +340,9 @@ void setup(CLI::App& root) {
     if (args->log_offsets == "auto" && args->settings != "auto")
       throw InputError("--log-offsets auto: needs --settings auto (the cross-validation chooses)");
     opt.equation.log_offsets = args->log_offsets == "per_log";
+    if (args->joint_weights == "auto" && args->settings != "auto")
+      throw InputError("--joint-weights auto: needs --settings auto (the cross-validation chooses)");
+    opt.equation.pooled_weights = args->joint_weights == "pooled";
     if (args->log_offsets != "none" && opt.method != identify::FitMethod::kEquation)
       throw InputError("--log-offsets " + args->log_offsets + ": an equation-error term, needs --method equation");
     run(*args);

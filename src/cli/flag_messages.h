@@ -17,6 +17,7 @@ inline std::string flagMessage(std::string msg) {
       {"IdentifyOptions::output.max_substep_s", "--substep"},
       {"IdentifyOptions::equation.huber", "--huber"},
       {"IdentifyOptions::equation.log_offsets", "--log-offsets"},
+      {"IdentifyOptions::equation.pooled_weights", "--joint-weights pooled"},
       {"DifferentiatorOptions::half_window_s", "--window"},
       {"DifferentiatorOptions::degree", "--degree"},
       {"RecordOptions::duration_s", "--duration"},

@@ -18,6 +18,7 @@ bool sameLink(const LinkParams& a, const LinkParams& b) {
 bool sameJoint(const JointParams& a, const JointParams& b) {
   return a.stiffness == b.stiffness && a.damping == b.damping && a.coulomb == b.coulomb &&
          a.coulomb_velocity == b.coulomb_velocity && a.armature == b.armature &&
+         a.torque_gain == b.torque_gain &&
          a.torque_limit == b.torque_limit && a.delay == b.delay;
 }
 bool samePlant(const EpisodeSpec& a, const EpisodeSpec& b) {

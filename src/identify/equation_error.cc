@@ -301,6 +301,9 @@ class EquationFit {
     for (int j = 0; j < 2; ++j) scale_[j] = count[j] ? std::sqrt(scale_[j] / count[j]) : 1.0;
     for (int j = 0; j < 2; ++j)
       if (!(scale_[j] > 1e-9)) scale_[j] = 1.0;  // a passive joint: torque identically 0
+    if (pooled())
+      scale_[0] = scale_[1] = std::sqrt((scale_[0] * scale_[0] * count[0] + scale_[1] * scale_[1] * count[1]) /
+                                        static_cast<double>(count[0] + count[1]));
     sigma_[0] = scale_[0];
     sigma_[1] = scale_[1];
   }
@@ -369,9 +372,16 @@ class EquationFit {
           r[j].push_back(std::fabs(tp.measured[j][i] - tp.predicted[j][i] - offset));
       }
     }
+    if (pooled()) {
+      std::vector<double> both = r[0];
+      both.insert(both.end(), r[1].begin(), r[1].end());
+      r[0] = r[1] = both;
+    }
     for (int j = 0; j < 2; ++j)
       if (use_[j]) sigma_[j] = std::max(1.4826 * median(r[j]), 1e-9 * scale_[j]);
   }
+  // One scale for both equations (FitOptions::pooled_weights), where both carry data.
+  bool pooled() const { return options_.pooled_weights && use_[0] && use_[1]; }
 
   // Neighbouring residuals share most of their differentiator and filter windows: the
   // lag of the sandwich in residual blocks of kRowsPerBlock rows.

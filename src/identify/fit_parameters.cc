@@ -18,7 +18,9 @@ struct Entry {
 
 // Lower bounds: a passive joint cannot have negative stiffness, damping, friction or
 // rotor inertia; links need positive mass and a centre of mass on the link's side. A
-// delay is bounded on both sides (±kMaxDelay): it may come out negative.
+// delay is bounded on both sides (±kMaxDelay): it may come out negative. A torque gain
+// is kept within [0.1, 10]: a motor an order of magnitude off its data sheet is a wrong
+// column map, not a torque constant.
 const std::vector<Entry>& table() {
   static const std::vector<Entry> t = {
       {"ankle.stiffness", Target::kAnkleStiffness, 0.0, 0.0, "N m/rad"},
@@ -37,6 +39,8 @@ const std::vector<Entry>& table() {
       {"trunk.mass", Target::kTrunkMass, 1e-6, 0.0, "kg"},
       {"trunk.com", Target::kTrunkCom, 0.0, 0.0, "m"},
       {"trunk.inertia", Target::kTrunkInertia, 0.0, 0.0, "kg m^2"},
+      {"ankle.torque_gain", Target::kAnkleTorqueGain, 0.1, 10.0, "1"},
+      {"knee.torque_gain", Target::kKneeTorqueGain, 0.1, 10.0, "1"},
   };
   return t;
 }

@@ -83,6 +83,9 @@ void IdentifyOptions::validate() const {
   if (equation.log_offsets && method != FitMethod::kEquation)
     throw InputError("IdentifyOptions::equation.log_offsets: the logs' torque offsets are an equation-error "
                      "term (method equation); output error takes the torque as the plant's input");
+  if (equation.pooled_weights && method != FitMethod::kEquation)
+    throw InputError("IdentifyOptions::equation.pooled_weights: weighs the equations of equation error "
+                     "(method equation)");
 }
 
 namespace {

@@ -111,6 +111,7 @@ io::Json settingsJson(const ResultSettings& s) {
     x.set("filter", t.filter);
     x.set("fit", t.fit);
     x.set("log_offsets", t.log_offsets);
+    x.set("pooled_weights", t.pooled_weights);
     x.set("prior_sigma", t.prior_sigma);
     x.set("score", t.score);
     trials.push(x);
@@ -122,6 +123,7 @@ io::Json settingsJson(const ResultSettings& s) {
   j.set("filter", s.filter);
   j.set("fit", s.fit);
   j.set("log_offsets", s.log_offsets);
+  j.set("pooled_weights", s.pooled_weights);
   j.set("prior_sigma", s.prior_sigma);
   j.set("trials", trials);
   return j;

@@ -16,21 +16,20 @@ std::vector<double> relativePriorSigmas(const std::vector<Target>& fit, const st
   return rel;
 }
 
-std::vector<SettingsCandidate> defaultCandidates(const std::vector<std::vector<Target>>& fits,
-                                                 const std::vector<bool>& log_offsets,
-                                                 const std::vector<std::vector<PriorSigma>>& priors) {
+std::vector<SettingsCandidate> gridCandidates(const CandidateGrid& grid) {
   std::vector<SettingsCandidate> c;
-  for (const bool offsets : log_offsets)
-    for (const auto& fit : fits) {
-      std::vector<std::vector<double>> seen;  // the σ per parameter each prior list gave this set
-      for (const auto& prior : priors) {
-        const std::vector<double> rel = relativePriorSigmas(fit, prior);
-        if (std::find(seen.begin(), seen.end(), rel) != seen.end()) continue;
-        seen.push_back(rel);
-        for (double w : {0.03, 0.05, 0.08})
-          for (double f : {0.05, 0.1, 0.15}) c.push_back({w, f, fit, offsets, prior});
+  for (const bool pooled : grid.pooled_weights)
+    for (const bool offsets : grid.log_offsets)
+      for (const auto& fit : grid.fits) {
+        std::vector<std::vector<double>> seen;  // the σ per parameter each prior list gave this set
+        for (const auto& prior : grid.priors) {
+          const std::vector<double> rel = relativePriorSigmas(fit, prior);
+          if (std::find(seen.begin(), seen.end(), rel) != seen.end()) continue;
+          seen.push_back(rel);
+          for (double w : grid.windows)
+            for (double f : grid.filters) c.push_back({w, f, fit, offsets, prior, pooled});
+        }
       }
-    }
   return c;
 }
 
@@ -94,6 +93,7 @@ SettingsChoice chooseSettings(const BipedModel& model, const std::vector<MotionL
     o.differentiator.half_window_s = candidates[c].window_s;
     o.differentiator.filter_s = candidates[c].filter_s;
     o.equation.log_offsets = candidates[c].log_offsets;
+    o.equation.pooled_weights = candidates[c].pooled_weights;
     o.prior_sigma = candidates[c].prior_sigma;
     o.validate_model = false;
     const std::vector<PreparedLog>& all = prepared[prepared_of[c]].logs;

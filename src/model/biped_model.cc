@@ -45,6 +45,7 @@ void BipedModel::validate(const std::string& source) const {
     if (!(j.coulomb_velocity > 0)) fail(n + ".coulomb_velocity", "must be > 0 rad/s");
     if (j.armature < 0) fail(n + ".armature", "must be >= 0 kg m^2");
     if (j.torque_limit < 0) fail(n + ".torque_limit", "must be >= 0 N m");
+    if (!(j.torque_gain > 0)) fail(n + ".torque_gain", "must be > 0");
     if (std::fabs(j.delay) > 1.0) fail(n + ".delay", "must be within [-1, 1] s");
   };
   joint("ankle", ankle);
@@ -85,6 +86,7 @@ void visit(M& m, F&& fn) {
     fn(name + ".coulomb_velocity", j.coulomb_velocity);
     fn(name + ".armature", j.armature);
     fn(name + ".torque_limit", j.torque_limit);
+    fn(name + ".torque_gain", j.torque_gain);
     fn(name + ".delay", j.delay);
   };
   link("shank", m.shank);

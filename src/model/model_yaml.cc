@@ -35,6 +35,7 @@ JointParams readJoint(FieldReader r) {
   j.coulomb_velocity = r.positive("coulomb_velocity", 0.01);
   j.armature = r.number("armature", 0.0, 0.0);
   j.torque_limit = r.number("torque_limit", 0.0, 0.0);
+  j.torque_gain = r.positive("torque_gain", 1.0);
   j.delay = r.number("delay", 0.0, -1.0, 1.0);
   r.finish();
   return j;
@@ -161,6 +162,7 @@ std::string modelToYaml(const BipedModel& m, const std::string& header_comment) 
     // Written only when set, so a model without delay keeps the text (and the hash) it
     // has without the key: policies trained on it still match.
     if (j.delay != 0) o << "  delay: " << f(j.delay) << "   # s, command to torque\n";
+    if (j.torque_gain != 1) o << "  torque_gain: " << f(j.torque_gain) << "   # N m acting per N m commanded\n";
   };
   link("shank", "link 1, ankle to knee", m.shank);
   link("trunk", "link 2, knee to the body mass", m.trunk);

@@ -65,8 +65,8 @@ State4 AnalyticPlant::f(const State4& x, const Torque2& tau) const {
   const double s12 = s1 * c2 - c1 * s2, c12 = c1 * c2 + s1 * s2;
   const double w1 = x[2], w2 = x[3];
   const double phi = x[1] - x[0], phid = w2 - w1;
-  double t_ankle = tau[0] - ankle_.k * x[0] - ankle_.c * w1;
-  double t_knee = tau[1] - knee_.k * phi - knee_.c * phid;
+  double t_ankle = ankle_.g * tau[0] - ankle_.k * x[0] - ankle_.c * w1;
+  double t_knee = knee_.g * tau[1] - knee_.k * phi - knee_.c * phid;
   if (ankle_.f != 0.0) t_ankle -= ankle_.f * std::tanh(w1 / ankle_.v);
   if (knee_.f != 0.0) t_knee -= knee_.f * std::tanh(phid / knee_.v);
   if (body_force_ != 0.0) {

@@ -81,8 +81,8 @@ class LegForces : public SimTK::Force::Custom::Implementation {
     const SimTK::Vector& u = s.getU();
     const double q1 = q[q1_], u1 = u[u1_];
     const double q2 = q[q2_], u2 = u[u2_];
-    mobilityForces[u1_] += drive_->tau1 + passive(ankle_, q1, u1);
-    mobilityForces[u2_] += drive_->tau2 + passive(knee_, q2, u2);
+    mobilityForces[u1_] += ankle_.torque_gain * drive_->tau1 + passive(ankle_, q1, u1);
+    mobilityForces[u2_] += knee_.torque_gain * drive_->tau2 + passive(knee_, q2, u2);
     const SimTK::Vec3 f1(0, -m1_ * g_, 0);
     bodyForces[b1_] += SimTK::SpatialVec((shank_.getBodyRotation(s) * com1_) % f1, f1);
     const SimTK::Vec3 f2(drive_->body_force, -m2_ * g_, 0);

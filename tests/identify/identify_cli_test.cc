@@ -120,6 +120,14 @@ TEST(IdentifyCli, BadLogGivesOneLineNamingFileRowColumn) {
   r = run("identify --model " + kModel + " --log " + bad + " --method equation --log-offsets auto --out " + out);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("--log-offsets auto: needs --settings auto"), std::string::npos) << r.err;
+  // The joints' weights likewise: equation error only, `auto` where the cross-validation chooses.
+  r = run("identify --model " + kModel + " --log " + bad + " --joint-weights pooled --out " + out);
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("--joint-weights pooled: weighs the equations of equation error"), std::string::npos) << r.err;
+  r = run("identify --model " + kModel + " --log " + bad + " --method equation --joint-weights auto --out " + out);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--joint-weights auto: needs --settings auto"), std::string::npos) << r.err;
   // Prior widths to choose among: only where the cross-validation chooses, and a bad one
   // named before any log is read.
   r = run("identify --model " + kModel + " --log " + bad + " --prior-sigma-candidates links=0.1 --out " + out);

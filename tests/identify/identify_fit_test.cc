@@ -41,20 +41,24 @@ void expectWithin3PercentAndCovered(const IdentifyResult& r, const std::string& 
   EXPECT_TRUE(r.final().converged) << what;
 }
 
-TEST(IdentifyExact, NoiseFreeLogRecoversEveryJointTerm) {
-  // Both joints actuated and sprung, noise-free angles and rates, analytic plant: both
-  // methods must land on the truth.
-  BipedModel truth = paper({"ankle.stiffness=2.5", "ankle.damping=0.15", "ankle.coulomb=0.05",
-                            "knee.stiffness=1.0", "knee.damping=0.03", "knee.torque_limit=5"});
-  RecordOptions o = mustShowRecording(1);
+// A 6 s log of `truth` with noise-free angles and rates, recorded on the analytic plant,
+// prepared against `prior`.
+std::vector<PreparedLog> noiseFreeLog(const BipedModel& truth, const BipedModel& prior, uint64_t seed) {
+  RecordOptions o = mustShowRecording(seed);
   o.duration_s = 6;
   o.noise = 0.0;
   o.velocity_noise = 0.0;
   o.plant = PlantKind::kAnalytic;
   o.plant_options.substep = 2.5e-4;
-  const RecordResult rec = record(truth, o);
+  return {asLog(record(truth, o).measured, prior, true)};
+}
+
+TEST(IdentifyExact, NoiseFreeLogRecoversEveryJointTerm) {
+  // Both joints actuated and sprung: both methods must land on the truth.
+  BipedModel truth = paper({"ankle.stiffness=2.5", "ankle.damping=0.15", "ankle.coulomb=0.05",
+                            "knee.stiffness=1.0", "knee.damping=0.03", "knee.torque_limit=5"});
   const BipedModel prior = paper();
-  std::vector<PreparedLog> logs = {asLog(rec.measured, prior, true)};
+  const std::vector<PreparedLog> logs = noiseFreeLog(truth, prior, 1);
   IdentifyOptions io;
   io.fit = cli::parseFitList("ankle.stiffness,ankle.damping,ankle.coulomb,knee.stiffness,knee.damping");
   const double want[5] = {2.5, 0.15, 0.05, 1.0, 0.03};
@@ -64,6 +68,27 @@ TEST(IdentifyExact, NoiseFreeLogRecoversEveryJointTerm) {
     for (size_t i = 0; i < 5; ++i)
       EXPECT_NEAR(r.final().values[i], want[i], (method == "output" ? 1e-4 : 1e-3) * (1 + want[i]))
           << method << " " << r.params.params()[i].path;
+  }
+}
+
+// A motor whose torque constant is off its data sheet: the log's torque column is the
+// command, the joint gets 1.2 (ankle) and 0.9 (knee) of it. Equation error finds both
+// gains beside the ankle's damping, with either weighting of the two equations.
+TEST(IdentifyExact, NoiseFreeLogRecoversTheTorqueGains) {
+  BipedModel truth = paper({"ankle.damping=0.15", "knee.damping=0.03", "knee.torque_limit=5",
+                            "ankle.torque_gain=1.2", "knee.torque_gain=0.9"});
+  const BipedModel prior = paper({"ankle.damping=0.15", "knee.damping=0.03", "knee.torque_limit=5"});
+  const std::vector<PreparedLog> logs = noiseFreeLog(truth, prior, 2);
+  IdentifyOptions io;
+  io.method = FitMethod::kEquation;
+  io.fit = cli::parseFitList("ankle.torque_gain,knee.torque_gain,ankle.damping");
+  const double want[3] = {1.2, 0.9, 0.15};
+  for (bool pooled : {false, true}) {
+    io.equation.pooled_weights = pooled;
+    const IdentifyResult r = identify(prior, logs, io);
+    for (size_t i = 0; i < 3; ++i)
+      EXPECT_NEAR(r.final().values[i], want[i], 1e-3 * (1 + want[i]))
+          << "pooled " << pooled << " " << r.params.params()[i].path;
   }
 }
 

@@ -89,7 +89,10 @@ TEST_F(Settings, ThePriorsWidthIsChosenAmongTheCandidates) {
   const auto damping = cli::parseFitList("ankle.damping");
   const auto both = cli::parseFitList("ankle.stiffness,ankle.damping");
   const auto tight = cli::parsePriorSigmas("ankle.stiffness=0.001"), loose = cli::parsePriorSigmas("ankle.stiffness=1000");
-  const auto grid = defaultCandidates({damping, both}, {false}, {tight, loose});
+  CandidateGrid g;
+  g.fits = {damping, both};
+  g.priors = {tight, loose};
+  const auto grid = gridCandidates(g);
   ASSERT_EQ(grid.size(), 27u);  // 9 windows x filters for the damping, 18 for the pair
   EXPECT_EQ(relativePriorSigmas(both, tight), (std::vector<double>{0.001, 0.0}));
   EXPECT_EQ(relativePriorSigmas(damping, loose), (std::vector<double>{0.0}));
@@ -98,6 +101,23 @@ TEST_F(Settings, ThePriorsWidthIsChosenAmongTheCandidates) {
   EXPECT_LT(c.trials[1].score, c.trials[0].score);
   ASSERT_EQ(c.best.prior_sigma.size(), 1u);
   EXPECT_EQ(c.best.prior_sigma[0].rel, 1000.0);
+}
+
+TEST(CandidateGrid, EveryAxisMultipliesTheCandidates) {
+  CandidateGrid g;
+  g.fits = {cli::parseFitList("ankle.damping")};
+  g.windows = {0.02, 0.04};
+  g.filters = {0.0, 0.1, 0.2};
+  g.pooled_weights = {false, true};
+  g.log_offsets = {false, true};
+  const auto c = gridCandidates(g);
+  ASSERT_EQ(c.size(), 24u);
+  int pooled = 0, offsets = 0;
+  for (const auto& x : c) pooled += x.pooled_weights, offsets += x.log_offsets;
+  EXPECT_EQ(pooled, 12);
+  EXPECT_EQ(offsets, 12);
+  EXPECT_EQ(c.front().window_s, 0.02);
+  EXPECT_EQ(c.back().filter_s, 0.2);
 }
 
 TEST_F(Settings, OneLogOrNoCandidateIsRefused) {

@@ -61,6 +61,13 @@ TEST(ModelYaml, RoundTripsThroughItsOwnWriter) {
   EXPECT_TRUE(differingFields(m, back).empty());
   EXPECT_EQ(modelHash(m), modelHash(back));
   EXPECT_EQ(back.phase.schedule, ScheduleKind::kState);
+  // A torque gain is written only where it is not 1, so models without one keep their text.
+  EXPECT_EQ(modelToYaml(m).find("torque_gain"), std::string::npos);
+  m.knee.torque_gain = 0.85;
+  const BipedModel gained = parseModel(modelToYaml(m), "gained.yaml");
+  EXPECT_EQ(gained.knee.torque_gain, 0.85);
+  EXPECT_EQ(gained.ankle.torque_gain, 1.0);
+  EXPECT_NE(errorOf(kSmall, {"knee.torque_gain=0"}).find("knee.torque_gain"), std::string::npos);
 }
 
 TEST(ModelYaml, ErrorsNameFileLineAndKey) {

@@ -110,6 +110,33 @@ TEST(PlantAgreement, OpenLoopTorqueSequenceFor0p3s) {
   EXPECT_LT(worst, 1e-6);
 }
 
+// A torque gain g is the joint getting g N m per N m commanded: the same motion as the
+// gain-free model driven by g τ, on both plants, and inverse dynamics gives τ back.
+TEST(PlantAgreement, TorqueGainActsAsAScaledCommand) {
+  const BipedModel plain = parseModel(kRich, "rich.yaml", {"ankle.torque_limit=100", "knee.torque_limit=100"});
+  BipedModel gained = plain;
+  gained.ankle.torque_gain = 1.3;
+  gained.knee.torque_gain = 0.8;
+  AnalyticPlant a(gained), a0(plain);
+  SimbodyPlant s(gained);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (int i = 0; i < 10; ++i) {
+    const State4 x(u(rng), u(rng), 3 * u(rng), 3 * u(rng));
+    const Torque2 tau(4 * u(rng), 2 * u(rng));
+    const State4 d = a.derivative(x, tau);
+    EXPECT_LT((d - a0.derivative(x, Torque2(1.3 * tau[0], 0.8 * tau[1]))).norm(), 1e-12);
+    EXPECT_LT((d - s.derivative(x, tau)).norm(), 1e-9);
+    EXPECT_GT((d - a0.derivative(x, tau)).norm(), 1e-3);  // the gain does act
+    double back[2];
+    const auto in = dynamics::inertialOf<double>(gained, gained.trunk.mass);
+    dynamics::motorTorques(in, dynamics::jointOf<double>(gained.ankle), dynamics::jointOf<double>(gained.knee), x[0],
+                           x[1], x[2], x[3], d[2], d[3], back);
+    EXPECT_NEAR(back[0], tau[0], 1e-9);
+    EXPECT_NEAR(back[1], tau[1], 1e-9);
+  }
+}
+
 TEST(PlantAgreement, TorqueIsClampedToTheLimits) {
   BipedModel m = paperModel();
   AnalyticPlant a(m);

@@ -26,6 +26,9 @@ struct FitOptions {
   // of each equation out, so no offset biases the model's terms. The offsets are not
   // part of the model (a new log has its own).
   bool log_offsets = false;
+  // Both equations weighted alike, by their pooled residual spread (N m for N m, as the
+  // scorers pool them), instead of each by its own.
+  bool pooled_weights = false;
 };
 
 // One method's result.

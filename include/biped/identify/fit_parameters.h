@@ -11,12 +11,13 @@
 
 namespace biped::identify {
 
-// The fields that can be fitted: joint terms of either joint (the actuation delay
-// included), and link inertial terms.
+// The fields that can be fitted: joint terms of either joint (the actuation delay and
+// the torque gain included), and link inertial terms.
 enum class Target {
   kAnkleStiffness, kAnkleDamping, kAnkleCoulomb, kAnkleArmature, kAnkleDelay,
   kKneeStiffness, kKneeDamping, kKneeCoulomb, kKneeArmature, kKneeDelay,
   kShankMass, kShankCom, kShankInertia, kTrunkMass, kTrunkCom, kTrunkInertia,
+  kAnkleTorqueGain, kKneeTorqueGain,
 };
 
 // The dotted model path of a target ("ankle.damping"), and the target of a path
@@ -126,6 +127,8 @@ ModelT<T> modelWith(const BipedModel& m, const ParameterSet& ps, const T* p, dou
       case Target::kTrunkMass: out.in.m2 = v; break;
       case Target::kTrunkCom: out.in.c2 = v; break;
       case Target::kTrunkInertia: out.in.I2 = v; break;
+      case Target::kAnkleTorqueGain: out.ankle.g = v; break;
+      case Target::kKneeTorqueGain: out.knee.g = v; break;
     }
   }
   return out;

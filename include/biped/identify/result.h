@@ -46,6 +46,7 @@ struct ResultSettings {
     double window = 0.0, filter = 0.0;
     std::string fit;  // "a.b,c.d"
     bool log_offsets = false;
+    bool pooled_weights = false;
     std::string prior_sigma;  // "links=0.1" as --prior-sigma writes it ("" none)
     double score = 0.0;
   };
@@ -53,6 +54,7 @@ struct ResultSettings {
   double window = 0.0, filter = 0.0;
   std::string fit;
   bool log_offsets = false;  // FitOptions::log_offsets of the one chosen
+  bool pooled_weights = false;  // FitOptions::pooled_weights of the one chosen
   std::string prior_sigma;   // the chosen candidate's priors ("" none)
   std::vector<Trial> trials;
 };

@@ -21,6 +21,7 @@ struct SettingsCandidate {
   std::vector<Target> fit; // parameters fitted
   bool log_offsets = false; // FitOptions::log_offsets
   std::vector<PriorSigma> prior_sigma;  // IdentifyOptions::prior_sigma (empty: none)
+  bool pooled_weights = false;          // FitOptions::pooled_weights
 };
 
 // Which held-out score ranks the candidates: the project's, DFKI's, or both.
@@ -38,14 +39,20 @@ struct SettingsChoice {
   std::vector<SettingsTrial> trials;  // in candidate order
 };
 
-// The default grid: windows {0.03, 0.05, 0.08} s × filters {0.05, 0.1, 0.15} s × `fits`
-// × `log_offsets` (each value in turn; default: without) × `priors` (each a whole
-// prior_sigma list; default: none). A prior list that gives a fitted set the same σ per
+// The axes of the candidates' grid; every combination is one candidate.
+struct CandidateGrid {
+  std::vector<std::vector<Target>> fits;             // fitted sets
+  std::vector<bool> log_offsets{false};              // FitOptions::log_offsets
+  std::vector<std::vector<PriorSigma>> priors{{}};   // each a whole prior_sigma list
+  std::vector<double> windows{0.03, 0.05, 0.08};     // s, differentiator half windows
+  std::vector<double> filters{0.05, 0.1, 0.15};      // s, residual filter half windows
+  std::vector<bool> pooled_weights{false};           // FitOptions::pooled_weights
+};
+
+// The candidates of `grid`. A prior list that gives a fitted set the same σ per
 // parameter as an earlier one (e.g. a set with no link terms under two link widths) is
 // not tried again for that set.
-std::vector<SettingsCandidate> defaultCandidates(const std::vector<std::vector<Target>>& fits,
-                                                 const std::vector<bool>& log_offsets = {false},
-                                                 const std::vector<std::vector<PriorSigma>>& priors = {{}});
+std::vector<SettingsCandidate> gridCandidates(const CandidateGrid& grid);
 // The relative σ (0: none) each of `fit` gets from `priors` (setPriors' rule: the last
 // entry that names a parameter wins).
 std::vector<double> relativePriorSigmas(const std::vector<Target>& fit, const std::vector<PriorSigma>& priors);

@@ -19,15 +19,18 @@ struct LinkParams {
 };
 
 // Passive and actuated terms of one joint, acting on its relative angle q and rate q̇:
-// τ_joint = τ_motor − k q − c q̇ − f tanh(q̇ / v_f), plus armature a added to the
-// joint's own inertia (½ a q̇² of kinetic energy).
+// τ_joint = g τ_motor − k q − c q̇ − f tanh(q̇ / v_f), plus armature a added to the
+// joint's own inertia (½ a q̇² of kinetic energy). τ_motor is the torque as commanded
+// and logged; g, the torque gain, is what the joint gets per N m of it (a motor's
+// torque constant off its data sheet).
 struct JointParams {
   double stiffness = 0.0;         // N m/rad
   double damping = 0.0;           // N m s/rad
   double coulomb = 0.0;           // N m
   double coulomb_velocity = 0.01; // rad/s, tanh smoothing width of the Coulomb term
   double armature = 0.0;          // kg m^2
-  double torque_limit = 0.0;      // N m; 0 = unactuated
+  double torque_limit = 0.0;      // N m; 0 = unactuated (on τ_motor, before the gain)
+  double torque_gain = 1.0;       // N m acting per N m commanded or logged, > 0
   // s, actuation delay: the torque acting at t is the command at t − delay. Plants
   // simulate delay >= 0 (plant/actuator.h); identification may report a negative one.
   double delay = 0.0;

@@ -8,8 +8,9 @@
 //   M22 = m2 c2² + I2 + a2
 //   h1 = m2 l1 c2 sin(θ1 − θ2) ω2² − (m1 c1 + m2 l1) g sin θ1
 //   h2 = −m2 l1 c2 sin(θ1 − θ2) ω1² − m2 c2 g sin θ2
-// with the joint torques τ_ankle = τ1 − k1 θ1 − c1 ω1 − f1 tanh(ω1/v1) and
-// τ_knee = τ2 − k2 φ − c2 φ̇ − f2 tanh(φ̇/v2) on the knee angle φ = θ2 − θ1.
+// with the joint torques τ_ankle = g1 τ1 − k1 θ1 − c1 ω1 − f1 tanh(ω1/v1) and
+// τ_knee = g2 τ2 − k2 φ − c2 φ̇ − f2 tanh(φ̇/v2) on the knee angle φ = θ2 − θ1 (g: the
+// torque gains).
 // The paper's eq. (14) writes −k1 θ̇1 − c1 θ̈1, which is dimensionally wrong; a spring
 // on the angle and a damper on the rate is what a joint does.
 #include <cmath>
@@ -26,6 +27,7 @@ struct Inertial {
 template <typename T>
 struct Joint {
   T k, c, f, v;
+  T g = T(1);  // torque gain
 };
 
 template <typename T>
@@ -37,7 +39,7 @@ Inertial<T> inertialOf(const BipedModel& m, const T& trunk_mass) {
 
 template <typename T>
 Joint<T> jointOf(const JointParams& j) {
-  return {T(j.stiffness), T(j.damping), T(j.coulomb), T(j.coulomb_velocity)};
+  return {T(j.stiffness), T(j.damping), T(j.coulomb), T(j.coulomb_velocity), T(j.torque_gain)};
 }
 
 // Passive torque of one joint at relative angle q and rate qd.
@@ -70,8 +72,8 @@ void biasForces(const Inertial<T>& p, const T& th1, const T& th2, const T& w1, c
 template <typename T>
 void generalizedForces(const Joint<T>& ankle, const Joint<T>& knee, const T& th1, const T& th2,
                        const T& w1, const T& w2, const T& tau1, const T& tau2, T Q[2]) {
-  const T t_ankle = tau1 + passiveTorque(ankle, th1, w1);
-  const T t_knee = tau2 + passiveTorque(knee, th2 - th1, w2 - w1);
+  const T t_ankle = ankle.g * tau1 + passiveTorque(ankle, th1, w1);
+  const T t_knee = knee.g * tau2 + passiveTorque(knee, th2 - th1, w2 - w1);
   Q[0] = t_ankle - t_knee;
   Q[1] = t_knee;
 }
@@ -103,8 +105,8 @@ void motorTorques(const Inertial<T>& p, const Joint<T>& ankle, const Joint<T>& k
   const T Q0 = M[0][0] * a1 + M[0][1] * a2 + h[0];
   const T Q1 = M[1][0] * a1 + M[1][1] * a2 + h[1];
   // Q1 = τ_knee, Q0 + Q1 = τ_ankle (total joint torques, passive terms included).
-  tau[1] = Q1 - passiveTorque(knee, th2 - th1, w2 - w1);
-  tau[0] = Q0 + Q1 - passiveTorque(ankle, th1, w1);
+  tau[1] = (Q1 - passiveTorque(knee, th2 - th1, w2 - w1)) / knee.g;
+  tau[0] = (Q0 + Q1 - passiveTorque(ankle, th1, w1)) / ankle.g;
 }
 
 // Kinetic + gravitational + spring potential energy, J (zero height at the ankle).
