@@ -59,11 +59,11 @@ def loo(out, runs):
         for h in runs:
             d = f"{out}/heldout_{h}"
             vals = rmses(f"{d}/score/identify.json", sc)
-            s = json.load(open(f"{d}/report/identify.json"))["settings"]
+            s = json.load(open(f"{d}/report/identify.json")).get("settings")
             sums = [a + b for a, b in zip(sums, vals)]
             wins += vals[0] < min(vals[1:])
             print(f"| {h} | {sc} | " + " | ".join(f"{v:.4f}" for v in vals) +
-                  f" | {vals[0] / min(vals[1:]):.3f} | {chosen(s)} |")
+                  f" | {vals[0] / min(vals[1:]):.3f} | {chosen(s) if s else 'given'} |")
         means = [x / len(runs) for x in sums]
         print(f"| **mean** | {sc} | " + " | ".join(f"**{v:.4f}**" for v in means) +
               f" | **{means[0] / min(means[1:]):.3f}** | below every file on {wins} of {len(runs)} |")
