@@ -33,8 +33,8 @@ struct Args {
   int threads = 2;
   std::vector<std::string> fit_candidates;
   std::vector<std::string> prior_sigma_candidates;  // each a --prior-sigma spec
-  std::vector<double> window_candidates = identify::CandidateGrid{}.windows;  // s
-  std::vector<double> filter_candidates = identify::CandidateGrid{}.filters;  // s
+  std::vector<double> window_candidates;  // s (empty: CandidateGrid's)
+  std::vector<double> filter_candidates;  // s (empty: CandidateGrid's)
   std::string joint_weights = "separate";  // separate, pooled, or auto (--settings auto chooses)
   std::string log_offsets = "none";  // none, per_log, or auto (--settings auto chooses)
   std::string oe_covariance = "sandwich";  // output error's covariance (OutputErrorOptions::sandwich)
@@ -89,8 +89,8 @@ identify::ResultSettings chooseSettings(const Args& a, const BipedModel& model, 
   grid.priors = priors;
   grid.log_offsets = a.log_offsets == "auto" ? std::vector<bool>{false, true}
                                              : std::vector<bool>{opt.equation.log_offsets};
-  grid.windows = a.window_candidates;
-  grid.filters = a.filter_candidates;
+  if (!a.window_candidates.empty()) grid.windows = a.window_candidates;
+  if (!a.filter_candidates.empty()) grid.filters = a.filter_candidates;
   grid.pooled_weights = a.joint_weights == "auto" ? std::vector<bool>{false, true}
                                                   : std::vector<bool>{opt.equation.pooled_weights};
   const auto candidates = identify::gridCandidates(grid);
@@ -250,15 +250,14 @@ void addLogOptions(CLI::App* cmd, const std::shared_ptr<Args>& args) {
                   "it changes (default: --prior-sigma)")
       ->take_all();
   cmd->add_option("--window-candidates", args->window_candidates,
-                  "--settings auto: differentiator half windows to choose among, s")
+                  "--settings auto: differentiator half windows to choose among, s (default: 0.03 0.05 0.08)")
       ->take_all()
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--filter-candidates", args->filter_candidates,
-                  "--settings auto: residual filter half windows to choose among, s (0: off)")
+                  "--settings auto: residual filter half windows to choose among, s, 0: off (default: 0.05 0.1 "
+                  "0.15)")
       ->take_all()
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+      ->check(CLI::NonNegativeNumber);
 }
 
 // What is fitted, how, and where it goes.
@@ -335,6 +334,8 @@ void setup(CLI::App& root) {
     opt.method = parseFitMethod(args->method);
     opt.prior_sigma = parsePriorSigmas(args->prior_sigma);
     opt.differentiator.use_rates = parseRateUse(args->rates);
+    if ((!args->window_candidates.empty() || !args->filter_candidates.empty()) && args->settings != "auto")
+      throw InputError("--window-candidates, --filter-candidates: need --settings auto (the cross-validation chooses)");
     if (!args->prior_sigma_candidates.empty() && args->settings != "auto")
       throw InputError("--prior-sigma-candidates: needs --settings auto (the cross-validation chooses)");
     if (args->log_offsets == "auto" && args->settings != "auto")

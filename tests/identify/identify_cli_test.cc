@@ -128,6 +128,9 @@ TEST(IdentifyCli, BadLogGivesOneLineNamingFileRowColumn) {
   r = run("identify --model " + kModel + " --log " + bad + " --method equation --joint-weights auto --out " + out);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("--joint-weights auto: needs --settings auto"), std::string::npos) << r.err;
+  r = run("identify --model " + kModel + " --log " + bad + " --window-candidates 0.02 0.04 --out " + out);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--filter-candidates: need --settings auto"), std::string::npos) << r.err;
   // Prior widths to choose among: only where the cross-validation chooses, and a bad one
   // named before any log is read.
   r = run("identify --model " + kModel + " --log " + bad + " --prior-sigma-candidates links=0.1 --out " + out);
