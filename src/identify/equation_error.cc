@@ -298,12 +298,13 @@ class EquationFit {
             ++count[j];
           }
     }
+    if (pooled()) {  // one RMS over both equations' torques
+      scale_[0] = scale_[1] = scale_[0] + scale_[1];
+      count[0] = count[1] = count[0] + count[1];
+    }
     for (int j = 0; j < 2; ++j) scale_[j] = count[j] ? std::sqrt(scale_[j] / count[j]) : 1.0;
     for (int j = 0; j < 2; ++j)
       if (!(scale_[j] > 1e-9)) scale_[j] = 1.0;  // a passive joint: torque identically 0
-    if (pooled())
-      scale_[0] = scale_[1] = std::sqrt((scale_[0] * scale_[0] * count[0] + scale_[1] * scale_[1] * count[1]) /
-                                        static_cast<double>(count[0] + count[1]));
     sigma_[0] = scale_[0];
     sigma_[1] = scale_[1];
   }

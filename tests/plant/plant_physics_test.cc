@@ -84,17 +84,26 @@ TEST(PlantEnergy, SimbodyAndTwinMeasureTheSameEnergy) {
   EXPECT_NEAR(a.energy(), s.energy(), 1e-10);
 }
 
+// `n` random states (angles within ±1.5 rad, rates ±4.5 rad/s) and torques (±6, ±3 N m)
+// from `seed`, each handed to `fn`.
+template <class Fn>
+void forRandomPoints(int n, unsigned seed, Fn&& fn) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (int i = 0; i < n; ++i) {
+    const State4 x(u(rng), u(rng), 3 * u(rng), 3 * u(rng));
+    const Torque2 tau(4 * u(rng), 2 * u(rng));
+    fn(x, tau);
+  }
+}
+
 TEST(PlantAgreement, DerivativesAgreeAtRandomStates) {
   BipedModel m = parseModel(kRich, "rich.yaml");
   AnalyticPlant a(m);
   SimbodyPlant s(m);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-1.5, 1.5);
-  for (int i = 0; i < 20; ++i) {
-    const State4 x(u(rng), u(rng), 3 * u(rng), 3 * u(rng));
-    const Torque2 tau(4 * u(rng), 2 * u(rng));
+  forRandomPoints(20, 7, [&](const State4& x, const Torque2& tau) {
     EXPECT_LT((a.derivative(x, tau) - s.derivative(x, tau)).norm(), 1e-9);
-  }
+  });
 }
 
 TEST(PlantAgreement, OpenLoopTorqueSequenceFor0p3s) {
@@ -119,22 +128,18 @@ TEST(PlantAgreement, TorqueGainActsAsAScaledCommand) {
   gained.knee.torque_gain = 0.8;
   AnalyticPlant a(gained), a0(plain);
   SimbodyPlant s(gained);
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-1.5, 1.5);
-  for (int i = 0; i < 10; ++i) {
-    const State4 x(u(rng), u(rng), 3 * u(rng), 3 * u(rng));
-    const Torque2 tau(4 * u(rng), 2 * u(rng));
+  const auto in = dynamics::inertialOf<double>(gained, gained.trunk.mass);
+  const auto ankle = dynamics::jointOf<double>(gained.ankle), knee = dynamics::jointOf<double>(gained.knee);
+  forRandomPoints(10, 11, [&](const State4& x, const Torque2& tau) {
     const State4 d = a.derivative(x, tau);
     EXPECT_LT((d - a0.derivative(x, Torque2(1.3 * tau[0], 0.8 * tau[1]))).norm(), 1e-12);
     EXPECT_LT((d - s.derivative(x, tau)).norm(), 1e-9);
     EXPECT_GT((d - a0.derivative(x, tau)).norm(), 1e-3);  // the gain does act
     double back[2];
-    const auto in = dynamics::inertialOf<double>(gained, gained.trunk.mass);
-    dynamics::motorTorques(in, dynamics::jointOf<double>(gained.ankle), dynamics::jointOf<double>(gained.knee), x[0],
-                           x[1], x[2], x[3], d[2], d[3], back);
+    dynamics::motorTorques(in, ankle, knee, x[0], x[1], x[2], x[3], d[2], d[3], back);
     EXPECT_NEAR(back[0], tau[0], 1e-9);
     EXPECT_NEAR(back[1], tau[1], 1e-9);
-  }
+  });
 }
 
 TEST(PlantAgreement, TorqueIsClampedToTheLimits) {
