@@ -17,7 +17,8 @@ ROWS=("friction|$F|none|separate" "friction + delays|$F,ankle.delay,knee.delay|n
       "friction + links + both links' masses|$F,$L,shank.mass,trunk.mass|none|separate"
       "friction + links + both torque gains|$F,$L,$G|none|separate"
       "friction + links + the knee's armature|$F,$L,knee.armature|none|separate"
-      "friction + links, the joints pooled|$F,$L|none|pooled")
+      "friction + links, the joints pooled|$F,$L|none|pooled"
+      "friction + links + both friction widths|$F,$L,ankle.coulomb_velocity,knee.coulomb_velocity|none|separate")
 mkdir -p "$OUT"
 for i in "${!ROWS[@]}"; do
   IFS='|' read -r name set offsets weights <<< "${ROWS[$i]}"

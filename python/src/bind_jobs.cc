@@ -394,7 +394,8 @@ std::string columnsCsv(const py::dict& d, const std::string& source) {
 PyIdentifyResult identifyLogs(py::sequence logs, py::handle model_h, py::object fit_h,
                               const std::string& method, py::object columns_h, bool validate, double window,
                               double filter, const std::string& prior_sigma, bool delay_grid,
-                              const std::string& oe_covariance, bool log_offsets, const std::string& joint_weights) {
+                              const std::string& oe_covariance, bool log_offsets, const std::string& joint_weights,
+                              bool log_consistency) {
   const Model model = asModel(model_h);
   identify::IdentifyOptions opt;
   if (!fit_h.is_none()) {
@@ -408,6 +409,7 @@ PyIdentifyResult identifyLogs(py::sequence logs, py::handle model_h, py::object 
   }
   opt.method = cli::parseFitMethod(method);
   opt.validate_model = validate;
+  opt.log_consistency = log_consistency;
   opt.prior_sigma = cli::parsePriorSigmas(prior_sigma);
   opt.delay_grid = delay_grid;
   if (oe_covariance != "sandwich" && oe_covariance != "plain")
@@ -598,6 +600,7 @@ void bindJobs(py::module_& m) {
         py::arg("method") = "both", py::arg("columns") = py::none(), py::arg("validate") = true,
         py::arg("window") = 0.0, py::arg("filter") = -1.0, py::arg("prior_sigma") = "", py::arg("delay_grid") = true,
         py::arg("oe_covariance") = "sandwich", py::arg("log_offsets") = false, py::arg("joint_weights") = "separate",
+        py::arg("log_consistency") = true,
         "biped identify: fit parameters to logs (files, or dicts of columns as record() returns)");
   m.def("data_file", &dataFile, py::arg("rel"), "A file the package ships (models/...), found from any directory");
   m.def("robustness_categories", [] { return scenario::robustnessCategories(); });

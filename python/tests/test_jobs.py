@@ -123,6 +123,18 @@ def test_record_and_identify_equal_cli(tmp_path):
     assert without_timings(pooled.json()) == without_timings(read_json(tmp_path / "report4" / "identify.json"))
     with pytest.raises(biped.InputError, match="pooled_weights"):
         biped.identify([str(log)], PAPER, fit=fit, joint_weights="pooled")
+    # Two logs: whether they agree (between_logs), as the CLI writes it; skipped on request.
+    two = biped.identify([str(log), rec["measured"]], PAPER, fit=fit, method="equation")
+    spread = two.json()["between_logs"]["parameters"]
+    assert set(spread) == set(fit.split(",")) and all(len(s["values"]) == 2 for s in spread.values())
+    cli("identify", "--model", PAPER, "--log", str(log), "--log", str(log), "--fit", fit, "--method", "equation",
+        "--out", str(tmp_path / "cal5.yaml"), "--report", str(tmp_path / "report5"))
+    assert "between_logs" in read_json(tmp_path / "report5" / "identify.json")
+    skipped = biped.identify([str(log), str(log)], PAPER, fit=fit, method="equation", log_consistency=False)
+    assert "between_logs" not in skipped.json()
+    cli("identify", "--model", PAPER, "--log", str(log), "--log", str(log), "--fit", fit, "--method", "equation",
+        "--no-log-consistency", "--out", str(tmp_path / "cal6.yaml"), "--report", str(tmp_path / "report6"))
+    assert without_timings(skipped.json()) == without_timings(read_json(tmp_path / "report6" / "identify.json"))
 
 
 def test_train_gives_the_cli_policy_bytes(tmp_path):

@@ -264,7 +264,7 @@ void addLogOptions(CLI::App* cmd, const std::shared_ptr<Args>& args) {
 void addFitOptions(CLI::App* cmd, const std::shared_ptr<Args>& args) {
   cmd->add_option("--fit", args->fit,
                   "Comma-separated model fields to fit: {ankle,knee}.{stiffness,damping,coulomb,"
-                  "armature,delay,torque_gain}, {shank,trunk}.{mass,com,inertia}")
+                  "coulomb_velocity,armature,delay,torque_gain}, {shank,trunk}.{mass,com,inertia}")
       ->capture_default_str();
   cmd->add_option("--prior-sigma", args->prior_sigma,
                   "Gaussian priors centred on the model's values: PATH=REL,... or links=REL (every fitted "
@@ -314,6 +314,8 @@ void addSolverOptions(CLI::App* cmd, const std::shared_ptr<Args>& args) {
                 "Fitted delays: no output-error start from the delay grid (0..20 ms)");
   cmd->add_flag("--no-validation", [args](std::int64_t) { args->opt.validate_model = false; },
                 "Skip the residual tests after the fit");
+  cmd->add_flag("--no-log-consistency", [args](std::int64_t) { args->opt.log_consistency = false; },
+                "With two logs or more: skip fitting each log alone to test whether they agree");
   cmd->add_flag("--verbose", o.equation.verbose, "Print the Ceres iterations");
 }
 

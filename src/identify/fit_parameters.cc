@@ -20,7 +20,9 @@ struct Entry {
 // rotor inertia; links need positive mass and a centre of mass on the link's side. A
 // delay is bounded on both sides (±kMaxDelay): it may come out negative. A torque gain
 // is kept within [0.1, 10]: a motor an order of magnitude off its data sheet is a wrong
-// column map, not a torque constant.
+// column map, not a torque constant. The friction's smoothing width v_f stays within
+// [0.001, 10] rad/s: below, the tanh is a step no log resolves; above, it is viscous
+// damping by another name.
 const std::vector<Entry>& table() {
   static const std::vector<Entry> t = {
       {"ankle.stiffness", Target::kAnkleStiffness, 0.0, 0.0, "N m/rad"},
@@ -41,6 +43,8 @@ const std::vector<Entry>& table() {
       {"trunk.inertia", Target::kTrunkInertia, 0.0, 0.0, "kg m^2"},
       {"ankle.torque_gain", Target::kAnkleTorqueGain, 0.1, 10.0, "1"},
       {"knee.torque_gain", Target::kKneeTorqueGain, 0.1, 10.0, "1"},
+      {"ankle.coulomb_velocity", Target::kAnkleCoulombVelocity, 1e-3, 10.0, "rad/s"},
+      {"knee.coulomb_velocity", Target::kKneeCoulombVelocity, 1e-3, 10.0, "rad/s"},
   };
   return t;
 }
@@ -119,12 +123,10 @@ void ParameterSet::apply(BipedModel& m, const std::vector<double>& v) const {
   for (size_t i = 0; i < params_.size(); ++i) *findField(m, params_[i].path) = v[i];
 }
 
-namespace {
 bool isLinkTerm(Target t) {
   return t == Target::kShankMass || t == Target::kShankCom || t == Target::kShankInertia ||
          t == Target::kTrunkMass || t == Target::kTrunkCom || t == Target::kTrunkInertia;
 }
-}  // namespace
 
 bool PriorSigma::names(Target t) const { return links ? isLinkTerm(t) : t == target; }
 

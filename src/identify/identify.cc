@@ -219,6 +219,23 @@ void validateFit(const BipedModel& model, const ParameterSet& fitted, const std:
   }
 }
 
+// Whether the logs agree on the fitted joint terms: each log fitted alone with the links
+// held at the joint fit's values. A link's inertia does not change between runs; fitted
+// on one log it is often not determined, and a bound it ends on there shifts the rest.
+void checkLogsAgree(const BipedModel& model, const ParameterSet& fitted, const std::vector<PreparedLog>& logs,
+                    const IdentifyOptions& o, IdentifyResult& r) {
+  std::vector<int> links;
+  for (size_t i = 0; i < fitted.size(); ++i)
+    if (isLinkTerm(fitted.params()[i].target)) links.push_back(static_cast<int>(i));
+  if (links.size() == fitted.size()) return;
+  const ParameterSet joints = fitted.without(links);
+  BipedModel base = r.calibrated;  // the fitted links; the joint terms' priors stay centred on the model
+  joints.apply(base, joints.values(model));
+  r.consistency = logConsistency(base, joints, logs, joints.values(r.calibrated), r.estimates, o.equation);
+  const std::string w = consistencyWarning(r.consistency);
+  if (!w.empty()) r.warnings.push_back(w);
+}
+
 }  // namespace
 
 IdentifyResult identify(const BipedModel& model, const std::vector<PreparedLog>& logs,
@@ -267,6 +284,7 @@ IdentifyResult identify(const BipedModel& model, const std::vector<PreparedLog>&
   for (const auto& w : f.uncertainty.warnings) r.warnings.push_back(w);
   for (const auto& x : fixed) r.warnings.push_back(x.path + " " + x.note);
   if (!f.converged) r.warnings.push_back(notConverged(f));
+  if (o.log_consistency && logs.size() >= 2) checkLogsAgree(model, fitted, logs, o, r);
   if (o.validate_model) validateFit(model, fitted, logs, o, r);
   return r;
 }

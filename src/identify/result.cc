@@ -151,6 +151,29 @@ io::Json holdoutJson(const ResultHoldout& h) {
   return v;
 }
 
+io::Json consistencyJson(const LogConsistency& c) {
+  io::Json ps = io::Json::object();
+  for (const auto& s : c.params) {
+    io::Json x = io::Json::object();
+    x.set("values", io::Json::arrayOf(s.values));
+    x.set("std_errors", io::Json::arrayOf(s.std_errors));
+    x.set("used", io::Json::arrayOf(s.used));
+    x.set("q", s.q);
+    x.set("dof", s.dof);
+    x.set("q_limit", s.q_limit);
+    x.set("consistent", s.consistent);
+    x.set("between_sd", s.between_sd);
+    x.set("new_log_ci95", io::Json::arrayOf(std::vector<double>{s.new_log_lo, s.new_log_hi}));
+    ps.set(s.path, x);
+  }
+  io::Json j = io::Json::object();
+  j.set("method", "equation");
+  j.set("level", c.level);
+  j.set("logs", strings(c.logs));
+  j.set("parameters", ps);
+  return j;
+}
+
 io::Json residualTestJson(const ResidualTest& t, int max_lag) {
   io::Json x = io::Json::object();
   x.set("log", t.log);
@@ -301,6 +324,7 @@ Result resultOf(const IdentifyResult& r) {
   out.starts = r.starts;
   out.warnings = r.warnings;
   out.logs = r.log_notes;
+  out.between_logs = r.consistency;
   out.has_equation_error = r.has_equation && r.has_output;
   if (out.has_equation_error) {
     ResultEquationFit& e = out.equation_error;
@@ -356,6 +380,7 @@ io::Json toJson(const Result& r) {
   j.set("seconds", r.seconds);
   if (r.has_settings) j.set("settings", settingsJson(r.settings));
   if (r.has_holdout) j.set("holdout", holdoutJson(r.holdout));
+  if (r.between_logs.done) j.set("between_logs", consistencyJson(r.between_logs));
   return j;
 }
 

@@ -96,6 +96,7 @@ SettingsChoice chooseSettings(const BipedModel& model, const std::vector<MotionL
     o.equation.pooled_weights = candidates[c].pooled_weights;
     o.prior_sigma = candidates[c].prior_sigma;
     o.validate_model = false;
+    o.log_consistency = false;
     const std::vector<PreparedLog>& all = prepared[prepared_of[c]].logs;
     std::vector<PreparedLog> train;
     for (size_t i = 0; i < n; ++i)

@@ -92,6 +92,23 @@ TEST(IdentifyExact, NoiseFreeLogRecoversTheTorqueGains) {
   }
 }
 
+// Friction that rises over 0.3 rad/s instead of switching at 0.01: equation error finds
+// the smoothing width beside the Coulomb level and the damping, started from the prior's.
+TEST(IdentifyExact, NoiseFreeLogRecoversTheFrictionsSmoothingWidth) {
+  const std::vector<std::string> common = {"ankle.damping=0.15", "ankle.coulomb=0.2", "knee.damping=0.03"};
+  std::vector<std::string> wide = common;
+  wide.push_back("ankle.coulomb_velocity=0.3");
+  const BipedModel truth = paper(wide), prior = paper(common);
+  const std::vector<PreparedLog> logs = noiseFreeLog(truth, prior, 3);
+  IdentifyOptions io;
+  io.method = FitMethod::kEquation;
+  io.fit = cli::parseFitList("ankle.coulomb_velocity,ankle.coulomb,ankle.damping");
+  const IdentifyResult r = identify(prior, logs, io);
+  const double want[3] = {0.3, 0.2, 0.15};
+  for (size_t i = 0; i < 3; ++i)
+    EXPECT_NEAR(r.final().values[i], want[i], 1e-3 * (1 + want[i])) << r.params.params()[i].path;
+}
+
 class MustShow : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {

@@ -11,19 +11,21 @@
 
 namespace biped::identify {
 
-// The fields that can be fitted: joint terms of either joint (the actuation delay and
-// the torque gain included), and link inertial terms.
+// The fields that can be fitted: joint terms of either joint (the actuation delay, the
+// torque gain and the friction's smoothing width included), and link inertial terms.
 enum class Target {
   kAnkleStiffness, kAnkleDamping, kAnkleCoulomb, kAnkleArmature, kAnkleDelay,
   kKneeStiffness, kKneeDamping, kKneeCoulomb, kKneeArmature, kKneeDelay,
   kShankMass, kShankCom, kShankInertia, kTrunkMass, kTrunkCom, kTrunkInertia,
-  kAnkleTorqueGain, kKneeTorqueGain,
+  kAnkleTorqueGain, kKneeTorqueGain, kAnkleCoulombVelocity, kKneeCoulombVelocity,
 };
 
 // The dotted model path of a target ("ankle.damping"), and the target of a path
 // (nullopt: not fittable).
 const std::string& pathOf(Target t);
 std::optional<Target> targetOf(const std::string& path);
+// {shank,trunk}.{mass,com,inertia}: the links' inertial terms (the rest are joint terms).
+bool isLinkTerm(Target t);
 
 // A Gaussian prior on fitted parameters: the standard deviation `rel` relative to the
 // model's value of `target`, or of every fitted link term ({shank,trunk}.{mass,com,
@@ -129,6 +131,8 @@ ModelT<T> modelWith(const BipedModel& m, const ParameterSet& ps, const T* p, dou
       case Target::kTrunkInertia: out.in.I2 = v; break;
       case Target::kAnkleTorqueGain: out.ankle.g = v; break;
       case Target::kKneeTorqueGain: out.knee.g = v; break;
+      case Target::kAnkleCoulombVelocity: out.ankle.v = v; break;
+      case Target::kKneeCoulombVelocity: out.knee.v = v; break;
     }
   }
   return out;

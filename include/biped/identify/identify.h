@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "biped/identify/equation_error.h"
+#include "biped/identify/log_consistency.h"
 #include "biped/identify/output_error.h"
 #include "biped/identify/validation.h"
 
@@ -36,6 +37,9 @@ struct IdentifyOptions {
   // iterations each). With held commands the cost has local minima about one command
   // period apart, from which a start near 0 does not always come back.
   bool delay_grid = true;
+  // With two logs or more: each log fitted alone by equation error and its values tested
+  // against the others' (log_consistency.h), a warning where they disagree.
+  bool log_consistency = true;
 
   // Throws InputError naming the field at fault (IdentifyOptions::output.segment_s, ...).
   void validate() const;
@@ -66,6 +70,7 @@ struct IdentifyResult {
   std::vector<std::string> log_notes;        // per log: rows, noise, outliers, rates used
   OutputErrorOptions output_options;         // as used (the plots re-simulate segments)
   FitResult validation_fit;                  // segment states behind `validation`
+  LogConsistency consistency;                // do the logs agree (IdentifyOptions::log_consistency)
 
   const FitResult& final() const { return has_output ? output : equation; }
 };

@@ -92,6 +92,7 @@ struct Result {
   ResultSettings settings;
   bool has_holdout = false;
   ResultHoldout holdout;  // written only
+  LogConsistency between_logs;  // written only, when done ("between_logs")
 };
 
 // The result of a run, as identify.json holds it.

@@ -1,0 +1,85 @@
+#include "biped/identify/log_consistency.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "biped/identify/validation.h"
+
+namespace biped::identify {
+namespace {
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+// Cochran's Q of the used logs, its χ² limit, and the DerSimonian–Laird between-log
+// spread; then the new-log interval around the joint fit's value.
+void test(ParameterSpread& s, const ParameterEstimate& joint, double level) {
+  double sw = 0, swx = 0, sw2 = 0;
+  int n = 0;
+  for (size_t i = 0; i < s.values.size(); ++i) {
+    if (!s.used[i]) continue;
+    const double w = 1.0 / (s.std_errors[i] * s.std_errors[i]);
+    sw += w, swx += w * s.values[i], sw2 += w * w, ++n;
+  }
+  s.new_log_lo = joint.lo, s.new_log_hi = joint.hi;
+  if (n < 2) return;
+  s.mean = swx / sw;
+  for (size_t i = 0; i < s.values.size(); ++i)
+    if (s.used[i]) s.q += (s.values[i] - s.mean) * (s.values[i] - s.mean) / (s.std_errors[i] * s.std_errors[i]);
+  s.dof = n - 1;
+  s.q_limit = chiSquareQuantile(1.0 - level, s.dof);
+  s.consistent = s.q <= s.q_limit;
+  const double tau2 = std::max(0.0, (s.q - s.dof) / (sw - sw2 / sw));
+  s.between_sd = std::sqrt(tau2);
+  const double half = 1.96 * std::sqrt(joint.std_error * joint.std_error + tau2);
+  s.new_log_lo = joint.value - half, s.new_log_hi = joint.value + half;
+}
+
+}  // namespace
+
+LogConsistency logConsistency(const BipedModel& model, const ParameterSet& ps,
+                              const std::vector<PreparedLog>& logs, const std::vector<double>& start,
+                              const std::vector<ParameterEstimate>& joint, const FitOptions& options) {
+  LogConsistency c;
+  if (logs.size() < 2) return c;
+  c.done = true;
+  std::vector<FitResult> alone;
+  for (const auto& L : logs) {
+    c.logs.push_back(L.log.source);
+    alone.push_back(fitEquationError(model, ps, {L}, start, options));
+  }
+  for (const ParameterEstimate& e : joint) {
+    const int k = ps.indexOf(*targetOf(e.path));
+    if (k < 0 || !e.identifiable) continue;
+    ParameterSpread s;
+    s.path = e.path;
+    for (const FitResult& f : alone) {
+      const ParameterEstimate& x = f.uncertainty.params[static_cast<size_t>(k)];
+      const bool use = x.identifiable && !x.at_bound && x.std_error > 0 && std::isfinite(x.std_error);
+      s.values.push_back(x.identifiable ? x.value : std::nan(""));
+      s.std_errors.push_back(x.identifiable ? x.std_error : std::nan(""));
+      s.used.push_back(use);
+    }
+    test(s, e, c.level);
+    c.params.push_back(std::move(s));
+  }
+  return c;
+}
+
+std::string consistencyWarning(const LogConsistency& c) {
+  std::string list;
+  for (const auto& s : c.params) {
+    if (s.consistent) continue;
+    list += (list.empty() ? "" : "; ") + s.path + " (Q " + fmt(s.q) + " > " + fmt(s.q_limit) + " on " +
+            std::to_string(s.dof) + " dof, between-log spread " + fmt(s.between_sd) + ")";
+  }
+  if (list.empty()) return "";
+  return "the logs disagree beyond their standard errors on " + list +
+         ": these intervals hold for these logs, not for a new run (identify.json between_logs: new_log_ci95)";
+}
+
+}  // namespace biped::identify
