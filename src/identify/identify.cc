@@ -232,6 +232,7 @@ void checkLogsAgree(const BipedModel& model, const ParameterSet& fitted, const s
   BipedModel base = r.calibrated;  // the fitted links; the joint terms' priors stay centred on the model
   joints.apply(base, joints.values(model));
   r.consistency = logConsistency(base, joints, logs, joints.values(r.calibrated), r.estimates, o.equation);
+  for (const auto& n : r.consistency.notes) r.warnings.push_back("between logs: " + n);
   const std::string w = consistencyWarning(r.consistency);
   if (!w.empty()) r.warnings.push_back(w);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 
 #include "biped/identify/validation.h"
 
@@ -47,22 +48,29 @@ LogConsistency logConsistency(const BipedModel& model, const ParameterSet& ps,
   LogConsistency c;
   if (logs.size() < 2) return c;
   c.done = true;
-  std::vector<FitResult> alone;
-  for (const auto& L : logs) {
-    c.logs.push_back(L.log.source);
-    alone.push_back(fitEquationError(model, ps, {L}, start, options));
+  // A log that cannot be fitted alone (too few rows for the window, say) sits out.
+  std::vector<FitResult> alone(logs.size());
+  std::vector<bool> fitted(logs.size(), false);
+  for (size_t i = 0; i < logs.size(); ++i) {
+    c.logs.push_back(logs[i].log.source);
+    try {
+      alone[i] = fitEquationError(model, ps, {logs[i]}, start, options);
+      fitted[i] = alone[i].uncertainty.params.size() == ps.size();
+    } catch (const std::exception& e) {
+      c.notes.push_back(logs[i].log.source + ": not fitted alone (" + e.what() + ")");
+    }
   }
   for (const ParameterEstimate& e : joint) {
     const int k = ps.indexOf(*targetOf(e.path));
     if (k < 0 || !e.identifiable) continue;
     ParameterSpread s;
     s.path = e.path;
-    for (const FitResult& f : alone) {
-      const ParameterEstimate& x = f.uncertainty.params[static_cast<size_t>(k)];
-      const bool use = x.identifiable && !x.at_bound && x.std_error > 0 && std::isfinite(x.std_error);
-      s.values.push_back(x.identifiable ? x.value : std::nan(""));
-      s.std_errors.push_back(x.identifiable ? x.std_error : std::nan(""));
-      s.used.push_back(use);
+    for (size_t i = 0; i < logs.size(); ++i) {
+      const ParameterEstimate x = fitted[i] ? alone[i].uncertainty.params[static_cast<size_t>(k)] : ParameterEstimate{};
+      const bool known = fitted[i] && x.identifiable;
+      s.values.push_back(known ? x.value : std::nan(""));
+      s.std_errors.push_back(known ? x.std_error : std::nan(""));
+      s.used.push_back(known && !x.at_bound && x.std_error > 0 && std::isfinite(x.std_error));
     }
     test(s, e, c.level);
     c.params.push_back(std::move(s));

@@ -171,6 +171,7 @@ io::Json consistencyJson(const LogConsistency& c) {
   j.set("level", c.level);
   j.set("logs", strings(c.logs));
   j.set("parameters", ps);
+  if (!c.notes.empty()) j.set("notes", strings(c.notes));
   return j;
 }
 

@@ -36,6 +36,7 @@ struct LogConsistency {
   std::vector<std::string> logs;  // their sources, in order
   std::vector<ParameterSpread> params;  // the joint fit's estimates with an interval
   double level = 0.01;            // the test's size, per parameter
+  std::vector<std::string> notes;  // logs that could not be fitted alone, and why
 };
 
 // Fits `ps` on each log alone from `start`, and tests each of `joint` (the joint fit's
