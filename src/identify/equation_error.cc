@@ -373,10 +373,10 @@ class EquationFit {
           r[j].push_back(std::fabs(tp.measured[j][i] - tp.predicted[j][i] - offset));
       }
     }
-    if (pooled()) {
-      std::vector<double> both = r[0];
-      both.insert(both.end(), r[1].begin(), r[1].end());
-      r[0] = r[1] = both;
+    if (pooled()) {  // one spread over both equations' residuals (their scales are one too)
+      r[0].insert(r[0].end(), r[1].begin(), r[1].end());
+      sigma_[0] = sigma_[1] = std::max(1.4826 * median(r[0]), 1e-9 * scale_[0]);
+      return;
     }
     for (int j = 0; j < 2; ++j)
       if (use_[j]) sigma_[j] = std::max(1.4826 * median(r[j]), 1e-9 * scale_[j]);

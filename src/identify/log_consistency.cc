@@ -2,19 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <exception>
 
 #include "biped/identify/validation.h"
+#include "biped/io/format.h"
 
 namespace biped::identify {
 namespace {
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
+std::string fmt(double v) { return io::formatGeneral(v, 3); }
 
 // Cochran's Q of the used logs, its χ² limit, and the DerSimonian–Laird between-log
 // spread; then the new-log interval around the joint fit's value.
@@ -28,9 +24,9 @@ void test(ParameterSpread& s, const ParameterEstimate& joint, double level) {
   }
   s.new_log_lo = joint.lo, s.new_log_hi = joint.hi;
   if (n < 2) return;
-  s.mean = swx / sw;
+  const double mean = swx / sw;  // inverse-variance weighted
   for (size_t i = 0; i < s.values.size(); ++i)
-    if (s.used[i]) s.q += (s.values[i] - s.mean) * (s.values[i] - s.mean) / (s.std_errors[i] * s.std_errors[i]);
+    if (s.used[i]) s.q += (s.values[i] - mean) * (s.values[i] - mean) / (s.std_errors[i] * s.std_errors[i]);
   s.dof = n - 1;
   s.q_limit = chiSquareQuantile(1.0 - level, s.dof);
   s.consistent = s.q <= s.q_limit;

@@ -2,10 +2,10 @@
 // Do the logs agree? Each log fitted alone by equation error (identify passes the joint
 // fit's joint terms with its priors and options, the links held at its values), and for
 // every parameter a test of whether the logs' values differ by more than their standard
-// errors allow (Cochran's Q against its χ² limit). Where they do, the joint fit's interval holds for these logs, not for a new
-// run: the between-log spread (DerSimonian–Laird) widens it into the interval a new
-// log's value should fall in. A robot whose friction changes from run to run is the case
-// this is for.
+// errors allow (Cochran's Q against its χ² limit). Where they do, the joint fit's
+// interval holds for these logs, not for a new run: the between-log spread
+// (DerSimonian–Laird) widens it into the interval a new log's value should fall in. A
+// robot whose friction changes from run to run is the case this is for.
 #include <string>
 #include <vector>
 
@@ -21,8 +21,8 @@ struct ParameterSpread {
   std::vector<double> std_errors;  // per log (NaN: not determined)
   // Per log: whether it enters the test (has a standard error, not on a bound).
   std::vector<bool> used;
-  double mean = 0.0;      // inverse-variance weighted mean of the used logs' values
-  double q = 0.0;         // Cochran's Q: Σ (x_i − mean)² / se_i²
+  // Cochran's Q: Σ (x_i − x̄)² / se_i² over the used logs, x̄ their inverse-variance mean.
+  double q = 0.0;
   int dof = 0;            // used logs − 1 (0: not tested)
   double q_limit = 0.0;   // its χ² 99 % quantile
   bool consistent = true;  // q ≤ q_limit (true when not tested)
